@@ -57,6 +57,16 @@ if(EMSCRIPTEN)
   return()
 endif()
 
+# A decoder-only build: decoder/ and tests/tools/lod_hashes, nothing that needs the encoder's
+# libraries. scripts/test builds it with -m32, so that the decoder's length and offset arithmetic is
+# tested with a 32-bit size_t natively, as in WebAssembly (tests/test_hostile_streams.cpp).
+option(TETSPRAY_DECODER_ONLY "Build only the decoder and lod_hashes" OFF)
+if(TETSPRAY_DECODER_ONLY)
+  add_executable(lod_hashes ${PROJECT_SOURCE_DIR}/tests/tools/lod_hashes.cpp)
+  target_link_libraries(lod_hashes PRIVATE tetspray_decoder)
+  return()
+endif()
+
 # encoder/: native only. Mesh readers and writers, simplification and encoding.
 find_package(ZLIB REQUIRED)
 find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
@@ -76,18 +86,20 @@ if(TETSPRAY_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   # One test executable per tests/test_*.cpp, so a suite builds and fails on its own.
-  add_library(tetspray_test_util STATIC ${PROJECT_SOURCE_DIR}/tests/test_util.cpp)
+  add_library(tetspray_test_util STATIC ${PROJECT_SOURCE_DIR}/tests/test_util.cpp
+              ${PROJECT_SOURCE_DIR}/tests/tools/hostile_streams.cpp)
   target_link_libraries(tetspray_test_util PUBLIC tetspray_encoder GTest::gtest)
   target_compile_definitions(tetspray_test_util PUBLIC
     TETSPRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    TETSPRAY_CLI="$<TARGET_FILE:tetspray>")
+    TETSPRAY_CLI="$<TARGET_FILE:tetspray>"
+    TETSPRAY_LOD_HASHES="$<TARGET_FILE:lod_hashes>")
   file(GLOB TETSPRAY_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/test_*.cpp)
   list(REMOVE_ITEM TETSPRAY_TEST_SOURCES ${PROJECT_SOURCE_DIR}/tests/test_util.cpp)
   foreach(src ${TETSPRAY_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE tetspray_test_util GTest::gtest_main)
-    add_dependencies(${name} tetspray)
+    add_dependencies(${name} tetspray lod_hashes)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
 endif()
@@ -103,4 +115,8 @@ endif()
 if(TETSPRAY_TESTS OR TETSPRAY_BENCH)
   add_executable(lod_hashes ${PROJECT_SOURCE_DIR}/tests/tools/lod_hashes.cpp)
   target_link_libraries(lod_hashes PRIVATE tetspray_decoder)
+  # tests/tools/make_hostile: writes the hand-made hostile streams (tests/hostile/).
+  add_executable(make_hostile ${PROJECT_SOURCE_DIR}/tests/tools/make_hostile.cpp
+                 ${PROJECT_SOURCE_DIR}/tests/tools/hostile_streams.cpp)
+  target_link_libraries(make_hostile PRIVATE tetspray_encoder)
 endif()

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "decoder/level_check.h"
+
 namespace tetspray {
 
 namespace {
@@ -98,18 +100,20 @@ DecodeStatus Decoder::append(const uint8_t* data, size_t size) {
     const uint8_t* p = buffer_.data() + bufferStart_;
     const size_t avail = buffer_.size() - bufferStart_;
     // Everything the header declared has arrived, yet the stream is not finished: it is cut.
-    if (consumed_ + avail >= header_.streamBytes && avail < format::kChunkPrefixBytes)
+    if (avail >= header_.streamBytes - consumed_ && avail < format::kChunkPrefixBytes)
       return failed(DecodeError::BadChunk, "the stream's declared " +
                                                std::to_string(header_.streamBytes) +
                                                " bytes end before its last level");
     if (avail < format::kChunkPrefixBytes) return status_;
     const uint32_t len = le32(p);
     const uint8_t type = p[4];
-    if (consumed_ + format::kChunkPrefixBytes + len > header_.streamBytes)
+    // In 64 bits: consumed_ < streamBytes <= 2^64 - 1 and the rest is below 2^33, so no sum here
+    // can wrap; the test against avail subtracts instead, since size_t may have 32 bits (WASM).
+    if (uint64_t(format::kChunkPrefixBytes) + len > header_.streamBytes - consumed_)
       return failed(DecodeError::BadChunk, "chunk of " + std::to_string(len) +
                                                " bytes runs past the declared stream length " +
                                                std::to_string(header_.streamBytes));
-    if (avail < format::kChunkPrefixBytes + size_t(len)) return status_;  // need more data
+    if (avail - format::kChunkPrefixBytes < len) return status_;  // need more data
     if (!decodeChunk(type, p + format::kChunkPrefixBytes, len)) return status_;
     stats_.framingBytes += format::kChunkPrefixBytes;
     bufferStart_ += format::kChunkPrefixBytes + len;
@@ -192,7 +196,12 @@ bool Decoder::parseHeader() {
   if (h.coordBits < format::kMinCoordBits || h.coordBits > format::kMaxCoordBits)
     return fail(DecodeError::BadHeader,
                 "coordinate bits " + std::to_string(h.coordBits) + " out of range 8..24");
-  if (uint64_t(h.tets) > format::kMaxTetsPerByte * h.streamBytes)
+  if (h.vertices > format::kMaxCount || h.tets > format::kMaxCount)
+    return fail(DecodeError::LimitExceeded, std::to_string(h.vertices) + " vertices and " +
+                                                std::to_string(h.tets) +
+                                                " tets: counts must stay below 2^31");
+  // tets > kMaxTetsPerByte * streamBytes, written so that the product cannot wrap.
+  if ((uint64_t(h.tets) + format::kMaxTetsPerByte - 1) / format::kMaxTetsPerByte > h.streamBytes)
     return fail(DecodeError::LimitExceeded, std::to_string(h.tets) +
                                                 " tets cannot fit in a stream of " +
                                                 std::to_string(h.streamBytes) + " bytes");
@@ -293,6 +302,7 @@ bool Decoder::decodeBase(const uint8_t* p, uint32_t size) {
   qpos_.resize(nv);
   for (auto& q : qpos_)
     for (auto& c : q) c = g.bits(header_.coordBits);
+  if (!checkBase()) return false;
   BitReader fr(conn + connBytes + geomBytes, fieldBytes);
   for (size_t i = 0; i < header_.fields.size(); ++i) {
     const unsigned comps = header_.fields[i].components;
@@ -315,6 +325,36 @@ bool Decoder::decodeBase(const uint8_t* p, uint32_t size) {
   return true;
 }
 
+// The base mesh is checked whole: every later level is valid if it is (level_check.h).
+bool Decoder::checkBase() {
+  std::string problem;
+  const uint32_t bad = firstNonPositiveFrom(mesh_.tets, qpos_, 0);
+  if (bad != kNone)
+    problem = "base tet " + std::to_string(bad) + " is flat or inverted";
+  else
+    problem = checkManifoldFaces(mesh_.tets);
+  if (problem.empty()) return true;
+  mesh_.tets.clear();
+  mesh_.vertexTets.clear();
+  qpos_.clear();
+  return fail(DecodeError::BadBaseMesh, "invalid base mesh: " + problem);
+}
+
+// The tets a LOD chunk made or relabelled must be positively oriented once the new vertices have
+// their positions; the rest of the mesh did not change.
+bool Decoder::checkSplits(size_t tetsBefore) {
+  uint32_t bad = firstNonPositiveFrom(mesh_.tets, qpos_, tetsBefore);
+  if (bad == kNone) {
+    relabelled_.clear();
+    for (const auto& u : undo_) relabelled_.push_back(u.first);
+    const uint32_t i = firstNonPositive(mesh_.tets, qpos_, relabelled_);
+    if (i == kNone) return true;
+    bad = relabelled_[i];
+  }
+  return fail(DecodeError::BadSplit,
+              "the splits leave tet " + std::to_string(bad) + " flat or inverted");
+}
+
 void Decoder::rollback(uint32_t vertices, size_t tets) {
   for (auto it = undo_.rbegin(); it != undo_.rend(); ++it) mesh_.tets[it->first] = it->second;
   mesh_.tets.resize(tets);
@@ -334,6 +374,10 @@ bool Decoder::decodeLod(const uint8_t* p, uint32_t size) {
   if (splits < 1 || splits > v0 || uint64_t(vAfter) != uint64_t(v0) + splits ||
       vAfter > header_.vertices || tAfter > header_.tets || tAfter <= t0)
     return fail(DecodeError::BadChunk, "LOD chunk counts out of range");
+  if (tAfter - t0 > format::kMaxNewTetsPerChunkByte * size)
+    return fail(DecodeError::LimitExceeded, "a LOD chunk of " + std::to_string(size) +
+                                                " bytes cannot add " + std::to_string(tAfter - t0) +
+                                                " tets");
   if (uint64_t(connBytes) + geomBytes + fieldBytes + format::kLodFixedBytes != size)
     return fail(DecodeError::BadChunk, "LOD chunk section sizes do not add up");
   if (uint64_t(connBytes) * 8 < v0)
@@ -425,6 +469,10 @@ bool Decoder::decodeLod(const uint8_t* p, uint32_t size) {
         rollback(v0, t0);
         return fail(DecodeError::BadChunk, "a new vertex lies outside the bounding box");
       }
+  if (!checkSplits(t0)) {
+    rollback(v0, t0);
+    return false;
+  }
   BitReader fr(gp + geomBytes, fieldBytes);
   for (size_t i = 0; i < header_.fields.size(); ++i)
     qfields_[i].resize(size_t(vAfter) * header_.fields[i].components);

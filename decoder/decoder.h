@@ -85,6 +85,8 @@ class Decoder {
   bool decodeBase(const uint8_t* p, uint32_t size);
   bool decodeLod(const uint8_t* p, uint32_t size);
   bool decodePermutation(const uint8_t* p, uint32_t size);
+  bool checkBase();
+  bool checkSplits(size_t tetsBefore);
   bool fail(DecodeError e, const std::string& message);            // sets the error; returns false
   DecodeStatus failed(DecodeError e, const std::string& message);  // the same, returns status
   void invalidateCaches();
@@ -107,6 +109,7 @@ class Decoder {
   std::vector<std::vector<uint16_t>> qfields_;  // per field: components per vertex
   std::vector<uint32_t> permutation_;
   std::vector<std::pair<uint32_t, Tet>> undo_;  // tets a LOD chunk relabelled, for rollback
+  std::vector<uint32_t> relabelled_;            // their indices, for checkSplits()
 
   Link link_;
   Walk walk_;

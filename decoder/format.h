@@ -29,8 +29,13 @@ constexpr size_t kBaseFixedBytes = 20;    // five u32 counts at the start of a B
 
 constexpr unsigned kFieldBits = 16;  // per-vertex field values are quantized to 16 bits
 constexpr unsigned kMinCoordBits = 8, kMaxCoordBits = 24;
-// Hostile-stream limit: no stream may declare more tets than this many per byte of its length.
+// Hostile-stream limits. No stream may declare more tets than kMaxTetsPerByte per byte of its
+// length, and no LOD chunk may add more tets than kMaxNewTetsPerChunkByte per byte of its payload
+// (0.25 bits a tet; encoded streams spend 2 or more), which bounds the decoder's memory by a
+// multiple of the bytes it has received. Counts stay below 2^31.
 constexpr uint64_t kMaxTetsPerByte = 1024;
+constexpr uint64_t kMaxNewTetsPerChunkByte = 32;
+constexpr uint32_t kMaxCount = 0x7FFFFFFFu;
 
 struct FieldInfo {
   std::string name;

@@ -117,26 +117,36 @@ bool buildLink(const RefineMesh& mesh, uint32_t v, Link& link) {
 
   if (d <= Link::kMatrixMax && link.tris.size() < 0xFFFF) return buildSmallLink(link);
 
-  // Directed edges grouped by their first vertex (a counting sort).
+  // Directed edges grouped by their first vertex and ascending in their second: two stable
+  // counting sorts (by second vertex, then by first), linear in the link's size.
+  const uint32_t edgeCount = uint32_t(link.tris.size() * 3);
+  std::vector<std::array<uint32_t, 3>>& bySecond = link.edgeScratch;  // (from, to, triangle)
+  bySecond.resize(edgeCount);
+  std::vector<uint32_t>& fill = link.nbrStart;  // borrowed as a cursor, rebuilt below
+  fill.assign(d + 1, 0);
+  for (const auto& t : link.tris)
+    for (uint32_t x : t) ++fill[x + 1];  // each vertex of a triangle ends one of its edges
+  for (uint32_t i = 0; i < d; ++i) fill[i + 1] += fill[i];
+  for (uint32_t i = 0; i < link.tris.size(); ++i)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = link.tris[i][e], b = link.tris[i][(e + 1) % 3];
+      bySecond[fill[b]++] = {a, b, i};
+    }
   link.outStart.assign(d + 1, 0);
   for (const auto& t : link.tris)
     for (uint32_t x : t) ++link.outStart[x + 1];
   for (uint32_t i = 0; i < d; ++i) link.outStart[i + 1] += link.outStart[i];
-  link.outTo.resize(link.outStart[d]);
-  link.outTri.resize(link.outStart[d]);
-  std::vector<uint32_t>& fill = link.nbrStart;  // borrowed as a cursor, rebuilt below
+  link.outTo.resize(edgeCount);
+  link.outTri.resize(edgeCount);
   fill.assign(link.outStart.begin(), link.outStart.end() - 1);
-  for (uint32_t i = 0; i < link.tris.size(); ++i) {
-    const auto& t = link.tris[i];
-    for (int e = 0; e < 3; ++e) {
-      const uint32_t a = t[e], b = t[(e + 1) % 3];
-      // A directed edge twice means two triangles on the same side of an edge: not a manifold.
-      for (uint32_t k = link.outStart[a]; k < fill[a]; ++k)
-        if (link.outTo[k] == b) return false;
-      link.outTo[fill[a]] = b;
-      link.outTri[fill[a]++] = i;
-    }
+  for (const auto& e : bySecond) {
+    link.outTo[fill[e[0]]] = e[1];
+    link.outTri[fill[e[0]]++] = e[2];
   }
+  // A directed edge twice means two triangles on the same side of an edge: not a manifold.
+  for (uint32_t a = 0; a < d; ++a)
+    for (uint32_t k = link.outStart[a] + 1; k < link.outStart[a + 1]; ++k)
+      if (link.outTo[k] == link.outTo[k - 1]) return false;
 
   // Undirected neighbours, ascending; an edge seen in one direction only lies on the border.
   link.onBorder.assign(d, 0);
@@ -185,7 +195,7 @@ void walkChoices(const Link& link, const Walk& walk, const WalkCoding& coding,
     if (coding.pruneVisited) {
       // A simple walk never revisits a vertex; a closed one may return to its start once it has
       // at least two edges.
-      bool visited = std::find(walk.verts.begin(), walk.verts.end(), n) != walk.verts.end();
+      const bool visited = walk.contains(n);
       if (visited && !(!walk.open && n == walk.verts[0] && walk.verts.size() >= 3)) continue;
     }
     out.push_back(n);
@@ -201,15 +211,14 @@ uint32_t readChoice(BitReader& in, uint32_t n, bool truncated) {
 
 bool readWalk(BitReader& in, const Link& link, const WalkCoding& coding, Walk& walk,
               WalkBits* bits) {
-  walk.verts.clear();
   const uint64_t p0 = in.position();
-  walk.open = link.open ? in.bit() != 0 : false;
+  walk.reset(link.size(), link.open ? in.bit() != 0 : false);
   std::vector<uint32_t>& choices = link.choices;
   startChoices(link, walk.open, coding, choices);
   if (choices.empty()) return false;
   const uint32_t s = readChoice(in, static_cast<uint32_t>(choices.size()), coding.truncated);
   if (!in.ok() || s >= choices.size()) return false;
-  walk.verts.push_back(choices[s]);
+  walk.push(choices[s]);
   const uint64_t p1 = in.position();
   // A simple walk has at most d vertices, so this loop ends even on a hostile stream.
   for (;;) {
@@ -222,8 +231,8 @@ bool readWalk(BitReader& in, const Link& link, const WalkCoding& coding, Walk& w
       if (walk.verts.size() < 3) return false;
       break;  // the cycle closed
     }
-    if (std::find(walk.verts.begin(), walk.verts.end(), next) != walk.verts.end()) return false;
-    walk.verts.push_back(next);
+    if (walk.contains(next)) return false;
+    walk.push(next);
     if (walk.open && link.onBorder[next]) {
       const uint32_t stop = in.bit();
       if (!in.ok()) return false;

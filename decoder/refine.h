@@ -37,7 +37,8 @@ struct Link {
                                               // nbrs[nbrStart[i] .. nbrStart[i+1])
   std::vector<uint8_t> onBorder;              // local vertex on the border of an open surface
   // Directed edges of the triangles by their first vertex: the edges a -> outTo[k] of triangle
-  // outTri[k] for k in [outStart[a], outStart[a+1]). A vertex has about six, so lookups scan.
+  // outTri[k] for k in [outStart[a], outStart[a+1]), ascending in outTo, so that a lookup costs
+  // O(log degree) even at a vertex of a huge link (a hostile stream's fan of thousands).
   std::vector<uint32_t> outStart, outTo, outTri;
   bool open = false;  // the surface has a border: v is on the mesh boundary
 
@@ -53,20 +54,31 @@ struct Link {
       const uint32_t slot = matrix[size_t(from) * size() + to];
       return slot ? slot - 1 : kNone;
     }
-    for (uint32_t k = outStart[from]; k < outStart[from + 1]; ++k)
-      if (outTo[k] == to) return outTri[k];
-    return kNone;
+    const uint32_t k = lowerBound(outTo, outStart[from], outStart[from + 1], to);
+    return k < outStart[from + 1] && outTo[k] == to ? outTri[k] : kNone;
   }
   bool adjacent(uint32_t a, uint32_t b) const {
     if (!matrix.empty()) return matrix[size_t(a) * size() + b] || matrix[size_t(b) * size() + a];
-    for (uint32_t k = nbrStart[a]; k < nbrStart[a + 1]; ++k)
-      if (nbrs[k] == b) return true;
-    return false;
+    const uint32_t k = lowerBound(nbrs, nbrStart[a], nbrStart[a + 1], b);
+    return k < nbrStart[a + 1] && nbrs[k] == b;
+  }
+  // The first k in [first, last) with v[k] >= x (v ascending there).
+  static uint32_t lowerBound(const std::vector<uint32_t>& v, uint32_t first, uint32_t last,
+                             uint32_t x) {
+    while (first < last) {
+      const uint32_t mid = first + (last - first) / 2;
+      if (v[mid] < x)
+        first = mid + 1;
+      else
+        last = mid;
+    }
+    return first;
   }
 
   // Scratch space reused from split to split (splits are the decoder's inner loop).
   std::vector<uint32_t> hashKey, hashVal;  // global vertex -> local index while building
   std::vector<std::array<uint32_t, 2>> borderIn;
+  std::vector<std::array<uint32_t, 3>> edgeScratch;
   mutable std::vector<uint32_t> walkPos, stack, choices;
   mutable std::vector<uint8_t> side;
 };
@@ -86,9 +98,24 @@ struct WalkCoding {
 // edge returns to walk[0]. The new vertex takes the triangles on the left of the walk (those that
 // contain a walk edge in its direction), and every triangle reachable from them without crossing
 // the walk.
+// `onWalk` marks the local vertices on it, so that membership costs O(1): a walk may be as long as
+// the link, and a search of the walk at every step made a split O(d^2).
 struct Walk {
   std::vector<uint32_t> verts;
+  std::vector<uint8_t> onWalk;  // one flag per link vertex
   bool open = false;
+
+  // Empties the walk for a link of d vertices.
+  void reset(uint32_t d, bool isOpen) {
+    verts.clear();
+    onWalk.assign(d, 0);
+    open = isOpen;
+  }
+  void push(uint32_t x) {
+    verts.push_back(x);
+    onWalk[x] = 1;
+  }
+  bool contains(uint32_t x) const { return onWalk[x] != 0; }
 };
 
 // The candidates for the step after `cur` (ascending local order), given the walk so far.

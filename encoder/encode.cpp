@@ -14,7 +14,9 @@
 #include "decoder/format.h"
 #include "decoder/refine.h"
 #include "encoder/bit_writer.h"
+#include "encoder/quantize.h"
 #include "encoder/simplify.h"
+#include "encoder/walk_code.h"
 
 namespace tetspray {
 
@@ -38,41 +40,6 @@ double since(Clock::time_point t) {
 
 uint32_t zigzag(int32_t v) {
   return (uint32_t(v) << 1) ^ uint32_t(v >> 31);
-}
-
-void writeChoice(BitWriter& out, uint32_t index, uint32_t n, bool truncated) {
-  if (truncated)
-    out.truncated(index, n);
-  else
-    out.bits(index, bitsFor(n));
-}
-
-uint32_t indexIn(const std::vector<uint32_t>& choices, uint32_t x) {
-  auto it = std::find(choices.begin(), choices.end(), x);
-  if (it == choices.end())
-    throw std::logic_error("tetspray encoder: walk step not among the choices");
-  return uint32_t(it - choices.begin());
-}
-
-// Mirrors readWalk() in decoder/refine.cpp.
-void writeWalk(BitWriter& out, const Link& link, const WalkCoding& coding, const Walk& walk) {
-  if (link.open) out.bit(walk.open ? 1 : 0);
-  std::vector<uint32_t> choices;
-  startChoices(link, walk.open, coding, choices);
-  writeChoice(out, indexIn(choices, walk.verts[0]), uint32_t(choices.size()), coding.truncated);
-  Walk sofar;
-  sofar.open = walk.open;
-  sofar.verts.push_back(walk.verts[0]);
-  const size_t n = walk.verts.size();
-  for (size_t i = 1; i <= n; ++i) {
-    if (i == n && walk.open) break;
-    const uint32_t next = i == n ? walk.verts[0] : walk.verts[i];
-    walkChoices(link, sofar, coding, choices);
-    writeChoice(out, indexIn(choices, next), uint32_t(choices.size()), coding.truncated);
-    if (i == n) break;  // the cycle closed
-    sofar.verts.push_back(next);
-    if (walk.open && link.onBorder[next]) out.bit(i == n - 1 ? 1 : 0);
-  }
 }
 
 // The walk for a collapse: the link's cut edges, directed so that the removed vertex's side is on
@@ -113,6 +80,7 @@ Walk walkFor(const Link& link, const Collapse& c, const std::vector<uint32_t>& t
   if (found != c.cut.size() || found == 0)
     throw std::logic_error("tetspray encoder: skirt edges missing from the link");
   Walk w;
+  w.onWalk.assign(d, 0);
   uint32_t start = kNone;
   for (uint32_t i = 0; i < d && start == kNone; ++i)
     if (next[i] != kNone && prev[i] == kNone) start = i;
@@ -121,7 +89,7 @@ Walk walkFor(const Link& link, const Collapse& c, const std::vector<uint32_t>& t
     for (uint32_t i = 0; i < d && start == kNone; ++i)
       if (next[i] != kNone) start = i;
   for (uint32_t x = start;;) {
-    w.verts.push_back(x);
+    w.push(x);
     x = next[x];
     if (x == kNone || x == start) break;
     if (w.verts.size() > d) throw std::logic_error("tetspray encoder: skirt walk loops");
@@ -180,30 +148,17 @@ std::string encodeMesh(const TetMesh& mesh, const EncodeOptions& opt, EncodeRepo
   h.flags =
       (opt.paper ? format::kFlagPaperCodes : 0) | (opt.keepOrder ? format::kFlagPermutation : 0);
   h.coordBits = uint8_t(opt.coordBits);
+  const Quantization quant = quantizePositions(mesh, opt.coordBits);
   for (int k = 0; k < 3; ++k) {
-    h.bboxMin[k] = INFINITY;
-    h.bboxMax[k] = -INFINITY;
+    h.bboxMin[k] = quant.lo[k];
+    h.bboxMax[k] = quant.hi[k];
   }
-  for (const Vec3& p : mesh.positions)
-    for (int k = 0; k < 3; ++k) {
-      h.bboxMin[k] = std::min(h.bboxMin[k], p[k]);
-      h.bboxMax[k] = std::max(h.bboxMax[k], p[k]);
-    }
-  const double steps = double((uint64_t(1) << opt.coordBits) - 1);
   QuantizedMesh qm;
-  qm.q.resize(nv);
-  for (uint32_t v = 0; v < nv; ++v)
-    for (int k = 0; k < 3; ++k) {
-      const double range = h.bboxMax[k] - h.bboxMin[k];
-      qm.q[v][k] =
-          range > 0 ? int32_t(std::llround((mesh.positions[v][k] - h.bboxMin[k]) / range * steps))
-                    : 0;
-    }
+  qm.q = quant.q;
   qm.tets = mesh.tets;
   EncodeReport rep;
-  for (const Tet& t : qm.tets)
-    if (orientExact(qm.q[t[0]], qm.q[t[1]], qm.q[t[2]], qm.q[t[3]]) <= 0)
-      ++rep.degenerateAfterQuantization;
+  rep.degenerateAfterQuantization = quant.flatAfterRounding;
+  rep.verticesMovedByQuantization = quant.verticesMoved;
 
   // Fields: 16 bits per component in the component's range.
   std::vector<std::vector<uint16_t>> qf(mesh.fields.size());

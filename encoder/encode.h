@@ -23,7 +23,8 @@ struct EncodeReport {
   uint32_t lods = 0, baseVertices = 0, baseTets = 0;
   uint64_t collapses = 0;
   uint64_t featureEdges = 0, corners = 0;
-  uint64_t degenerateAfterQuantization = 0;  // input tets that quantization made non-positive
+  uint64_t degenerateAfterQuantization = 0;  // input tets that rounding made non-positive
+  uint64_t verticesMovedByQuantization = 0;  // moved off their nearest grid point to fix them
   double simplifySeconds = 0, writeSeconds = 0;
 };
 

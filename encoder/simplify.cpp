@@ -25,17 +25,13 @@
 #include <glm/glm.hpp>
 #include <numeric>
 
+#include "decoder/orient.h"
+
 namespace tetspray {
 
 int orientExact(const std::array<int32_t, 3>& a, const std::array<int32_t, 3>& b,
                 const std::array<int32_t, 3>& c, const std::array<int32_t, 3>& d) {
-  using I = __int128;
-  const int64_t bx = int64_t(b[0]) - a[0], by = int64_t(b[1]) - a[1], bz = int64_t(b[2]) - a[2];
-  const int64_t cx = int64_t(c[0]) - a[0], cy = int64_t(c[1]) - a[1], cz = int64_t(c[2]) - a[2];
-  const int64_t dx = int64_t(d[0]) - a[0], dy = int64_t(d[1]) - a[1], dz = int64_t(d[2]) - a[2];
-  const I det = I(bx) * (I(cy) * dz - I(cz) * dy) + I(by) * (I(cz) * dx - I(cx) * dz) +
-                I(bz) * (I(cx) * dy - I(cy) * dx);
-  return det > 0 ? 1 : (det < 0 ? -1 : 0);
+  return orient3dExact(a, b, c, d);  // the decoder's own test (decoder/orient.h)
 }
 
 uint32_t defaultBaseVertices(uint32_t vertices) {

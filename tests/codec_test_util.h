@@ -21,6 +21,7 @@
 #include "decoder/format.h"
 #include "decoder/mesh.h"
 #include "encoder/io/mesh_io.h"
+#include "encoder/quantize.h"
 
 namespace tetspray::test {
 
@@ -220,10 +221,9 @@ inline void boundingBox(const TetMesh& m, double lo[3], double hi[3]) {
     }
 }
 
-// The input's positions quantized to `bits` in its bounding box (nearest level per axis).
-inline std::vector<std::array<uint32_t, 3>> quantize(const TetMesh& m, unsigned bits) {
-  double lo[3], hi[3];
-  boundingBox(m, lo, hi);
+// The input's positions rounded to the nearest point of the grid with corners lo, hi.
+inline std::vector<std::array<uint32_t, 3>> roundToGrid(const TetMesh& m, unsigned bits,
+                                                        const double lo[3], const double hi[3]) {
   const double steps = double((uint64_t(1) << bits) - 1);
   std::vector<std::array<uint32_t, 3>> q(m.vertexCount());
   for (size_t v = 0; v < m.vertexCount(); ++v)
@@ -233,11 +233,27 @@ inline std::vector<std::array<uint32_t, 3>> quantize(const TetMesh& m, unsigned 
                     : 0;
   return q;
 }
-
-// Half a quantization step per axis, plus room for the rounding of the dequantization itself.
-inline std::array<double, 3> halfStep(const TetMesh& m, unsigned bits) {
+// The same on the grid spanning the input's bounding box.
+inline std::vector<std::array<uint32_t, 3>> roundToGrid(const TetMesh& m, unsigned bits) {
   double lo[3], hi[3];
   boundingBox(m, lo, hi);
+  return roundToGrid(m, bits, lo, hi);
+}
+
+// The grid positions the encoder gives the input: the nearest grid point, except for the vertices
+// of slivers that rounding would flatten (encoder/quantize.h; tests/test_quantize.cpp checks it
+// against roundToGrid).
+inline std::vector<std::array<uint32_t, 3>> quantize(const TetMesh& m, unsigned bits) {
+  const Quantization qz = quantizePositions(m, bits);
+  std::vector<std::array<uint32_t, 3>> q(qz.q.size());
+  for (size_t v = 0; v < q.size(); ++v)
+    for (int k = 0; k < 3; ++k) q[v][k] = uint32_t(qz.q[v][k]);
+  return q;
+}
+
+// Half a step of the grid with corners lo, hi per axis, plus room for the rounding of the
+// dequantization itself.
+inline std::array<double, 3> halfStep(const double lo[3], const double hi[3], unsigned bits) {
   std::array<double, 3> h{};
   for (int k = 0; k < 3; ++k) {
     const double range = hi[k] - lo[k];
@@ -245,6 +261,12 @@ inline std::array<double, 3> halfStep(const TetMesh& m, unsigned bits) {
            1e-12 * (range + std::fabs(lo[k]) + std::fabs(hi[k]));
   }
   return h;
+}
+// The same on the grid spanning the input's bounding box.
+inline std::array<double, 3> halfStep(const TetMesh& m, unsigned bits) {
+  double lo[3], hi[3];
+  boundingBox(m, lo, hi);
+  return halfStep(lo, hi, bits);
 }
 
 // ---- Hashes and files -------------------------------------------------------------------------

@@ -81,12 +81,7 @@ std::string label(const EncodeOptions& o) {
 
 // Every level: valid, growing, with analyzeStream()'s counts, a manifold boundary where the input
 // has one, and the input's number of connected components.
-// `flat` holds the input's tets (sorted quadruples) that quantization made flat or inverted: those
-// alone may be non-positive in the decoded coordinates, once all four of their vertices exist.
-// `perm` (from the keepOrder stream's end) maps decoded vertices to the input's at every level,
-// since a level's vertices keep their numbers at the later ones.
 void checkEveryLevel(const std::string& stream, const TetMesh& input, const StreamFigures& fig,
-                     const std::set<Tet>& flat, const std::vector<uint32_t>& perm,
                      const std::string& what) {
   SCOPED_TRACE(what);
   const bool manifoldBoundary = nonManifoldBoundaryEdges(boundaryTriangles(input)) == 0;
@@ -108,34 +103,9 @@ void checkEveryLevel(const std::string& stream, const TetMesh& input, const Stre
     const uint32_t level = before;
     SCOPED_TRACE("level " + std::to_string(level));
     const TetMesh m = d.toMesh();
+    // Every tet positive, none repeated, manifold faces: the decoder's promise for every level.
     const ValidationReport r = validate(m, 3);
-    const uint64_t nonPositive =
-        r.count(Problem::ZeroVolume) + r.count(Problem::NegativeOrientation);
-    if (flat.empty() || nonPositive == 0) {
-      ASSERT_TRUE(r.ok()) << firstFinding(r);
-    } else {
-      ASSERT_EQ(perm.size(), input.vertexCount());
-      uint64_t allowed = 0;
-      for (size_t t = 0; t < m.tets.size(); ++t) {
-        Tet in = mapTets({m.tets[t]}, perm)[0];
-        std::sort(in.begin(), in.end());
-        const Tet& x = m.tets[t];
-        if (orientation(m.positions[x[0]], m.positions[x[1]], m.positions[x[2]],
-                        m.positions[x[3]]) > 0)
-          continue;
-        ASSERT_TRUE(flat.count(in))
-            << "tet " << t
-            << " is not positive, and is not an input tet that quantization flattened";
-        ++allowed;
-      }
-      EXPECT_EQ(nonPositive, allowed);
-      EXPECT_EQ(r.count(Problem::DuplicateTet) + r.count(Problem::NonManifoldFace) +
-                    r.count(Problem::UnreferencedVertex) + r.count(Problem::IndexOutOfRange) +
-                    r.count(Problem::RepeatedVertex) + r.count(Problem::NonFiniteCoordinate) +
-                    r.count(Problem::FieldSizeMismatch),
-                0u)
-          << firstFinding(r);
-    }
+    ASSERT_TRUE(r.ok()) << firstFinding(r);
     EXPECT_GT(d.vertexCount(), prevV);
     EXPECT_GT(d.tetCount(), prevT);
     prevV = d.vertexCount();
@@ -195,11 +165,21 @@ void checkFinal(const std::string& stream, const TetMesh& input, const EncodeOpt
   EXPECT_EQ(h.vertices, input.vertexCount());
   EXPECT_EQ(h.tets, input.tetCount());
   EXPECT_EQ(h.coordBits, opt.coordBits);
+  // The grid spans the bounding box, or a margin around it when slivers on the box had to move
+  // outwards (encoder/quantize.h).
   double lo[3], hi[3];
   boundingBox(input, lo, hi);
+  const Quantization qz = quantizePositions(input, opt.coordBits);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(h.bboxMin[k], lo[k]);
-    EXPECT_EQ(h.bboxMax[k], hi[k]);
+    EXPECT_EQ(h.bboxMin[k], qz.lo[k]);
+    EXPECT_EQ(h.bboxMax[k], qz.hi[k]);
+    if (qz.margin == 0) {
+      EXPECT_EQ(h.bboxMin[k], lo[k]);
+      EXPECT_EQ(h.bboxMax[k], hi[k]);
+    } else {
+      EXPECT_LT(h.bboxMin[k], lo[k]);
+      EXPECT_GT(h.bboxMax[k], hi[k]);
+    }
   }
 
   const std::vector<std::array<uint32_t, 3>> qin = quantize(input, opt.coordBits);
@@ -245,16 +225,21 @@ void checkFinal(const std::string& stream, const TetMesh& input, const EncodeOpt
     ADD_FAILURE() << missing << " of " << expected.size()
                   << " input tets are not among the decoded tets with the same orientation";
   }
-  const std::array<double, 3> tol = halfStep(input, opt.coordBits);
+  // Half a step from the input, or kMaxQuantizationMove steps more for the vertices the encoder
+  // moved off their nearest grid point to keep a sliver positive.
+  const std::array<double, 3> tol = halfStep(h.bboxMin, h.bboxMax, opt.coordBits);
+  const std::vector<std::array<uint32_t, 3>> rounded =
+      roundToGrid(input, opt.coordBits, h.bboxMin, h.bboxMax);
   const std::vector<double>& pos = d.positions();
   size_t badPos = 0, badQ = 0;
   for (size_t i = 0; i < perm.size(); ++i) {
     const Vec3& p = input.positions[perm[i]];
-    for (int k = 0; k < 3; ++k) badPos += std::fabs(pos[3 * i + k] - p[k]) > tol[k];
+    const double slack = qin[perm[i]] == rounded[perm[i]] ? 1 : 1 + 2 * kMaxQuantizationMove;
+    for (int k = 0; k < 3; ++k) badPos += std::fabs(pos[3 * i + k] - p[k]) > tol[k] * slack;
     badQ += qout[i] != qin[perm[i]];
   }
   EXPECT_EQ(badPos, 0u) << "positions off by more than half a quantization step";
-  EXPECT_EQ(badQ, 0u) << "quantized positions differ from the nearest quantization level";
+  EXPECT_EQ(badQ, 0u) << "quantized positions differ from the encoder's grid positions";
 
   ASSERT_EQ(h.fields.size(), input.fields.size());
   for (size_t f = 0; f < input.fields.size(); ++f) {
@@ -303,11 +288,12 @@ StreamFigures roundTrip(const TetMesh& input, EncodeOptions opt, bool withoutKee
     ADD_FAILURE() << label(opt) << ": analyzeStream threw: " << e.what();
     return {};
   }
-  // Input tets that are flat or inverted on the quantized coordinates (a sliver can be thinner
-  // than a quantization step): the encoder counts them and cannot do better than keep them.
+  // Input tets that rounding to the grid makes flat or inverted (a sliver can be thinner than a
+  // quantization step): the encoder counts them and moves their vertices to keep them positive.
   std::set<Tet> flat;
   {
-    const std::vector<std::array<uint32_t, 3>> q = quantize(input, opt.coordBits);
+    const Quantization qz = quantizePositions(input, opt.coordBits);
+    const std::vector<std::array<uint32_t, 3>> q = roundToGrid(input, opt.coordBits, qz.lo, qz.hi);
     auto qi = [&](uint32_t v) {
       return std::array<int32_t, 3>{int32_t(q[v][0]), int32_t(q[v][1]), int32_t(q[v][2])};
     };
@@ -323,10 +309,7 @@ StreamFigures roundTrip(const TetMesh& input, EncodeOptions opt, bool withoutKee
               << " input tets are flat or inverted after quantization\n";
   checkFigures(stream, input, opt, rep, fig);
   checkFinal(stream, input, opt);
-  Decoder whole;
-  appendAll(whole, stream);
-  const std::vector<uint32_t> perm = whole.permutation();
-  checkEveryLevel(stream, input, fig, flat, perm, label(opt));
+  checkEveryLevel(stream, input, fig, label(opt));
   if (!withoutKeepOrder) return fig;
 
   EncodeOptions plain = opt;
@@ -622,8 +605,8 @@ TEST(CodecEdgeCases, ConstantAndExtremeFields) {
   roundTripBothModes(m);
 }
 
-// At 8 bits many slivers of a Delaunay mesh become flat: only those may be non-positive at any
-// level, and everything else must still round-trip.
+// At 8 bits many slivers of a Delaunay mesh round flat: the encoder moves their vertices to keep
+// them positive, every level is valid, and everything else must still round-trip.
 TEST(CodecEdgeCases, FlatTetsAfterCoarseQuantization) {
   TempDir dir;
   const TetMesh m = delaunay(dir, 1000, 11);

@@ -77,10 +77,12 @@ int runEncode(Args& args) {
     throw std::runtime_error(files[0] + ": " + e.what());
   }
   if (rep.degenerateAfterQuantization && !quiet)
-    std::fprintf(
-        stderr,
-        "tetspray: warning: %llu tets are flat or inverted at %u bits per coordinate; use --bits\n",
-        (unsigned long long)rep.degenerateAfterQuantization, opt.coordBits);
+    std::fprintf(stderr,
+                 "tetspray: note: %llu tets are flat or inverted when rounded to %u bits per "
+                 "coordinate; %llu of their vertices were moved to a neighbouring grid point to "
+                 "keep every tet positive (more --bits avoids it)\n",
+                 (unsigned long long)rep.degenerateAfterQuantization, opt.coordBits,
+                 (unsigned long long)rep.verticesMovedByQuantization);
   io::writeFileAtomic(files[1], stream);
   if (!quiet)
     std::fprintf(stderr,

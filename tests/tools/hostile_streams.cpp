@@ -1,0 +1,236 @@
+// Hand-made hostile .spray streams (hostile_streams.h).
+//
+// Coordinates are given directly on the 16-bit grid, with the bounding box [0, 65535]^3, so that a
+// quantized coordinate and its position are the same number.
+#include "tests/tools/hostile_streams.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "decoder/format.h"
+#include "decoder/orient.h"
+#include "decoder/refine.h"
+#include "encoder/bit_writer.h"
+#include "encoder/walk_code.h"
+
+namespace tetspray::hostile {
+
+namespace {
+
+using Q = std::array<uint32_t, 3>;
+constexpr unsigned kBits = 16;
+
+uint32_t zigzag(int32_t v) {
+  return (uint32_t(v) << 1) ^ uint32_t(v >> 31);
+}
+
+void putChunk(std::string& out, uint8_t type, const std::string& payload) {
+  putU32(out, uint32_t(payload.size()));
+  putU8(out, type);
+  out += payload;
+}
+
+std::string sections(std::initializer_list<uint32_t> counts, const BitWriter& conn,
+                     const BitWriter& geom) {
+  std::string p;
+  for (uint32_t c : counts) putU32(p, c);
+  putU32(p, uint32_t(conn.bytes().size()));
+  putU32(p, uint32_t(geom.bytes().size()));
+  putU32(p, 0);  // no fields
+  putBytes(p, conn.bytes());
+  putBytes(p, geom.bytes());
+  return p;
+}
+
+// A stream being built: the decoder's mesh replayed alongside, as the encoder does.
+struct Builder {
+  std::vector<Q> q;
+  RefineMesh mesh;
+  std::string body;
+  uint32_t lods = 0;
+
+  void base(const std::vector<Q>& positions, const std::vector<Tet>& tets) {
+    q = positions;
+    mesh.tets = tets;
+    mesh.rebuildIncidence(uint32_t(q.size()));
+    BitWriter conn, geom;
+    const unsigned ib = bitsFor(q.size());
+    for (const Tet& t : tets)
+      for (uint32_t x : t) conn.bits(x, ib);
+    for (const Q& p : q)
+      for (uint32_t c : p) geom.bits(c, kBits);
+    putChunk(body, format::kChunkBase,
+             sections({uint32_t(q.size()), uint32_t(tets.size())}, conn, geom));
+  }
+
+  // One LOD with a single split of v along `walk` (global vertices), the new vertex at `at`.
+  void split(uint32_t v, const std::vector<uint32_t>& walkGlobal, bool open, const Q& at) {
+    Link link;
+    if (!buildLink(mesh, v, link)) throw std::logic_error("hostile: bad link");
+    Walk walk;
+    walk.reset(link.size(), open);
+    for (uint32_t g : walkGlobal) {
+      const auto it = std::lower_bound(link.verts.begin(), link.verts.end(), g);
+      walk.push(uint32_t(it - link.verts.begin()));
+    }
+    BitWriter conn, geom;
+    const uint32_t v0 = mesh.vertexCount();
+    for (uint32_t u = 0; u < v0; ++u) {
+      conn.bit(u == v);
+      if (u != v) continue;
+      WalkCoding coding;
+      coding.truncated = coding.pruneVisited = coding.openStartOnBorder = true;
+      writeWalk(conn, link, coding, walk);
+    }
+    if (!applySplit(mesh, v, link, walk)) throw std::logic_error("hostile: split failed");
+    q.push_back(at);
+    unsigned width[3];
+    for (int k = 0; k < 3; ++k) {
+      width[k] = bitsFor(uint64_t(zigzag(int32_t(at[k]) - int32_t(q[v][k]))) + 1);
+      geom.bits(width[k], 5);
+    }
+    for (int k = 0; k < 3; ++k) geom.bits(zigzag(int32_t(at[k]) - int32_t(q[v][k])), width[k]);
+    putChunk(body, format::kChunkLod,
+             sections({1, mesh.vertexCount(), uint32_t(mesh.tets.size())}, conn, geom));
+    ++lods;
+  }
+
+  std::string finish() const {
+    std::string out(reinterpret_cast<const char*>(format::kMagic), 4);
+    putU16(out, format::kVersion);
+    putU16(out, 0);
+    putU32(out, uint32_t(format::kFixedHeaderBytes));
+    putU64(out, format::kFixedHeaderBytes + body.size());
+    putU32(out, mesh.vertexCount());
+    putU32(out, uint32_t(mesh.tets.size()));
+    putU32(out, lods);
+    putU8(out, kBits);
+    putU8(out, 0);
+    putU16(out, 0);
+    for (int k = 0; k < 3; ++k) putF64(out, 0.0);
+    for (int k = 0; k < 3; ++k) putF64(out, 65535.0);
+    return out + body;
+  }
+};
+
+Tet positive(Tet t, const std::vector<Q>& q) {
+  if (orient3dExact(q[t[0]], q[t[1]], q[t[2]], q[t[3]]) < 0) std::swap(t[0], t[1]);
+  return t;
+}
+
+// Bipyramid: vertex 0 the top apex, 1 the bottom one, 2.. the ring.
+void bipyramidBase(Builder& b, uint32_t ring) {
+  std::vector<Q> q = {{32768, 32768, 2000}, {32768, 32768, 0}};
+  for (uint32_t i = 0; i < ring; ++i) {
+    const double a = 2 * 3.14159265358979323846 * i / ring;
+    q.push_back({uint32_t(std::lround(32768 + 30000 * std::cos(a))),
+                 uint32_t(std::lround(32768 + 30000 * std::sin(a))), 1000});
+  }
+  std::vector<Tet> tets;
+  for (uint32_t i = 0; i < ring; ++i)
+    tets.push_back(positive({0, 1, 2 + i, 2 + (i + 1) % ring}, q));
+  b.base(q, tets);
+}
+
+// The ring's walk for splitting `apex`, directed so that the link's triangles are on its right
+// (the new vertex then takes none of them and caps the ring from outside).
+std::vector<uint32_t> ringWalk(const Builder& b, uint32_t apex, uint32_t ring) {
+  std::vector<uint32_t> w;
+  for (uint32_t i = 0; i < ring; ++i) w.push_back(2 + i);
+  Link link;
+  buildLink(b.mesh, apex, link);
+  auto local = [&](uint32_t g) {
+    return uint32_t(std::lower_bound(link.verts.begin(), link.verts.end(), g) - link.verts.begin());
+  };
+  if (link.triangleWith(local(w[0]), local(w[1])) != kNone) std::reverse(w.begin(), w.end());
+  return w;
+}
+
+std::string bipyramidWith(uint32_t ring, uint32_t splits, int32_t step) {
+  Builder b;
+  bipyramidBase(b, ring);
+  uint32_t apex = 0;
+  for (uint32_t s = 0; s < splits; ++s) {
+    Q at = b.q[apex];
+    at[2] = uint32_t(int32_t(at[2]) + step);
+    b.split(apex, ringWalk(b, apex, ring), true, at);
+    apex = b.mesh.vertexCount() - 1;
+  }
+  return b.finish();
+}
+
+void setU32(std::string& s, size_t at, uint32_t v) {
+  for (int i = 0; i < 4; ++i) s[at + i] = char((v >> (8 * i)) & 0xFF);
+}
+void setU64(std::string& s, size_t at, uint64_t v) {
+  for (int i = 0; i < 8; ++i) s[at + i] = char((v >> (8 * i)) & 0xFF);
+}
+uint32_t getU32(const std::string& s, size_t at) {
+  uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= uint32_t(uint8_t(s[at + i])) << (8 * i);
+  return v;
+}
+
+// The first LOD chunk's length set to `len` and its connectivity length to what makes the
+// sections add up to it, with the declared stream length 2^64 - 1: on a 32-bit size_t,
+// prefix + len wraps for len >= 2^32 - 5, and a decoder that adds instead of subtracting decodes
+// the chunk from the few bytes it has.
+std::string wrappedLength(uint32_t len) {
+  std::string s = bipyramidWith(6, 2, 1000);
+  setU64(s, 12, ~uint64_t(0));
+  const size_t base = format::kFixedHeaderBytes;
+  const size_t lod = base + format::kChunkPrefixBytes + getU32(s, base);
+  const uint32_t geom = getU32(s, lod + format::kChunkPrefixBytes + 16);
+  setU32(s, lod, len);
+  setU32(s, lod + format::kChunkPrefixBytes + 12, len - uint32_t(format::kLodFixedBytes) - geom);
+  return s;
+}
+
+std::string tetraBase(const std::vector<Q>& q, const std::vector<Tet>& tets) {
+  Builder b;
+  b.base(q, tets);
+  return b.finish();
+}
+
+// A LOD chunk that declares far more new tets than its bytes can code.
+std::string tooManyTetsPerByte() {
+  std::string s = bipyramidWith(6, 1, 1000);
+  const size_t base = format::kFixedHeaderBytes;
+  const size_t lod = base + format::kChunkPrefixBytes + getU32(s, base);
+  const uint32_t payload = getU32(s, lod);
+  const uint32_t t0 = 6, tets = t0 + payload * 40;
+  setU32(s, lod + format::kChunkPrefixBytes + 8, tets);
+  setU32(s, 24, tets);  // the header's final count, so that only the chunk's rule is broken
+  return s;
+}
+
+}  // namespace
+
+std::string bipyramidStream(uint32_t ring, uint32_t splits) {
+  return bipyramidWith(ring, splits, 1000);
+}
+
+std::vector<NamedStream> allHostileStreams() {
+  const std::vector<Q> tetra = {
+      {0, 0, 0}, {1000, 0, 0}, {0, 1000, 0}, {0, 0, 1000}, {900, 900, 900}};
+  const Tet t{0, 1, 2, 3};
+  std::vector<NamedStream> out;
+  out.push_back({"bipyramid_valid", bipyramidStream(6, 3)});
+  out.push_back({"bipyramid_long_walks", bipyramidStream(3000, 12)});
+  out.push_back({"wrap_ffffffff", wrappedLength(0xFFFFFFFFu)});
+  out.push_back({"wrap_fffffffb", wrappedLength(0xFFFFFFFBu)});
+  out.push_back({"wrap_fffffffd", wrappedLength(0xFFFFFFFDu)});
+  out.push_back({"base_identical_tets", tetraBase(tetra, {t, t, t})});
+  out.push_back(
+      {"base_inverted_tet", tetraBase({tetra[0], tetra[1], tetra[2], tetra[3]}, {{1, 0, 2, 3}})});
+  out.push_back({"base_flat_tet", tetraBase({{0, 0, 0}, {1000, 0, 0}, {0, 1000, 0}, {500, 500, 0}},
+                                            {{0, 1, 2, 3}})});
+  // Two positive tets on the same side of the face (0, 1, 2): they overlap.
+  out.push_back({"base_same_side", tetraBase(tetra, {t, {0, 1, 2, 4}})});
+  out.push_back({"split_inverts", bipyramidWith(6, 1, -1500)});
+  out.push_back({"lod_too_many_tets", tooManyTetsPerByte()});
+  return out;
+}
+
+}  // namespace tetspray::hostile
