@@ -13,6 +13,7 @@ struct tetspray_decoder {
 
 namespace {
 const char* kOutOfMemory = "out of memory";
+const char* kNoDecoder = "no decoder (tetspray_decoder_create returned NULL: out of memory)";
 }
 
 extern "C" {
@@ -26,7 +27,7 @@ void tetspray_decoder_destroy(tetspray_decoder* d) {
 }
 
 int tetspray_decoder_append(tetspray_decoder* d, const uint8_t* data, size_t size) {
-  if (d->outOfMemory) return TETSPRAY_ERROR;
+  if (!d || d->outOfMemory) return TETSPRAY_ERROR;
   if (!data && size) size = 0;
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
   try {
@@ -42,7 +43,7 @@ int tetspray_decoder_append(tetspray_decoder* d, const uint8_t* data, size_t siz
 }
 
 int tetspray_decoder_status(const tetspray_decoder* d) {
-  if (d->outOfMemory) return TETSPRAY_ERROR;
+  if (!d || d->outOfMemory) return TETSPRAY_ERROR;
   switch (d->d.status()) {
     case tetspray::DecodeStatus::NeedMoreData:
       return TETSPRAY_NEED_MORE_DATA;
@@ -54,60 +55,77 @@ int tetspray_decoder_status(const tetspray_decoder* d) {
 }
 
 int tetspray_decoder_error(const tetspray_decoder* d) {
-  if (d->outOfMemory) return TETSPRAY_E_OUT_OF_MEMORY;
+  if (!d || d->outOfMemory) return TETSPRAY_E_OUT_OF_MEMORY;
   return static_cast<int>(d->d.error());  // DecodeError values match the TETSPRAY_E_ codes
 }
 
 const char* tetspray_decoder_error_message(const tetspray_decoder* d) {
+  if (!d) return kNoDecoder;
   return d->outOfMemory ? kOutOfMemory : d->d.errorMessage().c_str();
 }
 
 uint32_t tetspray_decoder_total_lods(const tetspray_decoder* d) {
+  if (!d) return 0;
   return d->d.hasHeader() ? d->d.header().lods + 1 : 0;
 }
 uint32_t tetspray_decoder_final_vertex_count(const tetspray_decoder* d) {
+  if (!d) return 0;
   return d->d.hasHeader() ? d->d.header().vertices : 0;
 }
 uint32_t tetspray_decoder_final_tet_count(const tetspray_decoder* d) {
+  if (!d) return 0;
   return d->d.hasHeader() ? d->d.header().tets : 0;
 }
 uint64_t tetspray_decoder_stream_bytes(const tetspray_decoder* d) {
+  if (!d) return 0;
   return d->d.hasHeader() ? d->d.header().streamBytes : 0;
 }
 void tetspray_decoder_bounds(const tetspray_decoder* d, double out[6]) {
-  const tetspray::format::Header& h = d->d.header();
+  if (!out) return;
+  const bool have = d && d->d.hasHeader();
   for (int k = 0; k < 3; ++k) {
-    out[k] = d->d.hasHeader() ? h.bboxMin[k] : 0;
-    out[3 + k] = d->d.hasHeader() ? h.bboxMax[k] : 0;
+    out[k] = have ? d->d.header().bboxMin[k] : 0;
+    out[3 + k] = have ? d->d.header().bboxMax[k] : 0;
   }
 }
 
 uint32_t tetspray_decoder_lod_count(const tetspray_decoder* d) {
+  if (!d) return 0;
   return d->d.levelCount();
 }
 uint32_t tetspray_decoder_vertex_count(const tetspray_decoder* d) {
+  if (!d) return 0;
   return d->d.vertexCount();
 }
 uint32_t tetspray_decoder_tet_count(const tetspray_decoder* d) {
+  if (!d) return 0;
   return d->d.tetCount();
 }
 
 const float* tetspray_decoder_positions_f32(tetspray_decoder* d) {
+  if (!d || d->d.vertexCount() == 0) return nullptr;
   return d->d.positionsF32().data();
 }
 const double* tetspray_decoder_positions_f64(tetspray_decoder* d) {
+  if (!d || d->d.vertexCount() == 0) return nullptr;
   return d->d.positions().data();
 }
 const uint32_t* tetspray_decoder_tets(const tetspray_decoder* d) {
+  if (!d) return nullptr;
   return d->d.tets().empty() ? nullptr : d->d.tets()[0].data();
 }
 const uint32_t* tetspray_decoder_boundary_triangles(tetspray_decoder* d, uint32_t* count) {
+  if (!d) {
+    if (count) *count = 0;
+    return nullptr;
+  }
   const auto& b = d->d.boundaryTriangles();
   if (count) *count = static_cast<uint32_t>(b.size());
   return b.empty() ? nullptr : b[0].data();
 }
 
 uint32_t tetspray_decoder_field_count(const tetspray_decoder* d) {
+  if (!d) return 0;
   return d->d.hasHeader() ? static_cast<uint32_t>(d->d.header().fields.size()) : 0;
 }
 const char* tetspray_decoder_field_name(const tetspray_decoder* d, uint32_t field) {
@@ -124,6 +142,10 @@ const float* tetspray_decoder_field_values(tetspray_decoder* d, uint32_t field) 
 }
 
 const uint32_t* tetspray_decoder_permutation(const tetspray_decoder* d, uint32_t* count) {
+  if (!d) {
+    if (count) *count = 0;
+    return nullptr;
+  }
   const auto& p = d->d.permutation();
   if (count) *count = static_cast<uint32_t>(p.size());
   return p.empty() ? nullptr : p.data();

@@ -4,14 +4,37 @@
  * arrive with tetspray_decoder_append(), in pieces of any size; each complete level of detail
  * (LOD) is decoded as soon as its last byte arrives, and the mesh can be read between calls.
  *
- * Safe for untrusted input: every read is bounds-checked, every count is checked against the
- * stream's declared length before anything is allocated, and a malformed stream ends in an error
- * code and message, never a crash or unbounded allocation. The decoder keeps showing the last
- * complete LOD after an error.
+ * Untrusted input. Every stream is treated as hostile, and for any bytes whatsoever:
+ *  - Reads: every read is bounds-checked; lengths and offsets are checked by subtraction, so the
+ *    checks hold with a 32-bit size_t (WebAssembly) as with a 64-bit one; the same bytes give the
+ *    same status, error and levels on every platform (tests/hostile/ holds streams that check it).
+ *  - Valid levels: every level handed out is a valid mesh: vertex indices in range, four distinct
+ *    vertices per tet, no two tets on the same four vertices, every tet positively oriented on
+ *    the stream's integer grid (an exact integer test), and no face shared by more than two tets
+ *    (two that share one lie on its two sides). The base mesh is checked whole; each later level
+ *    keeps faces manifold by construction and has the tets its chunk made or relabelled checked.
+ *    A stream that breaks this gets an error naming its byte offset, and the last valid level
+ *    stays available.
+ *  - Memory: counts are checked before anything is allocated. The base mesh costs at least one
+ *    byte a tet and a LOD chunk may add at most 32 tets a byte of its payload, and the decoder
+ *    keeps at most about 256 bytes a tet (plus 4 bytes a field component a vertex), so its memory
+ *    stays below about 8 KB per byte received, plus twice the bytes buffered (at most one partial
+ *    chunk and the last piece). Encoded streams need 80 to 90 bytes per final tet (bench/run).
+ *  - Time: a LOD chunk costs time linear in the size of the mesh it hands out (a split, linear in
+ *    the tets around the vertex it splits and the length of its walk), and a call to append() is
+ *    linear in the bytes it is given plus the levels it completes.
+ * The decoder never aborts or reads out of bounds; when memory runs out (a std::bad_alloc in a
+ * build with exceptions) the decoder reports TETSPRAY_E_OUT_OF_MEMORY. In the WebAssembly build,
+ * which has no exceptions, running out of memory ends the module instead (web/lib reports it).
  *
- * Memory: the decoder owns the arrays its accessors return. A pointer stays valid until the next
- * tetspray_decoder_append() or tetspray_decoder_destroy() on that decoder; copy what you keep.
- * Not thread-safe per decoder; separate decoders are independent.
+ * Memory ownership: the decoder owns the arrays its accessors return. A pointer stays valid until
+ * the next tetspray_decoder_append() or tetspray_decoder_destroy() on that decoder; copy what you
+ * keep. Not thread-safe per decoder; separate decoders are independent.
+ *
+ * A NULL decoder (what tetspray_decoder_create() returns when out of memory) is accepted by every
+ * function: append() and status() return TETSPRAY_ERROR, error() TETSPRAY_E_OUT_OF_MEMORY and
+ * error_message() says so; counts are 0, bounds are zeros, arrays and names NULL (with *count
+ * set to 0); destroy() does nothing.
  */
 #ifndef TETSPRAY_H
 #define TETSPRAY_H
@@ -52,8 +75,8 @@ tetspray_decoder* tetspray_decoder_create(uint32_t max_lod);
 /* Frees the decoder and every array it returned. NULL is allowed. */
 void tetspray_decoder_destroy(tetspray_decoder* d);
 
-/* Feeds `size` more bytes of the stream (data may be NULL when size is 0). Returns the status.
- * After TETSPRAY_ERROR further calls change nothing. */
+/* Feeds `size` more bytes of the stream. Returns the status. data == NULL is read as no bytes,
+ * whatever `size` says. After TETSPRAY_ERROR further calls change nothing. */
 int tetspray_decoder_append(tetspray_decoder* d, const uint8_t* data, size_t size);
 int tetspray_decoder_status(const tetspray_decoder* d);
 /* The error code (TETSPRAY_OK if none) and a message naming the stream offset and the problem;
@@ -75,10 +98,10 @@ uint32_t tetspray_decoder_lod_count(const tetspray_decoder* d);
 
 uint32_t tetspray_decoder_vertex_count(const tetspray_decoder* d);
 uint32_t tetspray_decoder_tet_count(const tetspray_decoder* d);
-/* x y z per vertex (3 * vertex_count values), dequantized. */
+/* x y z per vertex (3 * vertex_count values), dequantized; NULL before the first level. */
 const float* tetspray_decoder_positions_f32(tetspray_decoder* d);
 const double* tetspray_decoder_positions_f64(tetspray_decoder* d);
-/* 4 vertex indices per tet (4 * tet_count), positively oriented. */
+/* 4 vertex indices per tet (4 * tet_count), positively oriented; NULL before the first level. */
 const uint32_t* tetspray_decoder_tets(const tetspray_decoder* d);
 /* 3 vertex indices per boundary triangle, oriented outward; count via *count (triangles). */
 const uint32_t* tetspray_decoder_boundary_triangles(tetspray_decoder* d, uint32_t* count);

@@ -119,9 +119,10 @@ TEST(HostileStreams, CommittedFilesAreTheGeneratorsStreams) {
     EXPECT_EQ(readBytes(hostileDir() + "/" + s.name + ".spray"), s.bytes) << s.name;
 }
 
-std::string lodHashes(const std::string& tool, const std::string& file) {
+// `runner` runs the tool when the kernel cannot (qemu-i386 for a 32-bit build), or is "".
+std::string lodHashes(const std::string& runner, const std::string& tool, const std::string& file) {
   std::string out;
-  EXPECT_EQ(test::runCommand("'" + tool + "' '" + file + "'", &out), 0) << tool;
+  EXPECT_EQ(test::runCommand(runner + " '" + tool + "' '" + file + "'", &out), 0) << tool;
   return out;
 }
 
@@ -130,6 +131,7 @@ TEST(HostileStreams, A32BitDecoderGivesTheSameLevels) {
   if (!tool32 || !*tool32)
     GTEST_SKIP() << "TETSPRAY_LOD_HASHES32 (lod_hashes built with -m32) is not set; scripts/test "
                     "sets it";
+  const char* runner = std::getenv("TETSPRAY_RUN32");
   const std::string elf = readBytes(tool32);
   ASSERT_GE(elf.size(), 5u) << tool32;
   EXPECT_EQ(elf.substr(0, 4),
@@ -138,9 +140,9 @@ TEST(HostileStreams, A32BitDecoderGivesTheSameLevels) {
   EXPECT_EQ(int(elf[4]), 1) << tool32 << " is not a 32-bit executable (ELF class 1)";
   for (const Expected& e : expectations()) {
     const std::string file = hostileDir() + "/" + e.name + ".spray";
-    const std::string native = lodHashes(TETSPRAY_LOD_HASHES, file);
+    const std::string native = lodHashes("", TETSPRAY_LOD_HASHES, file);
     EXPECT_NE(native.find("\"status\":\"" + e.status + "\""), std::string::npos) << e.name;
-    EXPECT_EQ(lodHashes(tool32, file), native) << e.name;
+    EXPECT_EQ(lodHashes(runner ? runner : "", tool32, file), native) << e.name;
   }
 }
 
