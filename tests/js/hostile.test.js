@@ -159,19 +159,20 @@ describe('broken streams', { skip: missing ?? false }, () => {
     const f = fixtures[0];
     const last = f.native.levels.at(-1);
     const view = (b) => new DataView(b.buffer, b.byteOffset, b.byteLength);
-    // A stream length of 2^40 bytes and 2^32-1 tets: nothing is allocated for the claim; the
-    // decoder decodes what is there and then finds that the last level is not what was declared.
+    // A stream length of 2^40 bytes and 2^31-1 tets (the most a stream may declare): nothing is
+    // allocated for the claim; the decoder decodes what is there and then finds that the last
+    // level is not what was declared.
     const big = f.bytes.slice();
     view(big).setBigUint64(12, 1n << 40n, true);
-    view(big).setUint32(24, 0xffffffff, true);
+    view(big).setUint32(24, 0x7fffffff, true);
     const d = await tetspray.createDecoder();
     assert.equal(d.append(big), false);
     assert.equal(d.streamBytes, 2 ** 40, 'the declared length, above 2^32, is read exactly');
-    assert.equal(d.finalTetCount, 0xffffffff);
+    assert.equal(d.finalTetCount, 0x7fffffff);
     assert.equal(
       d.error,
       `stream byte ${f.bytes.length}: the last level has ${last.vertexCount} vertices and ${last.tetCount} tets, ` +
-        `but the header declares ${last.vertexCount} and 4294967295`,
+        `but the header declares ${last.vertexCount} and 2147483647`,
     );
     assert.equal(d.lodCount, f.native.totalLods);
     d.dispose();
