@@ -82,7 +82,7 @@ DecodeStatus Decoder::append(const uint8_t* data, size_t size) {
   if (done_) {
     // A decoder told to stop early ignores the rest; otherwise nothing may follow the end.
     if (size > 0 && stopAfter_ == UINT32_MAX)
-      fail(DecodeError::TrailingData, std::to_string(size) + " bytes after the end of the stream");
+      fail(DecodeError::TrailingData, "data after the end of the stream");
     return status_;
   }
   // Compact before growing, so the buffer holds at most one partial chunk plus this piece.
@@ -99,8 +99,10 @@ DecodeStatus Decoder::append(const uint8_t* data, size_t size) {
     }
     const uint8_t* p = buffer_.data() + bufferStart_;
     const size_t avail = buffer_.size() - bufferStart_;
-    // Everything the header declared has arrived, yet the stream is not finished: it is cut.
-    if (avail >= header_.streamBytes - consumed_ && avail < format::kChunkPrefixBytes)
+    // The declared length leaves no room for another chunk, yet the stream is not finished. This
+    // is judged before any byte of that chunk is looked at, so that the error does not depend on
+    // how the bytes arrive.
+    if (header_.streamBytes - consumed_ < format::kChunkPrefixBytes)
       return failed(DecodeError::BadChunk, "the stream's declared " +
                                                std::to_string(header_.streamBytes) +
                                                " bytes end before its last level");
@@ -140,7 +142,7 @@ DecodeStatus Decoder::append(const uint8_t* data, size_t size) {
         return failed(DecodeError::BadChunk, "the stream ends before its declared length " +
                                                  std::to_string(header_.streamBytes));
       if (buffer_.size() > bufferStart_ && stopAfter_ == UINT32_MAX)
-        return failed(DecodeError::TrailingData, "data after the last chunk");
+        return failed(DecodeError::TrailingData, "data after the end of the stream");
       std::vector<uint8_t>().swap(buffer_);  // nothing more to read: give the bytes back
       bufferStart_ = 0;
       status_ = DecodeStatus::Complete;

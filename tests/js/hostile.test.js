@@ -106,7 +106,7 @@ describe('broken streams', { skip: missing ?? false }, () => {
     assert.equal(t.append(f.bytes), true);
     assert.equal(t.append(new Uint8Array([1, 2, 3])), false);
     assert.equal(t.errorCode, 8);
-    assert.match(t.error, /3 bytes after the end of the stream/);
+    assert.match(t.error, /data after the end of the stream/);
     // The last complete level stays readable after an error.
     assert.deepEqual(levelHashes(t.current(), t.fieldInfo), f.native.levels.at(-1));
     t.dispose();
