@@ -12,9 +12,27 @@ struct tetspray_decoder {
 };
 
 namespace {
+
+// Runs an accessor that may allocate its cache (positions, boundary, field values): running out of
+// memory there fails the decoder and gives NULL instead of letting the exception cross the C API.
+template <class F>
+auto guarded(tetspray_decoder* d, F f) -> decltype(f()) {
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
+  try {
+    return f();
+  } catch (const std::bad_alloc&) {
+    d->outOfMemory = true;
+    return nullptr;
+  }
+#else
+  (void)d;
+  return f();
+#endif
+}
+
 const char* kOutOfMemory = "out of memory";
 const char* kNoDecoder = "no decoder (tetspray_decoder_create returned NULL: out of memory)";
-}
+}  // namespace
 
 extern "C" {
 
@@ -34,6 +52,7 @@ int tetspray_decoder_append(tetspray_decoder* d, const uint8_t* data, size_t siz
     d->d.append(data, size);
   } catch (const std::bad_alloc&) {
     d->outOfMemory = true;
+    d->d.recoverFromAllocationFailure();  // the last complete level stays readable
     return TETSPRAY_ERROR;
   }
 #else
@@ -104,11 +123,11 @@ uint32_t tetspray_decoder_tet_count(const tetspray_decoder* d) {
 
 const float* tetspray_decoder_positions_f32(tetspray_decoder* d) {
   if (!d || d->d.vertexCount() == 0) return nullptr;
-  return d->d.positionsF32().data();
+  return guarded(d, [&]() -> const float* { return d->d.positionsF32().data(); });
 }
 const double* tetspray_decoder_positions_f64(tetspray_decoder* d) {
   if (!d || d->d.vertexCount() == 0) return nullptr;
-  return d->d.positions().data();
+  return guarded(d, [&]() -> const double* { return d->d.positions().data(); });
 }
 const uint32_t* tetspray_decoder_tets(const tetspray_decoder* d) {
   if (!d) return nullptr;
@@ -119,9 +138,12 @@ const uint32_t* tetspray_decoder_boundary_triangles(tetspray_decoder* d, uint32_
     if (count) *count = 0;
     return nullptr;
   }
-  const auto& b = d->d.boundaryTriangles();
-  if (count) *count = static_cast<uint32_t>(b.size());
-  return b.empty() ? nullptr : b[0].data();
+  if (count) *count = 0;
+  return guarded(d, [&]() -> const uint32_t* {
+    const auto& b = d->d.boundaryTriangles();
+    if (count) *count = static_cast<uint32_t>(b.size());
+    return b.empty() ? nullptr : b[0].data();
+  });
 }
 
 uint32_t tetspray_decoder_field_count(const tetspray_decoder* d) {
@@ -138,7 +160,7 @@ uint32_t tetspray_decoder_field_components(const tetspray_decoder* d, uint32_t f
 }
 const float* tetspray_decoder_field_values(tetspray_decoder* d, uint32_t field) {
   if (field >= tetspray_decoder_field_count(d)) return nullptr;
-  return d->d.fieldValues(field).data();
+  return guarded(d, [&]() -> const float* { return d->d.fieldValues(field).data(); });
 }
 
 const uint32_t* tetspray_decoder_permutation(const tetspray_decoder* d, uint32_t* count) {

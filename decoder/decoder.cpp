@@ -243,11 +243,13 @@ bool Decoder::parseHeader() {
   if (off != headerBytes)
     return fail(DecodeError::BadHeader, "header length does not match its contents");
 
+  // Everything that allocates comes before haveHeader_ is set, so that running out of memory here
+  // leaves no half-made header behind.
+  qfields_.assign(h.fields.size(), {});
+  fieldCache_.assign(h.fields.size(), {});
+  fieldCacheValid_.assign(h.fields.size(), 0);
   header_ = std::move(h);
   haveHeader_ = true;
-  qfields_.assign(header_.fields.size(), {});
-  fieldCache_.assign(header_.fields.size(), {});
-  fieldCacheValid_.assign(header_.fields.size(), 0);
   bufferStart_ += headerBytes;
   consumed_ += headerBytes;
   stats_.framingBytes += headerBytes;
@@ -255,6 +257,16 @@ bool Decoder::parseHeader() {
 }
 
 bool Decoder::decodeChunk(uint8_t type, const uint8_t* p, uint32_t size) {
+  chunkVertices_ = mesh_.vertexCount();
+  chunkTets_ = mesh_.tets.size();
+  undo_.clear();
+  inChunk_ = true;  // until the chunk is decoded or refused, for recoverFromAllocationFailure()
+  const bool ok = decodeChunkBody(type, p, size);
+  inChunk_ = false;
+  return ok;
+}
+
+bool Decoder::decodeChunkBody(uint8_t type, const uint8_t* p, uint32_t size) {
   if (type == format::kChunkBase) {
     if (levels_ != 0) return fail(DecodeError::BadChunk, "a second base mesh chunk");
     return decodeBase(p, size);
@@ -355,6 +367,49 @@ bool Decoder::checkSplits(size_t tetsBefore) {
   }
   return fail(DecodeError::BadSplit,
               "the splits leave tet " + std::to_string(bad) + " flat or inverted");
+}
+
+// An allocation failed inside append() (std::bad_alloc, caught by the C API): back to the last
+// complete level without allocating. Shrinking a vector never allocates, and the relabelled tets
+// go back into the incidence lists they left, whose capacity still holds them.
+void Decoder::recoverFromAllocationFailure() {
+  invalidateCaches();
+  if (!inChunk_) return;  // it failed before or after a chunk: the level is whole
+  inChunk_ = false;
+  if (levels_ == 0) {
+    mesh_.tets.clear();
+    mesh_.vertexTets.clear();
+    qpos_.clear();
+    for (auto& f : qfields_) f.clear();
+    return;
+  }
+  const uint32_t v0 = chunkVertices_;
+  const size_t t0 = chunkTets_;
+  // The lists of the vertices the chunk's new tets touch lose those tets.
+  auto dropNewTets = [&](uint32_t x) {
+    if (x >= v0 || x >= mesh_.vertexTets.size()) return;
+    std::vector<uint32_t>& list = mesh_.vertexTets[x];
+    list.erase(std::remove_if(list.begin(), list.end(), [&](uint32_t t) { return t >= t0; }),
+               list.end());
+  };
+  for (size_t t = t0; t < mesh_.tets.size(); ++t)
+    for (uint32_t x : mesh_.tets[t]) dropNewTets(x);
+  for (auto it = undo_.rbegin(); it != undo_.rend(); ++it) mesh_.tets[it->first] = it->second;
+  if (mesh_.tets.size() > t0) mesh_.tets.resize(t0);
+  if (mesh_.vertexTets.size() > v0) mesh_.vertexTets.resize(v0);
+  if (qpos_.size() > v0) qpos_.resize(v0);
+  for (size_t i = 0; i < qfields_.size(); ++i)
+    if (qfields_[i].size() > size_t(v0) * header_.fields[i].components)
+      qfields_[i].resize(size_t(v0) * header_.fields[i].components);
+  // A relabelled tet goes back into the list of the vertex it had left.
+  for (const auto& u : undo_)
+    for (uint32_t x : u.second) {
+      std::vector<uint32_t>& list = mesh_.vertexTets[x];
+      if (std::find(list.begin(), list.end(), u.first) == list.end() &&
+          list.size() < list.capacity())
+        list.push_back(u.first);
+    }
+  undo_.clear();
 }
 
 void Decoder::rollback(uint32_t vertices, size_t tets) {

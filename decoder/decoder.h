@@ -79,9 +79,14 @@ class Decoder {
   // The whole mesh at the current level as a TetMesh (a copy).
   TetMesh toMesh();
 
+  // After an allocation failure (std::bad_alloc) escaped append(): restores the last complete
+  // level, allocating nothing. The decoder is then to be treated as failed (the C API does).
+  void recoverFromAllocationFailure();
+
  private:
   bool parseHeader();
   bool decodeChunk(uint8_t type, const uint8_t* p, uint32_t size);
+  bool decodeChunkBody(uint8_t type, const uint8_t* p, uint32_t size);
   bool decodeBase(const uint8_t* p, uint32_t size);
   bool decodeLod(const uint8_t* p, uint32_t size);
   bool decodePermutation(const uint8_t* p, uint32_t size);
@@ -110,6 +115,9 @@ class Decoder {
   std::vector<uint32_t> permutation_;
   std::vector<std::pair<uint32_t, Tet>> undo_;  // tets a LOD chunk relabelled, for rollback
   std::vector<uint32_t> relabelled_;            // their indices, for checkSplits()
+  uint32_t chunkVertices_ = 0;                  // the counts before the chunk being decoded
+  size_t chunkTets_ = 0;
+  bool inChunk_ = false;
 
   Link link_;
   Walk walk_;
