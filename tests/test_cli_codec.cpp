@@ -19,23 +19,11 @@ using namespace tetspray::test;
 namespace {
 
 std::string q(const std::string& s) {
-  return "'" + s + "'";
+  return shellQuote(s);
 }
 
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout
-  std::string all;  // stdout and stderr
-};
-
-// Runs the CLI twice if needed: once for stdout alone (JSON must not be mixed with progress),
-// once with stderr for messages.
 CliRun cli(const std::string& args) {
-  CliRun r;
-  r.code = runCommand(std::string(TETSPRAY_CLI) + " " + args + " 2>/dev/null", &r.out);
-  const int again = runCommand(std::string(TETSPRAY_CLI) + " " + args, &r.all, true);
-  EXPECT_EQ(again, r.code) << "tetspray " << args << ": exit code differs between runs";
-  return r;
+  return runCli(args);
 }
 
 Json json(const CliRun& r, const std::string& what) {
@@ -237,21 +225,36 @@ TEST(CliCodec, KeepOrderRestoresNumbering) {
         EXPECT_EQ(b.name, a.name);
         ASSERT_EQ(b.components, a.components);
         ASSERT_EQ(b.values.size(), a.values.size());
-        float lo = INFINITY, hi = -INFINITY;
-        for (float x : a.values) lo = std::min(lo, x), hi = std::max(hi, x);
-        // Half a 16-bit step of the widest component range, plus float rounding.
-        const double t =
-            (double(hi) - lo) / 65535 / 2 + 4e-7 * std::max(std::fabs(lo), std::fabs(hi));
-        size_t bad = 0;
-        for (size_t k = 0; k < a.values.size(); ++k)
-          bad += std::fabs(double(a.values[k]) - b.values[k]) > t;
-        EXPECT_EQ(bad, 0u) << "field " << a.name;
+        // Each component is quantized in its own range: half a 16-bit step of that range, plus
+        // float rounding.
+        const size_t nc = size_t(a.components);
+        for (size_t c = 0; c < nc; ++c) {
+          float lo = INFINITY, hi = -INFINITY;
+          for (size_t k = c; k < a.values.size(); k += nc)
+            lo = std::min(lo, a.values[k]), hi = std::max(hi, a.values[k]);
+          const double t =
+              (double(hi) - lo) / 65535 / 2 + 4e-7 * std::max(std::fabs(lo), std::fabs(hi));
+          size_t bad = 0;
+          for (size_t k = c; k < a.values.size(); k += nc)
+            bad += std::fabs(double(a.values[k]) - b.values[k]) > t;
+          EXPECT_EQ(bad, 0u) << "field " << a.name << " component " << c;
+        }
       }
     }
 }
 
 TEST(CliCodec, UnreadableInputs) {
   TempDir dir;
+  // Outputs from an earlier run: a failed command must leave them as they were, and no temporary
+  // file behind.
+  const std::string kEarlier = "output of an earlier run\n";
+  writeText(dir.file("o.spray"), kEarlier);
+  writeText(dir.file("o.vtu"), kEarlier);
+  auto expectOutputsUntouched = [&](const std::string& what) {
+    EXPECT_EQ(readText(dir.file("o.spray")), kEarlier) << what << ": o.spray was changed";
+    EXPECT_EQ(readText(dir.file("o.vtu")), kEarlier) << what << ": o.vtu was changed";
+    EXPECT_TRUE(tempFilesIn(dir.path()).empty()) << what << ": a temporary file was left";
+  };
   // A .node file whose point rows are cut short.
   const std::string bad = dir.file("broken.node");
   writeText(bad, "4 3 0 0\n0 0 0 0\n1 1 0\n");
@@ -259,12 +262,13 @@ TEST(CliCodec, UnreadableInputs) {
   CliRun r = cli("encode " + q(bad) + " " + q(dir.file("o.spray")) + " --quiet");
   EXPECT_EQ(r.code, 1) << r.all;
   EXPECT_NE(r.all.find("broken.node"), std::string::npos) << r.all;
-  EXPECT_FALSE(std::filesystem::exists(dir.file("o.spray")));
+  expectOutputsUntouched("broken.node");
 
   // A file that does not exist.
   r = cli("encode " + q(dir.file("missing.vtu")) + " " + q(dir.file("o.spray")) + " --quiet");
   EXPECT_EQ(r.code, 1) << r.all;
   EXPECT_NE(r.all.find("missing.vtu"), std::string::npos) << r.all;
+  expectOutputsUntouched("missing.vtu");
 
   // A mesh the encoder refuses: two tets on the same four vertices.
   writeText(dir.file("dup.node"), "5 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n4 1 1 1\n");
@@ -274,6 +278,7 @@ TEST(CliCodec, UnreadableInputs) {
   EXPECT_NE(r.all.find("duplicate tet"), std::string::npos) << r.all;
   EXPECT_NE(r.all.find("dup.node"), std::string::npos)
       << "the message should name the file: " << r.all;
+  expectOutputsUntouched("dup.node");
 
   // Streams that are not streams, or are damaged.
   const std::string notSpray = dir.file("junk.spray");
@@ -284,6 +289,7 @@ TEST(CliCodec, UnreadableInputs) {
     EXPECT_EQ(r.code, 1) << cmd << ": " << r.all;
     EXPECT_NE(r.all.find("junk.spray"), std::string::npos) << cmd << ": " << r.all;
     EXPECT_NE(r.all.find("magic"), std::string::npos) << cmd << ": " << r.all;
+    expectOutputsUntouched(cmd);
   }
   const std::string in = tetgenMesh(dir);
   const std::string good = dir.file("good.spray");
@@ -296,7 +302,7 @@ TEST(CliCodec, UnreadableInputs) {
   r = cli("info " + q(dir.file("cut.spray")) + " --json");
   EXPECT_EQ(r.code, 1) << r.all;
   EXPECT_NE(r.all.find("cut.spray"), std::string::npos) << r.all;
-  EXPECT_FALSE(std::filesystem::exists(dir.file("o.vtu")));
+  expectOutputsUntouched("cut.spray");
 }
 
 TEST(CliCodec, Help) {
@@ -316,6 +322,9 @@ TEST(CliCodec, BadOptionValues) {
   TempDir dir;
   const std::string in = tetgenMesh(dir);
   const std::string out = q(dir.file("o.spray"));
+  // A usage error must not touch an existing output.
+  const std::string kEarlier = "output of an earlier run\n";
+  writeText(dir.file("o.spray"), kEarlier);
   struct Case {
     std::string args;
     std::string message;
@@ -341,7 +350,9 @@ TEST(CliCodec, BadOptionValues) {
     EXPECT_NE(r.all.find("--help"), std::string::npos)
         << c.args << ": the message should point to --help";
   }
-  EXPECT_FALSE(std::filesystem::exists(dir.file("o.spray")));
+  EXPECT_EQ(readText(dir.file("o.spray")), kEarlier) << "a usage error changed the output";
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.vtu")));
+  EXPECT_TRUE(tempFilesIn(dir.path()).empty());
   // Values at the ends of the ranges are accepted.
   for (const char* ok :
        {"--bits 8", "--bits 24", "--bits=12", "--base-vertices 4", "--mode=paper"}) {

@@ -393,9 +393,26 @@ TEST(CodecRoundTrip, MeshWithFields) {
   roundTripBothModes(m);
 }
 
-// The paper's random case (Table 1): 10,000 random points, simplified to 928 vertices. Paper
-// mode must land within 15% of the paper's 5.78 refinement bits per tet; default mode, with its
-// truncated codes and pruned walk choices, must not need more.
+// The figures the current coder reaches on the paper's random case below (tetgen, 10,000 points,
+// seed 1, base 928 vertices). They are measurements, held within kFigureTolerance so that a
+// compression regression of more than 2 % fails. When the coder changes them on purpose (e.g. a
+// new coder version), run this test, copy the printed figures here and say why in the commit.
+constexpr double kFigureTolerance = 0.02;
+constexpr double kPaperRefinementBitsPerTet = 5.15117;
+constexpr double kPaperConnectivityBitsPerTet = 8.24486;
+constexpr double kDefaultRefinementBitsPerTet = 4.67321;
+constexpr double kDefaultConnectivityBitsPerTet = 7.80933;
+
+void expectWithinTolerance(double measured, double pinned, const char* what) {
+  EXPECT_NEAR(measured, pinned, pinned * kFigureTolerance)
+      << what << ": measured " << measured << ", pinned " << pinned
+      << " (update the pinned figure only for a deliberate coder change)";
+}
+
+// The paper's random case (Table 1): 10,000 random points, simplified to 928 vertices. Paper mode
+// lands within 15% of the paper's 5.78 refinement bits per tet, default mode (truncated codes,
+// pruned walk choices) below it; both reach the requested base and stay within 2 % of the figures
+// measured above.
 TEST(CodecRoundTrip, Delaunay10000Figures) {
   TempDir dir;
   const TetMesh m = delaunay(dir, 10000, 1);
@@ -415,10 +432,17 @@ TEST(CodecRoundTrip, Delaunay10000Figures) {
               << "; refinement bits per tet " << f->refinementBitsPerTet
               << "; connectivity bits per tet " << f->connectivityBitsPerTet << "\n";
   EXPECT_EQ(paper.baseVertices, 928u);
-  EXPECT_GE(paper.refinementBitsPerTet, 4.9);
-  EXPECT_LE(paper.refinementBitsPerTet, 6.65);
-  EXPECT_LE(def.refinementBitsPerTet, paper.refinementBitsPerTet);
-  EXPECT_GT(def.refinementBitsPerTet, 0.0);
+  EXPECT_EQ(def.baseVertices, 928u) << "default mode stopped before the requested base";
+  EXPECT_NEAR(paper.refinementBitsPerTet, 5.78, 5.78 * 0.15) << "the paper's figure";
+  EXPECT_LT(def.refinementBitsPerTet, paper.refinementBitsPerTet);
+  expectWithinTolerance(paper.refinementBitsPerTet, kPaperRefinementBitsPerTet,
+                        "paper mode, refinement bits per tet");
+  expectWithinTolerance(paper.connectivityBitsPerTet, kPaperConnectivityBitsPerTet,
+                        "paper mode, connectivity bits per tet");
+  expectWithinTolerance(def.refinementBitsPerTet, kDefaultRefinementBitsPerTet,
+                        "default mode, refinement bits per tet");
+  expectWithinTolerance(def.connectivityBitsPerTet, kDefaultConnectivityBitsPerTet,
+                        "default mode, connectivity bits per tet");
 }
 
 // ---- Encode options ---------------------------------------------------------------------------
@@ -535,50 +559,53 @@ TEST(CodecOptions, BadMeshesRefused) {
 struct RealCase {
   const char* file;
   bool paper;
+  bool largest;  // one of the two largest shared meshes (over 20,000 tets)
 };
+
+// Every shared mesh in both modes. The two largest take a minute each in paper mode under the
+// sanitizers, so the sanitizer build leaves exactly those two cases out, by name, here; their
+// default mode still runs there (without the second encode).
+std::vector<RealCase> realCases() {
+  const RealCase all[] = {{"mfem_beam-tet.mesh", true, false},
+                          {"mfem_beam-tet.mesh", false, false},
+                          {"sfepy_octahedron.node", true, false},
+                          {"sfepy_octahedron.node", false, false},
+                          {"vtkdata_CylinderLinear.vtk", true, false},
+                          {"vtkdata_CylinderLinear.vtk", false, false},
+                          {"sfepy_elbow.mesh", true, false},
+                          {"sfepy_elbow.mesh", false, false},
+                          {"ipc_monkey8K.msh", true, true},
+                          {"ipc_monkey8K.msh", false, true},
+                          {"vtkdata_kiefer_dataset.vtu", true, true},
+                          {"vtkdata_kiefer_dataset.vtu", false, true}};
+  std::vector<RealCase> out;
+  for (const RealCase& c : all)
+    if (!(kSanitized && c.largest && c.paper)) out.push_back(c);
+  return out;
+}
 
 class RealMeshRoundTrip : public ::testing::TestWithParam<RealCase> {};
 
 TEST_P(RealMeshRoundTrip, EveryLevel) {
   const std::string dir = sharedDataDir();
-  if (dir.empty()) GTEST_SKIP() << kNoSharedData;
-  const std::string path = dir + "/" + GetParam().file;
-  TetMesh m;
-  try {
-    m = io::readMesh(path).mesh;
-  } catch (const std::exception& e) {
-    if (std::string(e.what()).find("not written yet") != std::string::npos)
-      GTEST_SKIP() << "reader not available yet: " << e.what();
-    FAIL() << e.what();
-  }
+  if (dir.empty()) TETSPRAY_SKIP(kNoSharedData);
+  const TetMesh m = readMeshOrFail(dir + "/" + GetParam().file);
+  ASSERT_GT(m.tetCount(), 0u);
   ASSERT_EQ(connectedComponents(m), 1u);
-  // The two largest meshes take most of the time under the sanitizers (a minute each): there they
-  // run in default mode only, without the second encode.
   const bool large = m.tetCount() > 20000;
-  if (kSanitized && large && GetParam().paper)
-    GTEST_SKIP() << "large mesh in paper mode: native build only";
+  ASSERT_EQ(large, GetParam().largest) << "realCases() names the wrong meshes as the largest";
   EncodeOptions o;
   o.paper = GetParam().paper;
   roundTrip(m, o, !(kSanitized && large));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    SharedData, RealMeshRoundTrip,
-    ::testing::Values(RealCase{"mfem_beam-tet.mesh", true}, RealCase{"mfem_beam-tet.mesh", false},
-                      RealCase{"sfepy_octahedron.node", true},
-                      RealCase{"sfepy_octahedron.node", false},
-                      RealCase{"vtkdata_CylinderLinear.vtk", true},
-                      RealCase{"vtkdata_CylinderLinear.vtk", false},
-                      RealCase{"sfepy_elbow.mesh", true}, RealCase{"sfepy_elbow.mesh", false},
-                      RealCase{"ipc_monkey8K.msh", true}, RealCase{"ipc_monkey8K.msh", false},
-                      RealCase{"vtkdata_kiefer_dataset.vtu", true},
-                      RealCase{"vtkdata_kiefer_dataset.vtu", false}),
-    [](const ::testing::TestParamInfo<RealCase>& info) {
-      std::string n = info.param.file;
-      for (char& c : n)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      return n + (info.param.paper ? "_paper" : "_default");
-    });
+INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshRoundTrip, ::testing::ValuesIn(realCases()),
+                         [](const ::testing::TestParamInfo<RealCase>& info) {
+                           std::string n = info.param.file;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n + (info.param.paper ? "_paper" : "_default");
+                         });
 
 // ---- Edge cases -------------------------------------------------------------------------------
 

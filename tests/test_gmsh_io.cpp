@@ -418,7 +418,7 @@ std::string errorOf(const std::string& path, const std::string& data) {
 
 TEST(GmshIo, RealMonkeyMesh) {
   std::string dir = test::sharedDataDir();
-  if (dir.empty()) GTEST_SKIP() << test::kNoSharedData;
+  if (dir.empty()) TETSPRAY_SKIP(test::kNoSharedData);
   std::vector<double> fractions;
   ReadResult r = io::readMesh(dir + "/ipc_monkey8K.msh", io::Format::Auto,
                               [&](double f) { fractions.push_back(f); });

@@ -43,7 +43,7 @@ const std::string kTets = "Tetrahedra\n2\n1 2 3 4 7\n2 3 4 5 8\n";
 
 TEST(MeditRead, RealElbow) {
   std::string dir = test::sharedDataDir();
-  if (dir.empty()) GTEST_SKIP() << test::kNoSharedData;
+  if (dir.empty()) TETSPRAY_SKIP(test::kNoSharedData);
   ReadResult r = io::readMesh(dir + "/sfepy_elbow.mesh");
   EXPECT_EQ(r.mesh.vertexCount(), 1823u);
   EXPECT_EQ(r.mesh.tetCount(), 8161u);

@@ -218,7 +218,12 @@ TEST(Mesh, EdgesIncidenceAdjacency) {
       EXPECT_NE(std::find(o.begin(), o.end(), t), o.end());
       Tri a = tetFace(m.tets[t], f);
       std::sort(a.begin(), a.end());
-      EXPECT_FALSE(std::find(m.tets[t].begin(), m.tets[t].end(), m.tets[t][f]) == m.tets[t].end());
+      // Face f leaves out corner f, and the tet across it does not have that corner either.
+      const uint32_t opposite = m.tets[t][f];
+      const Tet& across = m.tets[adj[t][f]];
+      EXPECT_EQ(std::count(a.begin(), a.end(), opposite), 0) << "tet " << t << " face " << f;
+      EXPECT_EQ(std::find(across.begin(), across.end(), opposite), across.end())
+          << "tet " << t << " face " << f;
       int shared = 0;
       for (uint32_t v : m.tets[adj[t][f]]) shared += std::count(a.begin(), a.end(), v);
       EXPECT_EQ(shared, 3);

@@ -54,7 +54,7 @@ const std::string kBody =
 
 TEST(MfemRead, RealBeam) {
   std::string dir = test::sharedDataDir();
-  if (dir.empty()) GTEST_SKIP() << test::kNoSharedData;
+  if (dir.empty()) TETSPRAY_SKIP(test::kNoSharedData);
   ReadResult r = io::readMesh(dir + "/mfem_beam-tet.mesh");
   EXPECT_EQ(r.mesh.vertexCount(), 36u);
   EXPECT_EQ(r.mesh.tetCount(), 48u);

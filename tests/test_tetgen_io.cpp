@@ -124,7 +124,7 @@ void expectRoundTrip(const TetMesh& mesh, const std::string& label) {
 
 TEST(TetGenRead, RealOctahedron) {
   std::string dir = test::sharedDataDir();
-  if (dir.empty()) GTEST_SKIP() << test::kNoSharedData;
+  if (dir.empty()) TETSPRAY_SKIP(test::kNoSharedData);
   ReadResult r = io::readMesh(dir + "/sfepy_octahedron.node");
   EXPECT_EQ(r.mesh.vertexCount(), 330u);
   EXPECT_EQ(r.mesh.tetCount(), 1224u);
@@ -407,7 +407,7 @@ TEST(TetGenWrite, RoundTripTetgenMeshWithFields) {
 
 TEST(TetGenWrite, RoundTripRealMeshes) {
   std::string dir = test::sharedDataDir();
-  if (dir.empty()) GTEST_SKIP() << test::kNoSharedData;
+  if (dir.empty()) TETSPRAY_SKIP(test::kNoSharedData);
   for (const char* file : {"sfepy_octahedron.node", "sfepy_elbow.mesh", "mfem_beam-tet.mesh"}) {
     ReadResult r = io::readMesh(dir + "/" + file);
     expectRoundTrip(r.mesh, file);

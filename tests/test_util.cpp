@@ -26,6 +26,11 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
+bool requireAll() {
+  const char* v = std::getenv("TETSPRAY_REQUIRE_ALL");
+  return v && std::string(v) == "1";
+}
+
 std::string sharedDataDir() {
   std::filesystem::path p = std::filesystem::path(TETSPRAY_SOURCE_DIR) / ".." / "shared" / "data";
   std::error_code ec;
@@ -87,6 +92,30 @@ std::string tetgenRandomPoints(const std::string& stem, size_t count, uint64_t s
   writeText(stem + ".node", ss.str());
   if (!runTetgen(stem + ".node", flags)) ADD_FAILURE() << "tetgen failed on " << stem << ".node";
   return stem + ".1";
+}
+
+CliRun runCli(const std::string& args, const std::string& prefix) {
+  CliRun r;
+  const std::string cmd = prefix + std::string(TETSPRAY_CLI) + " " + args;
+  r.code = runCommand(cmd + " 2>/dev/null", &r.out);
+  const int again = runCommand(cmd, &r.all, true);
+  EXPECT_EQ(again, r.code) << "tetspray " << args << ": exit code differs between runs";
+  return r;
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::vector<std::string> tempFilesIn(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(".tmp-") != std::string::npos) out.push_back(name);
+  }
+  return out;
 }
 
 }  // namespace tetspray::test

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "decoder/mesh.h"
 
@@ -24,8 +25,22 @@ class TempDir {
   std::string path_;
 };
 
+// True when the environment sets TETSPRAY_REQUIRE_ALL=1 (scripts/test, and so CI, does): then
+// every skip is a failure, so that a run that silently tested less cannot pass.
+bool requireAll();
+
+// The one way a suite skips a test: GTEST_SKIP with `message`, or, under TETSPRAY_REQUIRE_ALL=1,
+// a failure with the same message. Use it as a statement inside a TEST body (it returns).
+#define TETSPRAY_SKIP(message)                                                              \
+  do {                                                                                      \
+    const std::string tetsprayWhy_ = (message);                                             \
+    if (::tetspray::test::requireAll())                                                     \
+      FAIL() << tetsprayWhy_ << " (TETSPRAY_REQUIRE_ALL=1 turns this skip into a failure)"; \
+    GTEST_SKIP() << tetsprayWhy_;                                                           \
+  } while (0)
+
 // ../shared/data beside the project root, or "" when absent. Tests that need it do:
-//   std::string dir = sharedDataDir(); if (dir.empty()) GTEST_SKIP() << kNoSharedData;
+//   std::string dir = sharedDataDir(); if (dir.empty()) TETSPRAY_SKIP(kNoSharedData);
 std::string sharedDataDir();
 inline constexpr const char* kNoSharedData =
     "../shared/data is absent: skipping the tests on real meshes";
@@ -45,5 +60,20 @@ bool runTetgen(const std::string& file, const std::string& flags);
 std::string ioErrorOf(const std::function<void()>& f);
 // Runs a shell command, capturing stdout (and stderr if `withStderr`); returns the exit status.
 int runCommand(const std::string& command, std::string* output = nullptr, bool withStderr = false);
+
+// One run of the tetspray CLI built with the tests: exit code, stdout alone (JSON must not be mixed
+// with progress), and stdout with stderr (for messages). The command runs twice for that; a test
+// failure is added if the two exit codes differ. `prefix` goes before the CLI's path (e.g. a
+// wrapper such as setpriv).
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout
+  std::string all;  // stdout and stderr
+};
+CliRun runCli(const std::string& args, const std::string& prefix = "");
+// Single-quotes a path for the shell.
+std::string shellQuote(const std::string& s);
+// Names in `dir` that contain ".tmp-": the atomic writer's temporary files.
+std::vector<std::string> tempFilesIn(const std::string& dir);
 
 }  // namespace tetspray::test

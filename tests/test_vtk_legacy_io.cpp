@@ -272,7 +272,7 @@ bool hasNote(const ReadResult& r, const std::string& text) {
 
 TEST(VtkLegacyReal, CylinderLinearBinary) {
   std::string dir = test::sharedDataDir();
-  if (dir.empty()) GTEST_SKIP() << test::kNoSharedData;
+  if (dir.empty()) TETSPRAY_SKIP(test::kNoSharedData);
   ReadResult r = io::readMesh(dir + "/vtkdata_CylinderLinear.vtk");
   EXPECT_EQ(r.stats.format, "vtk legacy 2.0 binary");
   EXPECT_EQ(r.mesh.vertexCount(), 465u);

@@ -448,7 +448,7 @@ Variant variantNamed(const std::string& label) {
 
 TEST(VtuRealFile, KieferQuadraticTets) {
   std::string dir = test::sharedDataDir();
-  if (dir.empty()) GTEST_SKIP() << test::kNoSharedData;
+  if (dir.empty()) TETSPRAY_SKIP(test::kNoSharedData);
   std::vector<double> fractions;
   ReadResult r = io::readMesh(dir + "/vtkdata_kiefer_dataset.vtu", io::Format::Auto,
                               [&](double f) { fractions.push_back(f); });
@@ -644,7 +644,7 @@ TEST(VtuRoundTrip, TetgenRandomPoints) {
 
 TEST(VtuRoundTrip, EverySharedMesh) {
   std::string dir = test::sharedDataDir();
-  if (dir.empty()) GTEST_SKIP() << test::kNoSharedData;
+  if (dir.empty()) TETSPRAY_SKIP(test::kNoSharedData);
   for (const char* file :
        {"mfem_beam-tet.mesh", "sfepy_octahedron.node", "vtkdata_CylinderLinear.vtk",
         "sfepy_elbow.mesh", "ipc_monkey8K.msh", "vtkdata_kiefer_dataset.vtu"}) {
