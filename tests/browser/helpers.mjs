@@ -3,12 +3,15 @@
 //
 //   TETSPRAY_CLI   the `tetspray` CLI (default build/test/tetspray, which scripts/test builds)
 //   CHROMIUM       the browser (default /usr/bin/chromium, Debian's package)
-// Missing pieces make the suites skip, with a message saying what is missing.
+// Missing pieces make the suites skip, with a message saying what is missing (a failure under
+// TETSPRAY_REQUIRE_ALL=1).
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+
+import { requireAll, skipReason } from '../js/skip.js';
 
 export const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 export const screenshotDir = path.join(root, 'build', 'screenshots');
@@ -24,8 +27,17 @@ function onPath(command) {
   }
 }
 
-/** Why the browser suites cannot run here, or null. */
+/**
+ * Why the browser suites cannot run here, or null. Under TETSPRAY_REQUIRE_ALL=1 a missing piece
+ * throws instead (tests/js/skip.js), which fails the suite that asked.
+ */
 export function missing() {
+  const why = whatIsMissing();
+  if (why && requireAll) skipReason(why, 'browser tests');
+  return why;
+}
+
+function whatIsMissing() {
   if (!fs.existsSync(cli)) return `the tetspray CLI is missing (${cli}; set TETSPRAY_CLI or run scripts/test)`;
   if (!onPath('tetgen')) return 'tetgen is not installed (scripts/setup installs it)';
   if (!fs.existsSync(chromiumPath)) return `no Chromium at ${chromiumPath} (apt-get install chromium)`;

@@ -6,11 +6,11 @@ import assert from 'node:assert/strict';
 import { before, describe, test } from 'node:test';
 
 import { api, levelHashes, makeFixtures, toolsMissing } from './fixtures.js';
+import { skipReason } from './skip.js';
 
-const missing = toolsMissing();
-if (missing) console.log(`# tetspray JS module-failure tests skipped: ${missing}`);
+const skip = skipReason(toolsMissing(), 'tetspray JS module-failure tests');
 
-describe('module failures', { skip: missing ?? false }, () => {
+describe('module failures', { skip }, () => {
   let f;
   let tetspray;
   before(async () => {
@@ -45,7 +45,7 @@ describe('module failures', { skip: missing ?? false }, () => {
     const half = Math.floor(f.bytes.length / 2);
     assert.equal(other.append(f.bytes.subarray(0, half)), true);
     const otherLods = other.lodCount;
-    const otherLevel = levelHashes(other.current(), other.fieldInfo);
+    const otherTotal = other.totalLods;
     assert.ok(otherLods > 0);
     m._tetspray_decoder_append = () => {
       throw new WebAssembly.RuntimeError('Aborted(OOM)');
@@ -60,7 +60,11 @@ describe('module failures', { skip: missing ?? false }, () => {
     assert.equal(other.append(f.bytes.subarray(half)), false);
     assert.equal(other.error, message);
     assert.equal(other.lodCount, otherLods);
-    assert.ok(otherLevel.tetCount > 0);
+    assert.equal(other.totalLods, otherTotal);
+    assert.equal(other.finalTetCount, f.native.levels.at(-1).tetCount);
+    assert.equal(other.errorCode, 9);
+    assert.equal(other.complete, false);
+    assert.throws(() => other.current(), { message: `tetspray: ${message}` });
     d.dispose();
     other.dispose();
     // A new decoder gets a new module.

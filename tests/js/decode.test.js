@@ -5,11 +5,11 @@ import assert from 'node:assert/strict';
 import { before, describe, test } from 'node:test';
 
 import { api, levelHashes, makeFixtures, nativeHashes, rng, toolsMissing } from './fixtures.js';
+import { skipReason } from './skip.js';
 
-const missing = toolsMissing();
-if (missing) console.log(`# tetspray JS decode tests skipped: ${missing}`);
+const skip = skipReason(toolsMissing(), 'tetspray JS decode tests');
 
-describe('WASM decoder matches the native decoder', { skip: missing ?? false }, () => {
+describe('WASM decoder matches the native decoder', { skip }, () => {
   let fixtures;
   let tetspray;
   before(async () => {
@@ -189,20 +189,22 @@ describe('WASM decoder matches the native decoder', { skip: missing ?? false }, 
     a.append(small.bytes);
     const before = a.view();
     const beforeHashes = levelHashes(a.current(), a.fieldInfo);
-    // Many live decoders with big meshes make the memory grow, which detaches old views.
+    const memoryBefore = a._m.HEAPU8.buffer.byteLength;
+    // Live decoders with big meshes, until the memory has grown (which detaches old views).
     const others = [];
-    for (let i = 0; i < 6; ++i) {
+    while (a._m.HEAPU8.buffer.byteLength === memoryBefore && others.length < 64) {
       const o = await tetspray.createDecoder();
       o.append(big.bytes);
       o.current();
       others.push(o);
     }
+    assert.ok(a._m.HEAPU8.buffer.byteLength > memoryBefore, `the memory did not grow with ${others.length} decoders`);
     const after = a.view();
     assert.deepEqual(levelHashes(after, a.fieldInfo), beforeHashes);
     assert.deepEqual(levelHashes(a.current(), a.fieldInfo), small.native.levels.at(-1));
     // A view taken before the growth may be detached (length 0); that is what "valid until the
     // next call" means. It is never silently wrong: either detached or still the same bytes.
-    assert.ok(before.positions.length === 0 || before.positions.length === after.positions.length);
+    if (before.positions.length !== 0) assert.deepEqual(levelHashes(before, a.fieldInfo), beforeHashes);
     for (const o of others) o.dispose();
     a.dispose();
   });

@@ -4,12 +4,15 @@
 // The native tools come from scripts/test through the environment:
 //   TETSPRAY_CLI         the `tetspray` command-line tool (encodes the fixtures)
 //   TETSPRAY_LOD_HASHES  tests/tools/lod_hashes (the native decoder's per-level hashes)
-// The WASM build (web/dist/, scripts/build-wasm) must exist. Missing pieces skip, with a message.
+// The WASM build (web/dist/, scripts/build-wasm) must exist. Missing pieces skip, with a message
+// (skip.js; under TETSPRAY_REQUIRE_ALL=1 they fail).
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+
+import { skipReason } from './skip.js';
 
 export const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 export const distDir = path.join(root, 'web/dist');
@@ -152,7 +155,7 @@ export function makeFixtures({ small = false } = {}) {
   add('random-paper', tetgenRandom(dir, 'rp', 1500, 2), ['--mode', 'paper']);
   add('random-fields', tetgenRandom(dir, 'rf', 1200, 3, { fields: true }), ['--keep-order']);
   add('random-fields-paper', tetgenRandom(dir, 'rfp', 600, 4, { fields: true }), ['--mode', 'paper', '--bits', '20']);
-  if (!small && existsSync(sharedDataDir)) {
+  if (!small && !skipReason(!existsSync(sharedDataDir) && `${sharedDataDir} is absent`, 'the shared-mesh fixtures')) {
     for (const f of [
       'mfem_beam-tet.mesh',
       'sfepy_octahedron.node',
@@ -161,8 +164,10 @@ export function makeFixtures({ small = false } = {}) {
       'ipc_monkey8K.msh',
       'vtkdata_kiefer_dataset.vtu',
     ]) {
+      // The folder is there: a mesh missing from it is an error, not a smaller test.
       const input = path.join(sharedDataDir, f);
-      if (existsSync(input)) add(`shared-${f}`, input, []);
+      if (!existsSync(input)) throw new Error(`shared mesh ${input} is missing`);
+      add(`shared-${f}`, input, []);
     }
   }
   return list;

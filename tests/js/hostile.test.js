@@ -15,9 +15,9 @@ import {
   tempDir,
   toolsMissing,
 } from './fixtures.js';
+import { skipReason } from './skip.js';
 
-const missing = toolsMissing();
-if (missing) console.log(`# tetspray JS hostile-stream tests skipped: ${missing}`);
+const skip = skipReason(toolsMissing(), 'tetspray JS hostile-stream tests');
 
 // Appends `bytes` in random pieces; returns what a caller sees, checking that nothing throws.
 function feed(d, bytes, seed) {
@@ -32,7 +32,7 @@ function feed(d, bytes, seed) {
   return ok;
 }
 
-describe('broken streams', { skip: missing ?? false }, () => {
+describe('broken streams', { skip }, () => {
   let fixtures;
   let tetspray;
   let dir;
@@ -224,27 +224,31 @@ describe('broken streams', { skip: missing ?? false }, () => {
     );
     assert.equal(called, 0);
 
-    let cancelled = false;
-    const trailing = new Uint8Array(f.bytes.length + 10);
+    // With every level decoded, decodeStream stops reading: bytes after the end are not its
+    // business. 10,000 of them do not fit in the piece (at most 3,000 bytes) that ends the stream,
+    // so pieces are left and the source must be cancelled.
+    let trailingCancelled = false;
+    const trailing = new Uint8Array(f.bytes.length + 10000);
     trailing.set(f.bytes);
-    // With every level decoded, decodeStream stops reading: bytes after the end are not its business.
     const d = await tetspray.decodeStream(
-      randomPieceStream(trailing, 8, 3000, { onCancel: () => (cancelled = true) }),
+      randomPieceStream(trailing, 8, 3000, { onCancel: () => (trailingCancelled = true) }),
       () => {},
     );
     assert.equal(d.complete, true);
+    assert.equal(trailingCancelled, true, 'the source with trailing bytes was not cancelled');
     d.dispose();
 
     const notFound = new Response('nope', { status: 404, statusText: 'Not Found' });
     await assert.rejects(tetspray.decodeStream(notFound, () => {}), { message: 'tetspray: HTTP 404 Not Found' });
     await assert.rejects(tetspray.decodeStream(new Uint8Array(4), () => {}), TypeError);
     // An exception from onLevel rejects the promise and stops the stream.
+    let throwCancelled = false;
     await assert.rejects(
-      tetspray.decodeStream(randomPieceStream(f.bytes, 9, 500, { onCancel: () => (cancelled = true) }), () => {
+      tetspray.decodeStream(randomPieceStream(f.bytes, 9, 500, { onCancel: () => (throwCancelled = true) }), () => {
         throw new Error('from onLevel');
       }),
       { message: 'from onLevel' },
     );
-    assert.equal(cancelled, true);
+    assert.equal(throwCancelled, true, 'the source was not cancelled after onLevel threw');
   });
 });

@@ -8,10 +8,10 @@ import path from 'node:path';
 import { describe, test } from 'node:test';
 
 import { makeFixtures, root, tempDir, toolsMissing, wasmMissing } from './fixtures.js';
+import { skipReason } from './skip.js';
 
-const noWasm = wasmMissing();
-const noTools = toolsMissing();
-if (noWasm) console.log(`# tetspray JS package tests skipped: ${noWasm}`);
+const skip = skipReason(wasmMissing(), 'tetspray JS package tests');
+const skipPack = skip || skipReason(toolsMissing(), 'tetspray JS npm pack test');
 
 function npm(args, cwd) {
   return execFileSync('npm', args, { cwd, encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
@@ -30,7 +30,7 @@ function importsOf(file) {
   return specs;
 }
 
-describe('package', { skip: noWasm ?? false }, () => {
+describe('package', { skip }, () => {
   test('the browser entry and the worker import no Node built-in, directly or indirectly', () => {
     const seen = new Set();
     const visit = (file) => {
@@ -55,7 +55,7 @@ describe('package', { skip: noWasm ?? false }, () => {
     assert.deepEqual(Object.keys(pkg.exports['.']), ['types', 'node', 'default']);
   });
 
-  test('npm pack, install into an empty project, import by name and decode', { skip: noTools ?? false }, () => {
+  test('npm pack, install into an empty project, import by name and decode', { skip: skipPack }, () => {
     const dir = tempDir('tetspray-pack-');
     const [packed] = JSON.parse(npm(['pack', '--json', '--pack-destination', dir], root));
     const files = packed.files.map((f) => f.path).sort();
@@ -107,12 +107,12 @@ console.log(JSON.stringify({
     });
   });
 
-  test('the type declarations type-check under tsc --strict', () => {
-    const tsc = path.join(root, 'node_modules/.bin/tsc');
-    if (!existsSync(tsc)) {
-      console.log('# typescript is not installed (npm install); type check skipped');
-      return;
-    }
+  const tsc = path.join(root, 'node_modules/.bin/tsc');
+  const skipTypes = skipReason(
+    !existsSync(tsc) && 'typescript is not installed (scripts/setup runs npm ci)',
+    'tetspray JS type check',
+  );
+  test('the type declarations type-check under tsc --strict', { skip: skipTypes }, () => {
     try {
       execFileSync(tsc, ['-p', path.join(root, 'tests/js/types')], { cwd: root, encoding: 'utf8' });
     } catch (e) {

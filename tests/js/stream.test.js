@@ -6,11 +6,11 @@ import { createServer } from 'node:http';
 import { before, describe, test } from 'node:test';
 
 import { api, levelHashes, makeFixtures, nativeHashes, randomPieceStream, toolsMissing } from './fixtures.js';
+import { skipReason } from './skip.js';
 
-const missing = toolsMissing();
-if (missing) console.log(`# tetspray JS decodeStream tests skipped: ${missing}`);
+const skip = skipReason(toolsMissing(), 'tetspray JS decodeStream tests');
 
-describe('decodeStream', { skip: missing ?? false }, () => {
+describe('decodeStream', { skip }, () => {
   let fixtures;
   let tetspray;
   before(async () => {
