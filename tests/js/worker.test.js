@@ -3,17 +3,20 @@
 // 'decode' fetches progressively, 'decodeBytes' takes the bytes, 'cancel' stops the fetch.
 // (decodeInWorker itself needs a browser Worker: the viewer's browser tests cover it.)
 import assert from 'node:assert/strict';
+import { copyFileSync, readFileSync, writeFileSync } from 'node:fs';
 import { createServer } from 'node:http';
+import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { Worker } from 'node:worker_threads';
 
-import { levelHashes, makeFixtures, nativeHashes, toolsMissing } from './fixtures.js';
+import { encode, levelHashes, makeFixtures, nativeHashes, tempDir, tetgenRandom, toolsMissing } from './fixtures.js';
+import { skipReason } from './skip.js';
 
-const missing = toolsMissing();
-if (missing) console.log(`# tetspray JS worker tests skipped: ${missing}`);
+const skip = skipReason(toolsMissing(), 'tetspray JS worker tests');
 
-async function startWorker() {
-  const worker = new Worker(new URL('./worker_host.js', import.meta.url));
+// Starts web/lib/worker.js in worker_host.js; options go to the host as workerData.
+async function startWorker(hostOptions = {}) {
+  const worker = new Worker(new URL('./worker_host.js', import.meta.url), { workerData: hostOptions });
   const messages = [];
   let waiters = [];
   worker.on('message', (m) => {
@@ -49,7 +52,30 @@ async function startWorker() {
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-describe('worker protocol', { skip: missing ?? false }, () => {
+// A stream of several MiB (the worker feeds 'decodeBytes' in 1 MiB pieces): a small tetgen mesh
+// with 160 vector fields, whose values take most of the bytes.
+function multiMegabyteStream() {
+  const dir = tempDir();
+  const mesh = tetgenRandom(dir, 'big', 4000, 11);
+  const fields = 160;
+  const rows = readFileSync(mesh, 'utf8').split('\n');
+  const [count] = rows[0].trim().split(/\s+/).map(Number);
+  const names = Array.from({ length: fields }, (_, i) => `f${i}:3`).join(' ');
+  const out = [`${count} 3 ${3 * fields} 0`, `# tetspray-fields: ${names}`];
+  for (const line of rows.slice(1)) {
+    const t = line.trim().split(/\s+/);
+    if (line.trim().startsWith('#') || t.length !== 4) continue;
+    const [x, y, z] = t.slice(1).map(Number);
+    const values = [];
+    for (let i = 0; i < fields; ++i) values.push((x * i).toFixed(4), (y - i).toFixed(4), (z * z + i).toFixed(4));
+    out.push([...t, ...values].join(' '));
+  }
+  writeFileSync(path.join(dir, 'fields.node'), `${out.join('\n')}\n`);
+  copyFileSync(mesh.replace(/\.node$/, '.ele'), path.join(dir, 'fields.ele'));
+  return encode(path.join(dir, 'fields.node'), path.join(dir, 'fields.spray'));
+}
+
+describe('worker protocol', { skip }, () => {
   let fixtures;
   let server;
   let base;
@@ -227,6 +253,57 @@ describe('worker protocol', { skip: missing ?? false }, () => {
         'the first decode said no more than its start before it was replaced',
       );
       assert.equal(w.messages.filter((m) => m.type === 'done').length, 1);
+    } finally {
+      await w.worker.terminate();
+    }
+  });
+  test('cancel while the module loads: nothing is posted, and the worker serves the next request', async () => {
+    const w = await startWorker({ moduleDelayMs: 400 });
+    try {
+      const f = fixtures.find((x) => x.name === 'random-default');
+      const bytes = f.bytes.slice().buffer;
+      w.post({ type: 'decodeBytes', bytes }, [bytes]);
+      w.post({ type: 'cancel' });
+      w.post({ type: 'decode', url: `${base}/slow/${f.name}` });
+      w.post({ type: 'cancel' });
+      // Well after the module has loaded: neither cancelled request said anything.
+      await sleep(1200);
+      assert.deepEqual(w.messages, [], 'a request cancelled during the module load posted messages');
+      const again = f.bytes.slice().buffer;
+      w.post({ type: 'decodeBytes', bytes: again }, [again]);
+      await w.until((m) => m.type === 'done' || m.type === 'error');
+      checkDecode(w.messages, f);
+    } finally {
+      await w.worker.terminate();
+    }
+  });
+
+  test('cancel between the 1 MiB pieces of a larger decodeBytes: the rest is not decoded', async () => {
+    const big = multiMegabyteStream();
+    const piece = 1 << 20;
+    assert.ok(big.length > 3 * piece, `the stream has only ${big.length} bytes`);
+    const w = await startWorker();
+    try {
+      const bytes = big.slice().buffer;
+      w.post({ type: 'decodeBytes', bytes }, [bytes]);
+      const first = await w.until((m) => m.type === 'progress');
+      assert.equal(first.bytesReceived, piece, 'the first progress comes after one piece');
+      w.post({ type: 'cancel' });
+      await sleep(500);
+      const count = w.messages.length;
+      await sleep(500);
+      assert.equal(w.messages.length, count, 'messages after the cancel had been handled');
+      assert.ok(!w.messages.some((m) => m.type === 'done' || m.type === 'error'), 'the cancelled decode finished');
+      const received = Math.max(...w.messages.filter((m) => m.type === 'progress').map((m) => m.bytesReceived));
+      assert.ok(received < big.length, `all ${big.length} bytes were decoded after the cancel`);
+      assert.equal(received % piece, 0, 'progress only at piece boundaries');
+      w.messages.length = 0;
+      // The worker is free for the next request.
+      const f = fixtures.find((x) => x.name === 'random-paper');
+      const next = f.bytes.slice().buffer;
+      w.post({ type: 'decodeBytes', bytes: next }, [next]);
+      await w.until((m) => m.type === 'done' || m.type === 'error');
+      checkDecode(w.messages, f);
     } finally {
       await w.worker.terminate();
     }
