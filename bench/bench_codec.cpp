@@ -237,6 +237,16 @@ tetspray::TetMesh randomDelaunay(const TempDir& dir, const std::string& stem, ui
   return tetspray::io::readMesh(dir.file(stem + ".1.node")).mesh;
 }
 
+// The speed and memory meshes carry a scalar field, as the viewer's streams do, so that the
+// viewer decode has fields to read.
+tetspray::TetMesh withField(tetspray::TetMesh mesh) {
+  tetspray::Field f{"temperature", 1, {}};
+  f.values.reserve(mesh.vertexCount());
+  for (const tetspray::Vec3& p : mesh.positions) f.values.push_back(float(p[0] + p[1] * p[2]));
+  mesh.fields.push_back(std::move(f));
+  return mesh;
+}
+
 // ---- Measurements -------------------------------------------------------------------------------
 
 struct Encoded {
@@ -268,7 +278,40 @@ struct Perf {
   double decodeBest = 0, decodeRate = 0;
   uint64_t peakBytes = 0;
   double peakPerTet = 0;
+  // The same, decoding as a viewer does: the stream appended level by level, and at each level
+  // the float positions, the tets, the boundary triangles and every field read out.
+  std::vector<double> viewerSeconds;
+  double viewerBest = 0, viewerRate = 0;
+  uint64_t viewerPeakBytes = 0;
+  double viewerPeakPerTet = 0;
+  // The targets are stated for 500,000 tets: a verdict only for a mesh at least that large.
+  bool atTargetSize() const { return finalTets >= kLargeMinTets; }
 };
+
+// The ends of the header and of each chunk ([u32 payload length][u8 type][payload]) of a
+// well-formed stream: where a viewer's appends stop to read a level (docs/FORMAT.md).
+std::vector<size_t> chunkEnds(const std::string& s) {
+  auto u32 = [&](size_t at) {
+    uint32_t v = 0;
+    for (int i = 3; i >= 0; --i) v = (v << 8) | uint8_t(s[at + i]);
+    return v;
+  };
+  std::vector<size_t> ends;
+  size_t at = u32(8);
+  ends.push_back(at);
+  while (at + 5 <= s.size()) {
+    at += 5 + size_t(u32(at));
+    ends.push_back(std::min(at, s.size()));
+  }
+  return ends;
+}
+
+// What a viewer reads of each level; returns a checksum so that nothing is optimized away.
+uint64_t readLevel(tetspray::Decoder& d) {
+  uint64_t sum = d.positionsF32().size() + d.tets().size() + d.boundaryTriangles().size();
+  for (size_t f = 0; f < d.header().fields.size(); ++f) sum += d.fieldValues(f).size();
+  return sum;
+}
 
 // Full decode of all LODs, the stream appended in one piece; best of kDecodeRuns. The peak heap
 // of every run is recorded; they are the same run to run, the largest is kept.
@@ -298,6 +341,40 @@ void measureDecode(const std::string& stream, Perf& p) {
   p.peakPerTet = p.finalTets ? double(p.peakBytes) / double(p.finalTets) : 0;
 }
 
+// Full decode as a viewer does it (Perf::viewerSeconds); best of kDecodeRuns, largest peak kept.
+void measureViewerDecode(const std::string& stream, Perf& p) {
+  const uint8_t* bytes = reinterpret_cast<const uint8_t*>(stream.data());
+  const std::vector<size_t> ends = chunkEnds(stream);
+  uint64_t checksum = 0;
+  for (int run = 0; run < kDecodeRuns; ++run) {
+    const uint64_t baseline = gLiveBytes.load();
+    gPeakBytes.store(baseline);
+    const auto t = Clock::now();
+    tetspray::Decoder d;
+    size_t at = 0;
+    tetspray::DecodeStatus s = tetspray::DecodeStatus::NeedMoreData;
+    for (size_t end : ends) {
+      const uint32_t before = d.levelCount();
+      s = d.append(bytes + at, end - at);
+      at = end;
+      if (s == tetspray::DecodeStatus::Error) break;
+      if (d.levelCount() != before) checksum += readLevel(d);
+    }
+    const double seconds = since(t);
+    const uint64_t peak = gPeakBytes.load() - baseline;
+    if (s != tetspray::DecodeStatus::Complete || d.tetCount() != p.finalTets)
+      throw std::runtime_error("the stream of " + p.name + " does not decode level by level");
+    p.viewerSeconds.push_back(seconds);
+    p.viewerPeakBytes = std::max(p.viewerPeakBytes, peak);
+    note("viewer decode run %d: %.3f s, peak heap %llu bytes", run + 1, seconds,
+         (unsigned long long)peak);
+  }
+  if (checksum == 0) throw std::runtime_error("the viewer decode read nothing");
+  p.viewerBest = *std::min_element(p.viewerSeconds.begin(), p.viewerSeconds.end());
+  p.viewerRate = p.viewerBest > 0 ? double(p.finalTets) / p.viewerBest : 0;
+  p.viewerPeakPerTet = p.finalTets ? double(p.viewerPeakBytes) / double(p.finalTets) : 0;
+}
+
 Perf measure(const std::string& name, uint32_t points, const tetspray::TetMesh& mesh,
              const Encoded* alreadyEncoded) {
   Perf p;
@@ -311,6 +388,7 @@ Perf measure(const std::string& name, uint32_t points, const tetspray::TetMesh& 
   p.encodeSeconds = e.seconds;
   p.encodeRate = e.seconds > 0 ? double(p.inputTets) / e.seconds : 0;
   measureDecode(e.stream, p);
+  measureViewerDecode(e.stream, p);
   return p;
 }
 
@@ -322,6 +400,16 @@ bool decodePass(const Perf& p) {
 }
 bool memoryPass(const Perf& p) {
   return p.peakPerTet <= kMemoryTarget;
+}
+bool viewerDecodePass(const Perf& p) {
+  return p.viewerRate >= kDecodeTarget;
+}
+bool viewerMemoryPass(const Perf& p) {
+  return p.viewerPeakPerTet <= kMemoryTarget;
+}
+// "pass", "miss", or "not measured" for a mesh below the size the targets are stated for.
+const char* verdictAtSize(const Perf& p, bool pass) {
+  return !p.atTargetSize() ? "not measured" : pass ? "pass" : "miss";
 }
 double paperDeviation(const tetspray::StreamFigures& f) {
   return (f.refinementBitsPerTet - kPaper.bitsPerTet) / kPaper.bitsPerTet;
@@ -350,6 +438,10 @@ std::string arrow(uint64_t a, uint64_t b) {
 }
 const char* verdict(bool pass) {
   return pass ? "PASS" : "MISS";
+}
+// A target's verdict in the table: PASS or MISS only at the size the target names.
+std::string verdict(const Perf& p, bool pass) {
+  return p.atTargetSize() ? verdict(pass) : "(n/a)";
 }
 
 void row(const char* label, const std::string& a, const std::string& b, const std::string& c) {
@@ -407,19 +499,38 @@ void printPerf(const std::vector<Perf>& perf) {
   line("input tets", "", [](const Perf& p) { return grouped(p.inputTets); });
   line("stream bytes", "", [](const Perf& p) { return grouped(p.streamBytes); });
   line("encode seconds", "", [](const Perf& p) { return fixed(p.encodeSeconds, 3); });
-  line(
-      "encode, input tets per second", ">= " + grouped(uint64_t(kEncodeTarget)),
-      [](const Perf& p) { return grouped(uint64_t(p.encodeRate)) + " " + verdict(encodePass(p)); });
+  line("encode, input tets per second", ">= " + grouped(uint64_t(kEncodeTarget)),
+       [](const Perf& p) {
+         return grouped(uint64_t(p.encodeRate)) + " " + verdict(p, encodePass(p));
+       });
   line("decode seconds (best)", "", [](const Perf& p) { return fixed(p.decodeBest, 4); });
-  line(
-      "decode, final tets per second", ">= " + grouped(uint64_t(kDecodeTarget)),
-      [](const Perf& p) { return grouped(uint64_t(p.decodeRate)) + " " + verdict(decodePass(p)); });
+  line("decode, final tets per second", ">= " + grouped(uint64_t(kDecodeTarget)),
+       [](const Perf& p) {
+         return grouped(uint64_t(p.decodeRate)) + " " + verdict(p, decodePass(p));
+       });
   line("decoder peak heap bytes", "", [](const Perf& p) { return grouped(p.peakBytes); });
   line("decoder peak bytes per final tet", "<= " + fixed(kMemoryTarget, 0),
-       [](const Perf& p) { return fixed(p.peakPerTet, 1) + " " + verdict(memoryPass(p)); });
+       [](const Perf& p) { return fixed(p.peakPerTet, 1) + " " + verdict(p, memoryPass(p)); });
+  line("viewer decode seconds (best)", "", [](const Perf& p) { return fixed(p.viewerBest, 4); });
+  line("viewer decode, final tets/s", ">= " + grouped(uint64_t(kDecodeTarget)), [](const Perf& p) {
+    return grouped(uint64_t(p.viewerRate)) + " " + verdict(p, viewerDecodePass(p));
+  });
+  line("viewer peak bytes per final tet", "<= " + fixed(kMemoryTarget, 0), [](const Perf& p) {
+    return fixed(p.viewerPeakPerTet, 1) + " " + verdict(p, viewerMemoryPass(p));
+  });
   std::printf(
-      "\n  (the decoder's peak heap counts every byte it allocates, its copy of the "
-      "stream included)\n");
+      "\n  (the decoder's peak heap counts every byte it allocates, its copy of the stream "
+      "included;\n  \"viewer\": the stream appended level by level, each level's float positions, "
+      "tets,\n  boundary triangles and fields read out, as the viewer does)\n");
+  bool measured = false;
+  for (const Perf& p : perf) measured = measured || p.atTargetSize();
+  for (const Perf& p : perf)
+    if (!p.atTargetSize())
+      std::printf("  %s: %s tets, below the %s the targets are stated for: no verdict\n",
+                  p.name.c_str(), grouped(p.finalTets).c_str(), grouped(kLargeMinTets).c_str());
+  if (!measured)
+    std::printf("  the targets were NOT measured: no mesh of %s tets was decoded%s\n",
+                grouped(kLargeMinTets).c_str(), gOpt.quick ? " (--quick)" : "");
 }
 
 // ---- JSON output --------------------------------------------------------------------------------
@@ -544,19 +655,30 @@ void printJson(const Encoded& paper, const Encoded& def, const std::vector<Perf>
         .num("stream_bytes", p.streamBytes)
         .num("encode_seconds", p.encodeSeconds)
         .num("encode_tets_per_second", p.encodeRate)
+        .boolean("at_target_size", p.atTargetSize())
+        .num("target_size_tets", kLargeMinTets)
         .num("encode_target", kEncodeTarget)
-        .boolean("encode_pass", encodePass(p));
+        .str("encode_verdict", verdictAtSize(p, encodePass(p)));
     j.open("decode_seconds", '[');
     for (double s : p.decodeSeconds) j.num(nullptr, s);
     j.close(']')
         .num("decode_best_seconds", p.decodeBest)
         .num("decode_tets_per_second", p.decodeRate)
         .num("decode_target", kDecodeTarget)
-        .boolean("decode_pass", decodePass(p))
+        .str("decode_verdict", verdictAtSize(p, decodePass(p)))
         .num("decoder_peak_bytes", p.peakBytes)
         .num("decoder_peak_bytes_per_tet", p.peakPerTet)
         .num("memory_target", kMemoryTarget)
-        .boolean("memory_pass", memoryPass(p))
+        .str("memory_verdict", verdictAtSize(p, memoryPass(p)));
+    j.open("viewer_decode_seconds", '[');
+    for (double s : p.viewerSeconds) j.num(nullptr, s);
+    j.close(']')
+        .num("viewer_decode_best_seconds", p.viewerBest)
+        .num("viewer_decode_tets_per_second", p.viewerRate)
+        .str("viewer_decode_verdict", verdictAtSize(p, viewerDecodePass(p)))
+        .num("viewer_peak_bytes", p.viewerPeakBytes)
+        .num("viewer_peak_bytes_per_tet", p.viewerPeakPerTet)
+        .str("viewer_memory_verdict", verdictAtSize(p, viewerMemoryPass(p)))
         .close('}');
   }
   j.close(']').close('}');
@@ -571,11 +693,15 @@ const char* kHelp =
     "paper-mode bits per tet against the paper's 5.775, and in default mode the encode speed\n"
     "(input tets/s, target >= 100,000), full decode speed (final tets/s, best of 3, target\n"
     ">= 2,000,000) and decoder peak heap (bytes per final tet, target <= 120) on that mesh and on\n"
-    "a Delaunay of 76,000 random points (about 510,000 tets). Misses are reported, not fatal.\n"
+    "a Delaunay of 76,000 random points (about 510,000 tets); the same decode figures level by\n"
+    "level with what a viewer reads of each level (float positions, tets, boundary, fields;\n"
+    "both meshes carry a scalar field there).\n"
+    "Verdicts (PASS/MISS) only for a mesh of at least 500,000 tets, the size the targets name;\n"
+    "smaller meshes report their figures with no verdict. Misses are reported, not fatal.\n"
     "Needs tetgen on PATH.\n"
     "\n"
     "  --json    one JSON object with all figures on stdout instead of the table\n"
-    "  --quick   skip the 500,000-tet mesh\n"
+    "  --quick   skip the 500,000-tet mesh (so no target gets a verdict)\n"
     "  --quiet   no progress lines on stderr\n"
     "  --help    this text\n";
 
@@ -606,13 +732,14 @@ int main(int argc, char** argv) {
       const tetspray::TetMesh mesh = randomDelaunay(dir, "random", kRandomPoints, kRandomSeed);
       paper = encode(mesh, true, kPaper.vertices0);
       def = encode(mesh, false, 0);
-      perf.push_back(measure("random 10k points", kRandomPoints, mesh, &def));
+      perf.push_back(measure("random 10k points", kRandomPoints, withField(mesh), nullptr));
     }
     if (!gOpt.quick) {
       const tetspray::TetMesh mesh = randomDelaunay(dir, "large", kLargePoints, kLargeSeed);
+      // Not a note (--quiet hides those): the table and the JSON say it through atTargetSize().
       if (mesh.tetCount() < kLargeMinTets)
-        note("warning: the large mesh has only %zu tets", mesh.tetCount());
-      perf.push_back(measure("random 76k points", kLargePoints, mesh, nullptr));
+        std::fprintf(stderr, "bench: warning: the large mesh has only %zu tets\n", mesh.tetCount());
+      perf.push_back(measure("random 76k points", kLargePoints, withField(mesh), nullptr));
     }
     if (gOpt.json) {
       printJson(paper, def, perf);
