@@ -266,18 +266,41 @@ std::string flipBit(const std::string& s, size_t bit) {
 // Per region: how single-bit flips ended.
 struct FlipTally {
   std::map<Region, std::array<size_t, 3>> counts;  // NeedMoreData, Complete, Error
-  // Accepted connectivity flips whose mesh has duplicate tets, non-manifold faces or unused
-  // vertices: damage the decoder could see without geometry.
+  // Accepted flips whose last level is not a valid mesh on the quantized coordinates (duplicate
+  // tets, non-manifold faces, unused vertices, inverted or zero-volume tets, bad indices): the
+  // decoder must reject those, since it hands out only valid levels. The first is kept verbatim.
   size_t acceptedBroken = 0;
-  void print(const std::string& what) const {
+  std::map<Region, size_t> brokenByRegion;
+  std::string firstBroken;
+  // Prints the tally and fails if any damaged stream was accepted with an invalid last level.
+  void report(const std::string& what) const {
     std::cout << what << ":\n";
     for (const auto& [r, c] : counts)
       std::cout << "  " << regionName(r) << ": " << c[2] << " errors, " << c[1] << " complete, "
                 << c[0] << " waiting for more data\n";
-    std::cout << "  accepted connectivity damage with topological defects: " << acceptedBroken
-              << "\n";
+    std::cout << "  accepted damage with an invalid last level: " << acceptedBroken << "\n";
+    for (const auto& [r, n] : brokenByRegion)
+      std::cout << "    in " << regionName(r) << ": " << n << "\n";
+    EXPECT_EQ(acceptedBroken, 0u) << what << ": accepted damaged streams whose last level is not "
+                                  << "a valid mesh; the first: " << firstBroken;
   }
 };
+
+// The findings that make a decoded level invalid, on its quantized coordinates (integers, so the
+// orientation test is exact).
+ValidationReport levelDefects(const Snapshot& s) {
+  TetMesh m;
+  for (const auto& q : s.q) m.positions.push_back({double(q[0]), double(q[1]), double(q[2])});
+  m.tets = s.tets;
+  return validate(m, 1);
+}
+
+void tallyIfInvalid(const Snapshot& s, Region r, const std::string& what, FlipTally& tally) {
+  const ValidationReport v = levelDefects(s);
+  if (v.ok()) return;
+  ++tally.brokenByRegion[r];
+  if (tally.acceptedBroken++ == 0) tally.firstBroken = what + ": " + firstFinding(v);
+}
 
 // Flips bit `bit` of the stream and judges the outcome by the region it hit.
 void checkFlip(const TestStream& t, const std::vector<Region>& reg, size_t bit, FlipTally& tally) {
@@ -301,8 +324,9 @@ void checkFlip(const TestStream& t, const std::vector<Region>& reg, size_t bit, 
       EXPECT_TRUE(o.last == ref) << what;
       break;
     case Region::Geometry:
-      // Geometry never steers connectivity.
+      // Geometry never steers connectivity; moved vertices must still leave every tet positive.
       EXPECT_TRUE(o.last.tets == ref.tets) << what << ": a geometry bit changed the connectivity";
+      tallyIfInvalid(o.last, r, what, tally);
       break;
     case Region::Fields:
       EXPECT_TRUE(o.last.tets == ref.tets && o.last.q == ref.q) << what;
@@ -310,18 +334,10 @@ void checkFlip(const TestStream& t, const std::vector<Region>& reg, size_t bit, 
     case Region::Reserved:
       ADD_FAILURE() << what << ": a non-zero reserved field was accepted";
       break;
-    case Region::Connectivity: {
-      // A different but well-formed walk, or a padding bit: undetectable without geometry.
-      TetMesh m;
-      for (const auto& q : o.last.q)
-        m.positions.push_back({double(q[0]), double(q[1]), double(q[2])});
-      m.tets = o.last.tets;
-      const ValidationReport v = validate(m, 1);
-      tally.acceptedBroken += v.count(Problem::DuplicateTet) + v.count(Problem::NonManifoldFace) +
-                                  v.count(Problem::UnreferencedVertex) >
-                              0;
+    case Region::Connectivity:
+      // A different walk may be accepted (or a padding bit), but only if it gives a valid mesh.
+      tallyIfInvalid(o.last, r, what, tally);
       break;
-    }
     case Region::Permutation:
       // Padding bits after the last entry are the only ones a permutation can absorb.
       {
@@ -471,8 +487,8 @@ TEST(DecoderHostile, EveryBitOfTheHeader) {
     const std::vector<Region> reg = regions(*t);
     FlipTally tally;
     for (size_t bit = 0; bit < t->framing.headerBytes * 8; ++bit) checkFlip(*t, reg, bit, tally);
-    tally.print(t == &paperStream() ? "header flips, paper stream"
-                                    : "header flips, default stream");
+    tally.report(t == &paperStream() ? "header flips, paper stream"
+                                     : "header flips, default stream");
   }
 }
 
@@ -488,8 +504,8 @@ TEST(DecoderHostile, EveryBitOfEachChunkStart) {
       for (size_t bit = c.offset * 8 + i % stride; bit < end; bit += stride)
         checkFlip(*t, reg, bit, tally);
     }
-    tally.print(t == &paperStream() ? "chunk-start flips, paper stream"
-                                    : "chunk-start flips, default stream");
+    tally.report(t == &paperStream() ? "chunk-start flips, paper stream"
+                                     : "chunk-start flips, default stream");
   }
 }
 
@@ -501,8 +517,8 @@ TEST(DecoderHostile, RandomBitFlips) {
     std::uniform_int_distribution<size_t> at(0, t->bytes.size() * 8 - 1);
     const int flips = kSanitized ? 400 : 1000;  // 2,000 natively over the two streams
     for (int i = 0; i < flips; ++i) checkFlip(*t, reg, at(rng), tally);
-    tally.print(t == &paperStream() ? "random flips, paper stream"
-                                    : "random flips, default stream");
+    tally.report(t == &paperStream() ? "random flips, paper stream"
+                                     : "random flips, default stream");
   }
 }
 
