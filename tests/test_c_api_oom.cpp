@@ -124,6 +124,27 @@ void expectOutOfMemoryState(tetspray_decoder* d, const std::string& s) {
   (void)tetspray_decoder_permutation(d, &count);
 }
 
+// The mesh a decoder shows, as counts and a hash of its tets and positions ("nothing" when empty).
+std::string levelShown(tetspray_decoder* d) {
+  const uint32_t nv = tetspray_decoder_vertex_count(d), nt = tetspray_decoder_tet_count(d);
+  if (nv == 0 && nt == 0) return "nothing";
+  Fnv1a64 h;
+  const uint32_t* tets = tetspray_decoder_tets(d);
+  for (uint64_t i = 0; tets && i < 4ull * nt; ++i) h.u32(tets[i]);
+  const double* p = tetspray_decoder_positions_f64(d);
+  for (uint64_t i = 0; p && i < 3ull * nv; ++i) h.f32(float(p[i]));
+  return std::to_string(nv) + " vertices, " + std::to_string(nt) + " tets, hash " + hex64(h.h);
+}
+
+// levelShown() of level `k` decoded with memory to spare.
+std::string referenceLevel(const std::string& s, uint32_t k) {
+  tetspray_decoder* d = tetspray_decoder_create(k);
+  tetspray_decoder_append(d, bytesOf(s), s.size());
+  const std::string shown = levelShown(d);
+  tetspray_decoder_destroy(d);
+  return shown;
+}
+
 TEST(CApiOutOfMemory, EveryFailingAllocationOfAnAppendIsReported) {
   const std::string& s = testStream();
   const long long total = allocationsOfFullDecode(s);
@@ -146,6 +167,33 @@ TEST(CApiOutOfMemory, EveryFailingAllocationOfAnAppendIsReported) {
     tetspray_decoder_destroy(d);
   }
   EXPECT_GT(failures, 64u);
+}
+
+// tetspray.h: "The decoder keeps showing the last complete LOD after an error", and running out of
+// memory is an error: the mesh after it must be level lod_count - 1 exactly, whichever allocation
+// failed (or nothing, before the base mesh).
+TEST(CApiOutOfMemory, KeepsShowingTheLastCompleteLevel) {
+  const std::string& s = testStream();
+  const long long total = allocationsOfFullDecode(s);
+  const long long stride = std::max(1ll, total / 400);
+  std::vector<std::string> broken;
+  for (long long budget = 0; budget < total; budget += budget < 64 ? 1 : stride) {
+    tetspray_decoder* d = tetspray_decoder_create(UINT32_MAX);
+    ASSERT_NE(d, nullptr);
+    {
+      AllocationBudget limit(budget);
+      tetspray_decoder_append(d, bytesOf(s), s.size());
+    }
+    const std::string shown = levelShown(d);
+    const uint32_t levels = tetspray_decoder_lod_count(d);
+    tetspray_decoder_destroy(d);
+    const std::string expected = levels ? referenceLevel(s, levels - 1) : "nothing";
+    if (shown != expected)
+      broken.push_back("allocation " + std::to_string(budget) + ": shows " + shown +
+                       ", expected level " + std::to_string(int(levels) - 1) + ": " + expected);
+  }
+  EXPECT_TRUE(broken.empty()) << broken.size() << " failing allocations leave a mesh that is not "
+                              << "the last complete level; the first: " << broken[0];
 }
 
 // Memory running out in the middle of a stream given in pieces: the levels before stay readable.
