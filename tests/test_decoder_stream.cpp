@@ -668,6 +668,35 @@ TEST(DecoderHostile, ChunkLengthAllOnes) {
   }
 }
 
+// A declared stream length far above 4 GiB with a chunk length of 0xFFFFFFFB or more: the chunk's
+// end is past 2^32, so an offset sum in a 32-bit size_t wraps (the WebAssembly build has one). The
+// chunk fits in the declared length, so the decoder must wait for its bytes, with the levels
+// before it intact; with a declared length the chunk overruns, it is an error that says so.
+TEST(DecoderHostile, ChunkEndPastFourGigabytes) {
+  const TestStream& t = defaultStream();
+  for (size_t i : {size_t(0), size_t(1), t.framing.chunks.size() - 1})
+    for (uint32_t length : {0xFFFFFFFBu, 0xFFFFFFFCu, 0xFFFFFFFEu, 0xFFFFFFFFu}) {
+      const ChunkInfo& c = t.framing.chunks[i];
+      const std::string what = "chunk " + std::to_string(i) + " length " + std::to_string(length);
+      std::string bad = t.bytes;
+      putU32At(bad, c.offset, length);
+      putU64At(bad, 12, uint64_t(1) << 40);
+      Decoder d;
+      EXPECT_EQ(appendAll(d, bad), DecodeStatus::NeedMoreData) << what << ": " << d.errorMessage();
+      EXPECT_EQ(d.levelCount(), levelsWithin(t.framing, c.offset)) << what;
+      const std::string more(1 << 16, '\0');
+      EXPECT_EQ(appendAll(d, more), DecodeStatus::NeedMoreData) << what << ": " << d.errorMessage();
+
+      putU64At(bad, 12, (uint64_t(1) << 32) + 100);
+      Decoder e;
+      EXPECT_EQ(appendAll(e, bad), DecodeStatus::Error) << what;
+      EXPECT_EQ(e.error(), DecodeError::BadChunk) << what << ": " << e.errorMessage();
+      EXPECT_NE(e.errorMessage().find("runs past the declared stream length"), std::string::npos)
+          << what << ": " << e.errorMessage();
+      EXPECT_EQ(e.levelCount(), levelsWithin(t.framing, c.offset)) << what;
+    }
+}
+
 TEST(DecoderHostile, UnknownChunkType) {
   const TestStream& t = defaultStream();
   for (uint8_t type :
