@@ -189,6 +189,33 @@ describe('broken streams', { skip }, () => {
     g.dispose();
   });
 
+  // The WebAssembly build has a 32-bit size_t: a chunk length of 0xFFFFFFFB or more in a stream
+  // declared far longer than 4 GiB puts the chunk's end past 2^32, where an offset sum wraps. The
+  // WASM decoder must judge such a chunk as the native (64-bit) one does: wait for its bytes with
+  // the levels before it intact, or, when it overruns the declared length, say so.
+  test('a chunk whose end is past 4 GiB: the same outcome as the native decoder', async () => {
+    const f = fixtures[0];
+    const view = (b) => new DataView(b.buffer, b.byteOffset, b.byteLength);
+    const starts = [];
+    for (let at = view(f.bytes).getUint32(8, true); at + 5 <= f.bytes.length; at += 5 + view(f.bytes).getUint32(at, true))
+      starts.push(at);
+    for (const at of [starts[0], starts[1], starts.at(-1)])
+      for (const length of [0xfffffffb, 0xfffffffc, 0xfffffffe, 0xffffffff])
+        for (const declared of [1n << 40n, (1n << 32n) + 100n]) {
+          const what = `chunk at byte ${at} of length ${length} in a stream declared ${declared} bytes long`;
+          const bad = f.bytes.slice();
+          view(bad).setBigUint64(12, declared, true);
+          view(bad).setUint32(at, length, true);
+          const native = nativeHashes(bad, { dir });
+          const d = await tetspray.createDecoder();
+          d.append(bad);
+          assert.equal(d.error ?? '', native.error ?? '', what);
+          assert.equal(d.lodCount, native.levels.length, what);
+          assert.equal(d.complete, false, what);
+          d.dispose();
+        }
+  });
+
   test('decodeStream rejects with the decoder message, or names the levels when cut short', async () => {
     const f = fixtures.find((x) => x.name === 'random-fields');
     const levels = [];
