@@ -15,9 +15,9 @@ import {
   tempDir,
   toolsMissing,
 } from './fixtures.js';
+import { skipReason } from './skip.js';
 
-const missing = toolsMissing();
-if (missing) console.log(`# tetspray JS hostile-stream tests skipped: ${missing}`);
+const skip = skipReason(toolsMissing(), 'tetspray JS hostile-stream tests');
 
 // Appends `bytes` in random pieces; returns what a caller sees, checking that nothing throws.
 function feed(d, bytes, seed) {
@@ -32,7 +32,7 @@ function feed(d, bytes, seed) {
   return ok;
 }
 
-describe('broken streams', { skip: missing ?? false }, () => {
+describe('broken streams', { skip }, () => {
   let fixtures;
   let tetspray;
   let dir;
@@ -190,6 +190,33 @@ describe('broken streams', { skip: missing ?? false }, () => {
     g.dispose();
   });
 
+  // The WebAssembly build has a 32-bit size_t: a chunk length of 0xFFFFFFFB or more in a stream
+  // declared far longer than 4 GiB puts the chunk's end past 2^32, where an offset sum wraps. The
+  // WASM decoder must judge such a chunk as the native (64-bit) one does: wait for its bytes with
+  // the levels before it intact, or, when it overruns the declared length, say so.
+  test('a chunk whose end is past 4 GiB: the same outcome as the native decoder', async () => {
+    const f = fixtures[0];
+    const view = (b) => new DataView(b.buffer, b.byteOffset, b.byteLength);
+    const starts = [];
+    for (let at = view(f.bytes).getUint32(8, true); at + 5 <= f.bytes.length; at += 5 + view(f.bytes).getUint32(at, true))
+      starts.push(at);
+    for (const at of [starts[0], starts[1], starts.at(-1)])
+      for (const length of [0xfffffffb, 0xfffffffc, 0xfffffffe, 0xffffffff])
+        for (const declared of [1n << 40n, (1n << 32n) + 100n]) {
+          const what = `chunk at byte ${at} of length ${length} in a stream declared ${declared} bytes long`;
+          const bad = f.bytes.slice();
+          view(bad).setBigUint64(12, declared, true);
+          view(bad).setUint32(at, length, true);
+          const native = nativeHashes(bad, { dir });
+          const d = await tetspray.createDecoder();
+          d.append(bad);
+          assert.equal(d.error ?? '', native.error ?? '', what);
+          assert.equal(d.lodCount, native.levels.length, what);
+          assert.equal(d.complete, false, what);
+          d.dispose();
+        }
+  });
+
   test('decodeStream rejects with the decoder message, or names the levels when cut short', async () => {
     const f = fixtures.find((x) => x.name === 'random-fields');
     const levels = [];
@@ -225,27 +252,31 @@ describe('broken streams', { skip: missing ?? false }, () => {
     );
     assert.equal(called, 0);
 
-    let cancelled = false;
-    const trailing = new Uint8Array(f.bytes.length + 10);
+    // With every level decoded, decodeStream stops reading: bytes after the end are not its
+    // business. 10,000 of them do not fit in the piece (at most 3,000 bytes) that ends the stream,
+    // so pieces are left and the source must be cancelled.
+    let trailingCancelled = false;
+    const trailing = new Uint8Array(f.bytes.length + 10000);
     trailing.set(f.bytes);
-    // With every level decoded, decodeStream stops reading: bytes after the end are not its business.
     const d = await tetspray.decodeStream(
-      randomPieceStream(trailing, 8, 3000, { onCancel: () => (cancelled = true) }),
+      randomPieceStream(trailing, 8, 3000, { onCancel: () => (trailingCancelled = true) }),
       () => {},
     );
     assert.equal(d.complete, true);
+    assert.equal(trailingCancelled, true, 'the source with trailing bytes was not cancelled');
     d.dispose();
 
     const notFound = new Response('nope', { status: 404, statusText: 'Not Found' });
     await assert.rejects(tetspray.decodeStream(notFound, () => {}), { message: 'tetspray: HTTP 404 Not Found' });
     await assert.rejects(tetspray.decodeStream(new Uint8Array(4), () => {}), TypeError);
     // An exception from onLevel rejects the promise and stops the stream.
+    let throwCancelled = false;
     await assert.rejects(
-      tetspray.decodeStream(randomPieceStream(f.bytes, 9, 500, { onCancel: () => (cancelled = true) }), () => {
+      tetspray.decodeStream(randomPieceStream(f.bytes, 9, 500, { onCancel: () => (throwCancelled = true) }), () => {
         throw new Error('from onLevel');
       }),
       { message: 'from onLevel' },
     );
-    assert.equal(cancelled, true);
+    assert.equal(throwCancelled, true, 'the source was not cancelled after onLevel threw');
   });
 });
