@@ -129,8 +129,8 @@ std::string lodHashes(const std::string& runner, const std::string& tool, const 
 TEST(HostileStreams, A32BitDecoderGivesTheSameLevels) {
   const char* tool32 = std::getenv("TETSPRAY_LOD_HASHES32");
   if (!tool32 || !*tool32)
-    GTEST_SKIP() << "TETSPRAY_LOD_HASHES32 (lod_hashes built with -m32) is not set; scripts/test "
-                    "sets it";
+    TETSPRAY_SKIP(
+        "TETSPRAY_LOD_HASHES32 (lod_hashes built with -m32) is not set; scripts/test sets it");
   const char* runner = std::getenv("TETSPRAY_RUN32");
   const std::string elf = readBytes(tool32);
   ASSERT_GE(elf.size(), 5u) << tool32;
