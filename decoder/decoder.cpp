@@ -316,6 +316,14 @@ bool Decoder::decodeBase(const uint8_t* p, uint32_t size) {
   qpos_.resize(nv);
   for (auto& q : qpos_)
     for (auto& c : q) c = g.bits(header_.coordBits);
+  for (const auto& q : qpos_)
+    for (int k = 0; k < 3; ++k)
+      if (q[k] > gridMax(k)) {
+        mesh_.tets.clear();
+        mesh_.vertexTets.clear();
+        qpos_.clear();
+        return fail(DecodeError::BadBaseMesh, "a base vertex lies outside the bounding box");
+      }
   if (!checkBase()) return false;
   BitReader fr(conn + connBytes + geomBytes, fieldBytes);
   for (size_t i = 0; i < header_.fields.size(); ++i) {
@@ -522,7 +530,7 @@ bool Decoder::decodeLod(const uint8_t* p, uint32_t size) {
   }
   for (uint32_t i = 0; i < splits; ++i)
     for (int k = 0; k < 3; ++k)
-      if (qpos_[v0 + i][k] > qmax) {
+      if (qpos_[v0 + i][k] > gridMax(k)) {
         rollback(v0, t0);
         return fail(DecodeError::BadChunk, "a new vertex lies outside the bounding box");
       }
@@ -570,6 +578,14 @@ bool Decoder::decodePermutation(const uint8_t* p, uint32_t size) {
   permutation_ = std::move(perm);
   stats_.permutationBytes += size;
   return true;
+}
+
+// The largest grid coordinate on axis k: 0 where the bounding box is flat, since every position
+// there dequantizes to the same value and a grid coordinate off 0 would make the grid's tets
+// differ from the positions handed out.
+uint32_t Decoder::gridMax(int k) const {
+  if (!(header_.bboxMax[k] > header_.bboxMin[k])) return 0;
+  return uint32_t((uint64_t(1) << header_.coordBits) - 1);
 }
 
 void Decoder::invalidateCaches() {

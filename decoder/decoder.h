@@ -91,6 +91,7 @@ class Decoder {
   bool decodeLod(const uint8_t* p, uint32_t size);
   bool decodePermutation(const uint8_t* p, uint32_t size);
   bool checkBase();
+  uint32_t gridMax(int axis) const;
   bool checkSplits(size_t tetsBefore);
   bool fail(DecodeError e, const std::string& message);            // sets the error; returns false
   DecodeStatus failed(DecodeError e, const std::string& message);  // the same, returns status

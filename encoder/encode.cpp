@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "decoder/format.h"
+#include "decoder/level_check.h"
 #include "decoder/refine.h"
 #include "encoder/bit_writer.h"
 #include "encoder/quantize.h"
@@ -137,6 +138,10 @@ std::string encodeMesh(const TetMesh& mesh, const EncodeOptions& opt, EncodeRepo
       throw std::runtime_error(std::string("cannot encode a mesh with a ") + problemName(p) + " (" +
                                where + ")");
     }
+  // What the decoder checks of every level (decoder/level_check.h) must hold of the input: two
+  // tets on the same side of a face overlap, and no level could show them.
+  const std::string faces = checkManifoldFaces(mesh.tets);
+  if (!faces.empty()) throw std::runtime_error("cannot encode this mesh: " + faces);
   for (const Field& f : mesh.fields)
     if (f.name.empty() || f.name.size() > 255 || (f.components != 1 && f.components != 3))
       throw std::runtime_error("field '" + f.name +
