@@ -14,6 +14,7 @@
 #include "decoder/format.h"
 #include "decoder/refine.h"
 #include "encoder/bit_writer.h"
+#include "encoder/io/quote.h"
 #include "encoder/simplify.h"
 
 namespace tetspray {
@@ -171,8 +172,8 @@ std::string encodeMesh(const TetMesh& mesh, const EncodeOptions& opt, EncodeRepo
     }
   for (const Field& f : mesh.fields)
     if (f.name.empty() || f.name.size() > 255 || (f.components != 1 && f.components != 3))
-      throw std::runtime_error("field '" + f.name +
-                               "': only 1- or 3-component fields with 1..255 byte names");
+      throw std::runtime_error("field " + io::quoted(f.name) +
+                               ": only 1- or 3-component fields with 1..255 byte names");
   if (mesh.fields.size() > 255) throw std::runtime_error("at most 255 fields");
 
   // Quantize positions in the bounding box; the decoder's coordinates are these.
@@ -217,7 +218,7 @@ std::string encodeMesh(const TetMesh& mesh, const EncodeOptions& opt, EncodeRepo
     for (size_t j = 0; j < f.values.size(); ++j) {
       const int c = int(j % f.components);
       if (!std::isfinite(f.values[j]))
-        throw std::runtime_error("field '" + f.name + "' has a non-finite value");
+        throw std::runtime_error("field " + io::quoted(f.name) + " has a non-finite value");
       info.min[c] = std::min(info.min[c], f.values[j]);
       info.max[c] = std::max(info.max[c], f.values[j]);
     }
@@ -293,7 +294,12 @@ std::string encodeMesh(const TetMesh& mesh, const EncodeOptions& opt, EncodeRepo
       conn.bit(it != byKeep.end());
       if (it == byKeep.end()) continue;
       const Collapse& c = batch[it->second];
-      if (!buildLink(rm, v, link)) throw std::logic_error("tetspray encoder: non-manifold link");
+      // The simplifier never collapses onto a vertex whose link is not a sphere or disc, so this
+      // is an encoder bug; still, say which vertex, in the input's numbering.
+      if (!buildLink(rm, v, link))
+        throw std::runtime_error("vertex " + std::to_string(toInput[v]) +
+                                 " (0-based): its link is not a 2-manifold after simplifying "
+                                 "(tetspray encoder bug, please report)");
       const Walk walk = walkFor(link, c, toInput);
       writeWalk(conn, link, coding, walk);
       if (!applySplit(rm, v, link, walk)) throw std::logic_error("tetspray encoder: split failed");

@@ -338,24 +338,38 @@ class Simplifier {
   }
 
   // The link of a vertex must be a sphere (interior) or a disc (boundary) for its split to be
-  // codable as a walk: connected, every edge in at most two triangles, Euler characteristic 2
-  // or 1.
+  // codable as a walk: consistently oriented (every directed edge in one triangle at most, as the
+  // decoder's buildLink() demands), every link vertex surrounded by a single fan (a fan per
+  // vertex and Euler's formula alone would let through two discs sharing a vertex), connected,
+  // Euler characteristic 2 or 1. A valid input can still have vertices that fail this (pinched
+  // vertices, overlapping tets); they are simply never collapsed.
   bool manifoldVertex(uint32_t v) const {
     std::vector<uint32_t>& verts = mvVerts_;
     std::vector<uint64_t>& edges = mvEdges_;
+    std::vector<std::array<uint32_t, 3>>& arcs = mvArcs_;  // (centre, from, to) around each
     verts.clear();
     edges.clear();
+    arcs.clear();
     const size_t triangles = vt_[v].size();
-    addLinkTriangles(v, verts, edges);
-    std::sort(edges.begin(), edges.end());
-    bool border = false;
-    for (size_t i = 0; i < edges.size();) {
-      size_t j = i + 1;
-      while (j < edges.size() && edges[j] == edges[i]) ++j;
-      if (j - i > 2) return false;
-      if (j - i == 1) border = true;
-      i = j;
+    for (uint32_t t : vt_[v]) {
+      const Tet& tet = tets_[t];
+      int k = 0;
+      while (tet[k] != v) ++k;
+      const Tri f = tetFace(tet, k);  // outward from the tet, the orientation buildLink() uses
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t a = f[e], b = f[(e + 1) % 3], c = f[(e + 2) % 3];
+        edges.push_back((uint64_t(a) << 32) | b);  // directed
+        arcs.push_back({a, b, c});
+        verts.push_back(a);
+      }
     }
+    std::sort(edges.begin(), edges.end());
+    if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
+    bool border = false;
+    for (uint64_t e : edges)
+      if (!std::binary_search(edges.begin(), edges.end(), (e << 32) | (e >> 32))) border = true;
+    if (!singleFans(arcs)) return false;
+    for (uint64_t& e : edges) e = pack(uint32_t(e >> 32), uint32_t(e));
     sortUnique(edges);
     sortUnique(verts);
     const long chi = long(verts.size()) - long(edges.size()) + long(triangles);
@@ -379,6 +393,39 @@ class Simplifier {
       }
     }
     return comps == 1;
+  }
+
+  // True when, around every link vertex, the arcs (from -> to, one per triangle at it) chain
+  // into one path or one cycle. Directed edges are known to be unique, so each vertex starts and
+  // ends at most one arc per centre; more than one chain means a pinched link.
+  static bool singleFans(std::vector<std::array<uint32_t, 3>>& arcs) {
+    std::sort(arcs.begin(), arcs.end());
+    std::vector<uint32_t> tos;
+    for (size_t i = 0; i < arcs.size();) {
+      size_t j = i;
+      while (j < arcs.size() && arcs[j][0] == arcs[i][0]) ++j;
+      // A chain starts where no arc ends; a cycle may start anywhere.
+      tos.clear();
+      for (size_t k = i; k < j; ++k) tos.push_back(arcs[k][2]);
+      std::sort(tos.begin(), tos.end());
+      uint32_t start = arcs[i][1];
+      size_t starts = 0;
+      for (size_t k = i; k < j; ++k)
+        if (!std::binary_search(tos.begin(), tos.end(), arcs[k][1])) start = arcs[k][1], ++starts;
+      if (starts > 1) return false;
+      size_t steps = 0;
+      for (uint32_t x = start; steps <= j - i;) {
+        auto it = std::lower_bound(arcs.begin() + ptrdiff_t(i), arcs.begin() + ptrdiff_t(j),
+                                   std::array<uint32_t, 3>{arcs[i][0], x, 0});
+        if (it == arcs.begin() + ptrdiff_t(j) || (*it)[1] != x) break;
+        ++steps;
+        x = (*it)[2];
+        if (x == start) break;
+      }
+      if (steps != j - i) return false;
+      i = j;
+    }
+    return true;
   }
 
   // manifoldVertex() remembered until the vertex's star changes.
@@ -579,6 +626,7 @@ class Simplifier {
   mutable std::vector<Tri> bfScratch_;
   mutable std::vector<uint32_t> mvVerts_;
   mutable std::vector<uint64_t> mvEdges_;
+  mutable std::vector<std::array<uint32_t, 3>> mvArcs_;
 };
 
 }  // namespace

@@ -8,7 +8,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "encoder/io/quote.h"
+
 namespace tetspray::io {
+
+MeshIoError::MeshIoError(const std::string& message)
+    : std::runtime_error(printable(message, std::string::npos)) {}
 
 namespace {
 
@@ -103,6 +108,7 @@ void finishMesh(const std::string& name, ReadResult& result) {
                         " values, expected " + std::to_string(f.components) + " x " +
                         std::to_string(nv));
   }
+  for (std::string& note : result.stats.notes) note = printable(note, std::string::npos);
   result.stats.flippedTets += fixOrientation(m);
   result.stats.droppedVertices += dropUnreferencedVertices(m);
 }

@@ -16,9 +16,11 @@
 
 namespace tetspray::io {
 
+// Its message never carries raw bytes of a file: whatever a reader quotes, every byte that is
+// not printable ASCII comes out as \xNN (readers also cut what they quote, see io/quote.h).
 class MeshIoError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit MeshIoError(const std::string& message);
 };
 
 // Progress callback: fraction in [0, 1] of the input consumed. Readers call it at most every few

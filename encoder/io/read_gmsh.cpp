@@ -31,6 +31,7 @@
 
 #include "encoder/io/byte_cursor.h"
 #include "encoder/io/mesh_io.h"
+#include "encoder/io/quote.h"
 #include "encoder/io/text_cursor.h"
 
 namespace tetspray::io {
@@ -147,10 +148,7 @@ std::string typeName(int64_t type) {
 }
 
 std::string shown(std::string_view t) {
-  if (t.empty()) return "end of file";
-  std::string s(t.substr(0, 40));
-  if (t.size() > 40) s += "...";
-  return "'" + s + "'";
+  return t.empty() ? "end of file" : quoted(t);
 }
 
 bool isBlank(char c) {
@@ -239,7 +237,8 @@ class GmshReader {
       } else if (section == "MeshFormat") {
         failAt(at, "a second $MeshFormat section");
       } else if (section.compare(0, 3, "End") == 0) {
-        failAt(at, "'" + std::string(t) + "' without its opening '$" + section.substr(3) + "'");
+        failAt(at,
+               quoted(std::string(t)) + " without its opening " + quoted("$" + section.substr(3)));
       } else {
         skipSection(section, at);
       }
@@ -317,7 +316,7 @@ class GmshReader {
   double real(const char* what) { return parseReal(token(what), what, tok_); }
 
   void expectEnd(const std::string& end) {
-    std::string what = "'" + end + "'";
+    std::string what = quoted(end);
     std::string_view t = token(what.c_str());
     if (t != end) failAt(tok_, "expected " + what + ", got " + shown(t));
   }
@@ -927,18 +926,18 @@ class GmshReader {
     const uint64_t n = static_cast<uint64_t>(h.ints[2]);
     std::string name = h.name.empty() ? "field" + num(fields_.size() + skippedFields_) : h.name;
     if (!haveNodes_)
-      failAt(h.at, "$NodeData '" + name +
-                       "' comes before any $Nodes section, so its node tags "
+      failAt(h.at, "$NodeData " + quoted(name) +
+                       " comes before any $Nodes section, so its node tags "
                        "cannot be resolved");
     if (binary_) {
       text_.restOfLine();
       enterBinary();
     }
     const uint64_t per = binary_ ? 4 + 8 * static_cast<uint64_t>(comps) : 2 * (1 + comps);
-    checkFits(n, per, here(), h.countAt, "$NodeData '" + name + "'", "values");
+    checkFits(n, per, here(), h.countAt, "$NodeData " + quoted(name), "values");
     if (comps != 1 && comps != 3) {
       ++skippedFields_;
-      result_.stats.notes.push_back("skipped field '" + name + "': " + std::to_string(comps) +
+      result_.stats.notes.push_back("skipped field " + quoted(name) + ": " + std::to_string(comps) +
                                     " components per node (tetspray keeps 1- and 3-component "
                                     "fields)");
       if (binary_) {
@@ -968,7 +967,7 @@ class GmshReader {
       }
       uint32_t idx = lookup(tag);
       if (idx == kNone)
-        failAt(l, "$NodeData '" + name + "' gives a value for node tag " + num(tag) +
+        failAt(l, "$NodeData " + quoted(name) + " gives a value for node tag " + num(tag) +
                       ", which $Nodes does not define");
       for (int64_t c = 0; c < comps; ++c) {
         double v = binary_ ? readDouble("field value") : real("field value");
@@ -986,7 +985,7 @@ class GmshReader {
   void skipElementData(const std::string& section) {
     Loc at = tok_;
     DataHeader h = readDataHeader("$" + section);
-    result_.stats.notes.push_back("skipped element data '" + h.name + "' ($" + section +
+    result_.stats.notes.push_back("skipped element data " + quoted(h.name) + " ($" + section +
                                   "; tetspray keeps per-vertex fields only)");
     if (!binary_) {
       skipSection(section, at, /*note=*/false);
@@ -1059,6 +1058,7 @@ class GmshReader {
   // principle contain those bytes; a note says so.
   void skipSection(const std::string& section, const Loc& at, bool note = true) {
     const std::string end = "$End" + section;
+    const std::string shownSection = "$" + printable(section), shownEnd = quoted(end);
     static const char* const kAsciiInBinary[] = {"PhysicalNames", "InterpolationScheme"};
     bool ascii = !binary_;
     for (const char* s : kAsciiInBinary) ascii = ascii || section == s;
@@ -1066,7 +1066,8 @@ class GmshReader {
     if (ascii) {
       while (true) {
         if (!text_.skipSpace())
-          failAt(at, "section $" + section + " has no '" + end + "' before the end of the file");
+          failAt(at,
+                 "section " + shownSection + " has no " + shownEnd + " before the end of the file");
         splitLine(text_.restOfLine(), toks_);
         if (!toks_.empty() && toks_[0] == end) break;
         tick(text_.offset());
@@ -1074,13 +1075,14 @@ class GmshReader {
     } else {
       size_t p = data_.find(end, text_.offset());
       if (p == std::string::npos)
-        failAt(at, "section $" + section + " has no '" + end + "' before the end of the file");
+        failAt(at,
+               "section " + shownSection + " has no " + shownEnd + " before the end of the file");
       text_.seek(p + end.size());
       searched = true;
     }
     if (note && section != "PhysicalNames" && section != "Entities") {
-      std::string s = "skipped section $" + section;
-      if (searched) s += " (binary: its end was found by searching for '" + end + "')";
+      std::string s = "skipped section " + shownSection;
+      if (searched) s += " (binary: its end was found by searching for " + shownEnd + ")";
       result_.stats.notes.push_back(s);
     }
   }
@@ -1153,12 +1155,12 @@ class GmshReader {
       if (f.steps > 1) {
         char time[32];
         std::snprintf(time, sizeof time, "%g", f.time);
-        stats.notes.push_back("field '" + f.name + "': " + std::to_string(f.steps) +
+        stats.notes.push_back("field " + quoted(f.name) + ": " + std::to_string(f.steps) +
                               " time steps in the file; kept the last one read (time step " +
                               std::to_string(f.step) + ", time " + time + ")");
       }
       if (given < nodes)
-        stats.notes.push_back("field '" + f.name + "' has values for " + num(given) + " of " +
+        stats.notes.push_back("field " + quoted(f.name) + " has values for " + num(given) + " of " +
                               num(nodes) + " nodes; the others are set to 0");
       Field out;
       out.name = f.name;

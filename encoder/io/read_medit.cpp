@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "encoder/io/mesh_io.h"
+#include "encoder/io/quote.h"
 #include "encoder/io/text_cursor.h"
 
 namespace tetspray::io {
@@ -96,7 +97,7 @@ void readMedit(const std::string& name, const std::string& data, ReadResult& res
     cur.fail("this is an MFEM mesh of a kind tetspray does not read (only 'MFEM mesh v1.x')");
   if (!equalsIgnoreCase(first, "MeshVersionFormatted"))
     cur.fail("expected 'MeshVersionFormatted' (a medit .mesh file), got " +
-             (first.empty() ? std::string("end of file") : "'" + std::string(first) + "'"));
+             (first.empty() ? std::string("end of file") : quoted(first)));
 
   int64_t version = 0, dimension = 0;
   bool haveVertices = false, haveTets = false;
@@ -182,8 +183,8 @@ void readMedit(const std::string& name, const std::string& data, ReadResult& res
       for (const SkippedSection& s : kSkipped)
         if (equalsIgnoreCase(keyword, s.keyword)) section = &s;
       if (!section)
-        throw MeshIoError(name + ":" + std::to_string(keywordLine) + ": unknown medit section '" +
-                          kw + "' (its row width is unknown, so it cannot be skipped)");
+        throw MeshIoError(name + ":" + std::to_string(keywordLine) + ": unknown medit section " +
+                          quoted(kw) + " (its row width is unknown, so it cannot be skipped)");
       uint64_t count = cur.unsignedInteger("the number of rows");
       checkCountFits(cur, count, static_cast<uint64_t>(section->width), keyword);
       for (uint64_t i = 0; i < count; ++i) {

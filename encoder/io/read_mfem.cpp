@@ -25,6 +25,7 @@
 #include <string_view>
 
 #include "encoder/io/mesh_io.h"
+#include "encoder/io/quote.h"
 #include "encoder/io/text_cursor.h"
 
 namespace tetspray::io {
@@ -74,8 +75,8 @@ void readMfem(const std::string& name, const std::string& data, ReadResult& resu
   else if (header == "MFEM mesh v1.2")
     version = 12;
   else
-    throw MeshIoError(name + ":1: unsupported MFEM mesh header '" + header.substr(0, 60) +
-                      "' (tetspray reads 'MFEM mesh v1.0', 'v1.1' and 'v1.2')");
+    throw MeshIoError(name + ":1: unsupported MFEM mesh header " + quoted(header) +
+                      " (tetspray reads 'MFEM mesh v1.0', 'v1.1' and 'v1.2')");
 
   int64_t dimension = 0;
   bool haveElements = false, haveVertices = false;
@@ -166,15 +167,14 @@ void readMfem(const std::string& name, const std::string& data, ReadResult& resu
       }
       haveVertices = true;
     } else if (keyword == "vertex_parents" || keyword == "coarse_elements") {
-      cur.fail("nonconforming MFEM meshes ('" + keyword + "') are not supported");
+      cur.fail("nonconforming MFEM meshes (" + quoted(keyword) + ") are not supported");
     } else if (keyword == "nodes") {
       cur.fail("curved MFEM meshes ('nodes' with a FiniteElementSpace) are not supported");
     } else if (keyword == "mfem_mesh_end" && version == 12) {
       break;
     } else {
-      throw MeshIoError(name + ":" + std::to_string(keywordLine) + ": unexpected '" +
-                        keyword.substr(0, 40) +
-                        "' (expected dimension, elements, boundary or vertices)");
+      throw MeshIoError(name + ":" + std::to_string(keywordLine) + ": unexpected " +
+                        quoted(keyword) + " (expected dimension, elements, boundary or vertices)");
     }
   }
 

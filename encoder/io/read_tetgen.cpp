@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "encoder/io/mesh_io.h"
+#include "encoder/io/quote.h"
 #include "encoder/io/text_cursor.h"
 
 namespace tetspray::io {
@@ -31,12 +32,6 @@ constexpr uint64_t kMaxAttributes = 65536;
 
 [[noreturn]] void failAt(const std::string& name, size_t line, const std::string& message) {
   throw MeshIoError(name + ":" + std::to_string(line) + ": " + message);
-}
-
-std::string quoted(std::string_view t) {
-  std::string s(t.substr(0, 40));
-  if (t.size() > 40) s += "...";
-  return "'" + s + "'";
 }
 
 // One data line: its number and its whitespace-separated values (comment removed).
@@ -187,7 +182,7 @@ bool findFieldComment(std::string_view data, std::vector<FieldSpec>& specs, size
             }
             for (const FieldSpec& s : specs)
               if (s.name == spec.name) {
-                problem = "field '" + spec.name + "' is named twice";
+                problem = "field " + quoted(spec.name) + " is named twice";
                 return false;
               }
             specs.push_back(std::move(spec));

@@ -22,6 +22,7 @@
 
 #include "encoder/io/byte_cursor.h"
 #include "encoder/io/mesh_io.h"
+#include "encoder/io/quote.h"
 #include "encoder/io/text_cursor.h"
 
 namespace tetspray::io {
@@ -124,12 +125,6 @@ std::string cellTypeName(int64_t type) {
   return it != kNames.end() ? it->second : "cell type " + std::to_string(type);
 }
 
-std::string quoted(std::string_view s) {
-  std::string t(s.substr(0, 60));
-  if (s.size() > 60) t += "...";
-  return "'" + t + "'";
-}
-
 std::string plural(uint64_t n, const char* word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
 }
@@ -206,7 +201,7 @@ class VtkLegacyReader {
       } else if (equalsIgnoreCase(kw, "FIELD")) {
         // Field data of the dataset as a whole (VTK writes e.g. TIME here), not per vertex.
         std::string fieldName = readFieldData(false, 0, "dataset FIELD");
-        note("dataset-level FIELD data '" + fieldName + "' skipped");
+        note("dataset-level FIELD data " + quoted(fieldName) + " skipped");
       } else if (equalsIgnoreCase(kw, "METADATA")) {
         skipMetadata();
       } else {
@@ -289,7 +284,7 @@ class VtkLegacyReader {
   const DataType& integerType(const char* what) {
     const DataType& t = dataType(what);
     if (t.kind == Kind::Real)
-      fail(std::string(what) + " must be an integer type, got '" + t.name + "'");
+      fail(std::string(what) + " must be an integer type, got " + quoted(t.name));
     return t;
   }
 
@@ -421,7 +416,7 @@ class VtkLegacyReader {
     for (uint64_t i = 0; i < n; ++i) f.values[i] = static_cast<float>(nextReal());
     endValues();
     if (result_.mesh.findField(f.name) >= 0) {
-      note("point data '" + f.name + "' appears more than once; only the first is kept");
+      note("point data " + quoted(f.name) + " appears more than once; only the first is kept");
       return;
     }
     result_.mesh.fields.push_back(std::move(f));
@@ -676,24 +671,24 @@ class VtkLegacyReader {
         if (!equalsIgnoreCase(tc_.peek(), "LOOKUP_TABLE")) {
           comps = count("the SCALARS component count");
           if (comps < 1 || comps > 4)
-            fail("SCALARS '" + arr + "' has " + std::to_string(comps) +
+            fail("SCALARS " + quoted(arr) + " has " + std::to_string(comps) +
                  " components (the document allows 1 to 4)");
         }
         expectWord("LOOKUP_TABLE");  // required after SCALARS; "default" or a table's name
         word("a lookup table name");
-        std::string what = "SCALARS '" + arr + "'";
+        std::string what = "SCALARS " + quoted(arr);
         if (pointData && (comps == 1 || comps == 3)) {
           readPointField(arr, static_cast<int>(comps), n, type, what);
         } else {
           skipArray(mulSat(n, comps), type, what);
-          skippedPointData("'" + arr + "' (SCALARS with " + std::to_string(comps) + " components)",
+          skippedPointData(quoted(arr) + " (SCALARS with " + std::to_string(comps) + " components)",
                            "tetspray keeps 1- and 3-component data only");
         }
       } else if (equalsIgnoreCase(kw, "VECTORS") || equalsIgnoreCase(kw, "NORMALS")) {
         std::string key(word("VECTORS"));
         std::string arr = percentDecode(word("a name"));
         const DataType& type = dataType("the data type");
-        std::string what = key + " '" + arr + "'";
+        std::string what = key + " " + quoted(arr);
         if (pointData) {
           readPointField(arr, 3, n, type, what);
         } else {
@@ -705,37 +700,38 @@ class VtkLegacyReader {
         std::string arr = percentDecode(word("a TENSORS name"));
         const DataType& type = dataType("the TENSORS data type");
         uint64_t comps = equalsIgnoreCase(key, "TENSORS") ? 9 : 6;  // TENSORS6: symmetric form
-        skipArray(mulSat(n, comps), type, key + " '" + arr + "'");
-        skippedPointData("'" + arr + "' (" + key + ")", "tetspray keeps scalars and vectors only");
+        skipArray(mulSat(n, comps), type, key + " " + quoted(arr));
+        skippedPointData(quoted(arr) + " (" + key + ")", "tetspray keeps scalars and vectors only");
       } else if (equalsIgnoreCase(kw, "TEXTURE_COORDINATES")) {
         word("TEXTURE_COORDINATES");
         std::string arr = percentDecode(word("a TEXTURE_COORDINATES name"));
         uint64_t dim = count("the texture dimension");
         if (dim < 1 || dim > 3)
-          fail("TEXTURE_COORDINATES '" + arr + "' has dimension " + std::to_string(dim) +
+          fail("TEXTURE_COORDINATES " + quoted(arr) + " has dimension " + std::to_string(dim) +
                " (the document allows 1 to 3)");
         const DataType& type = dataType("the TEXTURE_COORDINATES data type");
-        skipArray(mulSat(n, dim), type, "TEXTURE_COORDINATES '" + arr + "'");
-        skippedPointData("'" + arr + "' (TEXTURE_COORDINATES)", "texture coordinates are not kept");
+        skipArray(mulSat(n, dim), type, "TEXTURE_COORDINATES " + quoted(arr));
+        skippedPointData(quoted(arr) + " (TEXTURE_COORDINATES)",
+                         "texture coordinates are not kept");
       } else if (equalsIgnoreCase(kw, "COLOR_SCALARS")) {
         word("COLOR_SCALARS");
         std::string arr = percentDecode(word("a COLOR_SCALARS name"));
         uint64_t values = count("the COLOR_SCALARS value count");
-        skipArray(mulSat(n, values), binary_ ? kUChar : kFloat, "COLOR_SCALARS '" + arr + "'");
-        skippedPointData("'" + arr + "' (COLOR_SCALARS)", "colors are not kept");
+        skipArray(mulSat(n, values), binary_ ? kUChar : kFloat, "COLOR_SCALARS " + quoted(arr));
+        skippedPointData(quoted(arr) + " (COLOR_SCALARS)", "colors are not kept");
       } else if (equalsIgnoreCase(kw, "LOOKUP_TABLE")) {
         // A table of its own: "LOOKUP_TABLE name size" with size RGBA entries.
         word("LOOKUP_TABLE");
         std::string table = percentDecode(word("a lookup table name"));
         uint64_t size = count("the lookup table size");
-        skipArray(mulSat(size, 4), binary_ ? kUChar : kFloat, "LOOKUP_TABLE '" + table + "'");
+        skipArray(mulSat(size, 4), binary_ ? kUChar : kFloat, "LOOKUP_TABLE " + quoted(table));
       } else if (equalsIgnoreCase(kw, "GLOBAL_IDS") || equalsIgnoreCase(kw, "PEDIGREE_IDS") ||
                  equalsIgnoreCase(kw, "EDGE_FLAGS")) {
         std::string key(word("GLOBAL_IDS"));
         std::string arr = percentDecode(word("a name"));
         const DataType& type = dataType("the data type");
-        skipArray(n, type, key + " '" + arr + "'");
-        skippedPointData("'" + arr + "' (" + key + ")", "ids are not kept");
+        skipArray(n, type, key + " " + quoted(arr));
+        skippedPointData(quoted(arr) + " (" + key + ")", "ids are not kept");
       } else if (equalsIgnoreCase(kw, "FIELD")) {
         word("FIELD");
         readFieldData(pointData, n, section);
@@ -766,7 +762,7 @@ class VtkLegacyReader {
       uint64_t comps = count("the FIELD array component count");
       uint64_t num = count("the FIELD array tuple count");
       const DataType& type = dataType("the FIELD array data type");
-      std::string what = "FIELD array '" + arr + "'";
+      std::string what = "FIELD array " + quoted(arr);
       if (pointData && num != tuples)
         fail(what + " has " + std::to_string(num) + " tuples, but " + section + " declares " +
              std::to_string(tuples));
@@ -775,7 +771,7 @@ class VtkLegacyReader {
       } else {
         skipArray(mulSat(comps, num), type, what);
         if (pointData)
-          note("point data '" + arr + "' (FIELD array with " + std::to_string(comps) +
+          note("point data " + quoted(arr) + " (FIELD array with " + std::to_string(comps) +
                " components) skipped: tetspray keeps 1- and 3-component data only");
       }
       skipOptionalMetadata();

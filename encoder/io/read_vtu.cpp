@@ -29,6 +29,7 @@
 #include "encoder/io/base64.h"
 #include "encoder/io/byte_cursor.h"
 #include "encoder/io/mesh_io.h"
+#include "encoder/io/quote.h"
 #include "encoder/io/text_cursor.h"
 #include "encoder/io/xml_lite.h"
 
@@ -315,7 +316,7 @@ class VtuReader {
     throw MeshIoError(name_ + ": byte offset " + std::to_string(offset) + ": " + message);
   }
   static std::string label(const ArrayDesc& a) {
-    return "DataArray '" + a.name + "' (line " + std::to_string(a.line) + ")";
+    return "DataArray " + quoted(a.name) + " (line " + std::to_string(a.line) + ")";
   }
   // Where value `k` of `a` is, as a message prefix: the line for ASCII, the byte offset for raw
   // uncompressed data, else the line of the <DataArray> tag.
@@ -350,8 +351,8 @@ class VtuReader {
                "this is a parallel .pvtu index (type=\"PUnstructuredGrid\"); read the "
                ".vtu piece files it names instead");
     if (*type != "UnstructuredGrid")
-      failLine(tag.line, "this is a VTK XML '" + *type +
-                             "' file; tetspray reads only type=\"UnstructuredGrid\" (.vtu)");
+      failLine(tag.line, "this is a VTK XML " + quoted(*type) +
+                             " file; tetspray reads only type=\"UnstructuredGrid\" (.vtu)");
     if (const std::string* v = tag.find("version")) {
       if (*v != "0.1" && *v != "1.0" && *v != "2.0" && *v != "2.1" && *v != "2.2")
         result_.stats.notes.push_back("VTKFile version \"" + *v +
@@ -361,14 +362,14 @@ class VtuReader {
       if (*bo == "BigEndian")
         bigEndian_ = true;
       else if (*bo != "LittleEndian")
-        failLine(tag.line, "byte_order must be LittleEndian or BigEndian, got '" + *bo + "'");
+        failLine(tag.line, "byte_order must be LittleEndian or BigEndian, got " + quoted(*bo));
     }
     swap_ = bigEndian_ != hostBigEndian();
     if (const std::string* ht = tag.find("header_type")) {
       if (*ht == "UInt64")
         headerSize_ = 8;
       else if (*ht != "UInt32")
-        failLine(tag.line, "header_type must be UInt32 or UInt64, got '" + *ht + "'");
+        failLine(tag.line, "header_type must be UInt32 or UInt64, got " + quoted(*ht));
     }
     if (const std::string* c = tag.find("compressor")) {
       compressor_ = *c;
@@ -389,17 +390,19 @@ class VtuReader {
     if (const std::string* n = tag.find("Name")) a.name = *n;
     const std::string* type = tag.find("type");
     if (!type)
-      failLine(tag.line, "<DataArray" + (a.name.empty() ? "" : " Name=\"" + a.name + "\"") +
+      failLine(tag.line, "<DataArray" +
+                             (a.name.empty() ? "" : " Name=\"" + printable(a.name) + "\"") +
                              "> has no type attribute");
     a.typeName = *type;
     a.scalar = findScalar(*type);
     if (const std::string* nc = tag.find("NumberOfComponents")) {
       if (!parseUnsigned(*nc, a.components) || a.components == 0 || a.components > 4096)
         failLine(tag.line,
-                 "expected NumberOfComponents to be an integer from 1 to 4096, got '" + *nc + "'");
+                 "expected NumberOfComponents to be an integer from 1 to 4096, got " + quoted(*nc));
     }
     const std::string* format = tag.find("format");
-    if (!format) failLine(tag.line, "<DataArray Name=\"" + a.name + "\"> has no format attribute");
+    if (!format)
+      failLine(tag.line, "<DataArray Name=\"" + printable(a.name) + "\"> has no format attribute");
     if (*format == "ascii") {
       a.encoding = Encoding::Ascii;
     } else if (*format == "binary") {
@@ -408,10 +411,10 @@ class VtuReader {
       a.encoding = Encoding::Appended;
       const std::string* off = tag.find("offset");
       if (!off || !parseUnsigned(*off, a.offset))
-        failLine(tag.line, "format=\"appended\" DataArray '" + a.name +
-                               "' needs an offset attribute holding a non-negative integer");
+        failLine(tag.line, "format=\"appended\" DataArray " + quoted(a.name) +
+                               " needs an offset attribute holding a non-negative integer");
     } else {
-      failLine(tag.line, "format must be ascii, binary or appended, got '" + *format + "'");
+      failLine(tag.line, "format must be ascii, binary or appended, got " + quoted(*format));
     }
     return a;
   }
@@ -421,8 +424,8 @@ class VtuReader {
     if (!v) failLine(tag.line, std::string("<Piece> has no ") + attr + " attribute");
     uint64_t n;
     if (!parseUnsigned(*v, n))
-      failLine(tag.line,
-               std::string("expected ") + attr + " to be a non-negative integer, got '" + *v + "'");
+      failLine(tag.line, std::string("expected ") + attr + " to be a non-negative integer, got " +
+                             quoted(*v));
     return n;
   }
 
@@ -432,7 +435,7 @@ class VtuReader {
     if (!sc.next(tag)) failLine(sc.line(), "no XML element found: not a VTK XML file");
     if (tag.closing || tag.name != "VTKFile")
       failLine(tag.line, "expected <VTKFile> as the root element, got <" +
-                             std::string(tag.closing ? "/" : "") + tag.name + ">");
+                             std::string(tag.closing ? "/" : "") + printable(tag.name) + ">");
     parseVtkFile(tag);
     if (tag.selfClosing) failLine(tag.line, "<VTKFile/> is empty");
     struct Open {
@@ -444,8 +447,8 @@ class VtuReader {
     bool sawGrid = false;
     while (true) {
       if (!sc.next(tag))
-        failLine(sc.line(), "the file ends inside <" + stack.back().name + "> (opened on line " +
-                                std::to_string(stack.back().line) + ")");
+        failLine(sc.line(), "the file ends inside <" + printable(stack.back().name) +
+                                "> (opened on line " + std::to_string(stack.back().line) + ")");
       if (pending) {
         pending->textBegin = sc.textBegin();
         pending->textEnd = sc.textEnd();
@@ -453,9 +456,10 @@ class VtuReader {
       }
       if (tag.closing) {
         if (tag.name != stack.back().name)
-          failLine(tag.line, "expected </" + stack.back().name + "> (for the <" +
-                                 stack.back().name + "> on line " +
-                                 std::to_string(stack.back().line) + "), got </" + tag.name + ">");
+          failLine(tag.line, "expected </" + printable(stack.back().name) + "> (for the <" +
+                                 printable(stack.back().name) + "> on line " +
+                                 std::to_string(stack.back().line) + "), got </" +
+                                 printable(tag.name) + ">");
         stack.pop_back();
         if (stack.empty()) break;  // </VTKFile>
         continue;
@@ -503,8 +507,8 @@ class VtuReader {
                                                                     : nullptr;
           if (slot) {  // others (faces, faceoffsets of polyhedra) are not needed
             if (*slot)
-              failLine(tag.line, "<Cells> has a second DataArray named '" + a.name +
-                                     "' (the first is on line " + std::to_string((*slot)->line) +
+              failLine(tag.line, "<Cells> has a second DataArray named " + quoted(a.name) +
+                                     " (the first is on line " + std::to_string((*slot)->line) +
                                      ")");
             stored = &slot->emplace(std::move(a));
           }
@@ -531,7 +535,7 @@ class VtuReader {
     } else if (*enc == "base64") {
       appendedBase64_ = true;
     } else {
-      failLine(tag.line, "AppendedData encoding must be raw or base64, got '" + *enc + "'");
+      failLine(tag.line, "AppendedData encoding must be raw or base64, got " + quoted(*enc));
     }
     if (tag.selfClosing) failLine(tag.line, "<AppendedData/> is empty");
     // "The appended data section begins with the first character after the underscore."
@@ -577,7 +581,8 @@ class VtuReader {
     auto checkTotal = [&](uint64_t total, size_t at) {
       if (total != want && total != alt)
         failAt(at, arr + " holds " + std::to_string(total) + " bytes, but it should hold " +
-                       ex.why + " " + a.typeName + " values (" + std::to_string(want) + " bytes)");
+                       ex.why + " " + printable(a.typeName) + " values (" + std::to_string(want) +
+                       " bytes)");
     };
     std::string header;
     const size_t headerAt = src.fileOffset();
@@ -733,7 +738,8 @@ class VtuReader {
   }
 
   std::vector<double> readReals(ArrayDesc& a, const Expected& ex) {
-    if (!a.scalar) failLine(a.line, label(a) + " has type '" + a.typeName + "', not a number type");
+    if (!a.scalar)
+      failLine(a.line, label(a) + " has type " + quoted(a.typeName) + ", not a number type");
     noteEncoding(a);
     std::vector<double> v;
     if (a.encoding == Encoding::Ascii) {
@@ -753,7 +759,7 @@ class VtuReader {
 
   IntArray readInts(ArrayDesc& a, const Expected& ex) {
     if (!a.scalar || !a.scalar->integer)
-      failLine(a.line, label(a) + " has type '" + a.typeName + "', expected an integer type");
+      failLine(a.line, label(a) + " has type " + quoted(a.typeName) + ", expected an integer type");
     noteEncoding(a);
     if (a.encoding == Encoding::Ascii) {
       return IntArray(readAscii<int64_t>(a, ex, [&](TextCursor& tc, size_t i) {
@@ -788,12 +794,12 @@ class VtuReader {
     readCells(p, mesh, base);
     for (ArrayDesc& a : p.pointData) {
       if (!a.scalar) {
-        result_.stats.notes.push_back("point data '" + a.name + "' skipped: type '" + a.typeName +
-                                      "' is not numeric");
+        result_.stats.notes.push_back("point data " + quoted(a.name) + " skipped: type " +
+                                      quoted(a.typeName) + " is not numeric");
         continue;
       }
       if (a.components != 1 && a.components != 3) {
-        result_.stats.notes.push_back("point data '" + a.name + "' skipped: it has " +
+        result_.stats.notes.push_back("point data " + quoted(a.name) + " skipped: it has " +
                                       std::to_string(a.components) +
                                       " components (tetspray keeps scalars and 3-vectors)");
         continue;
@@ -810,7 +816,7 @@ class VtuReader {
     }
     if (!p.cellData.empty()) {
       std::string names;
-      for (const std::string& n : p.cellData) names += (names.empty() ? "'" : ", '") + n + "'";
+      for (const std::string& n : p.cellData) names += (names.empty() ? "" : ", ") + quoted(n);
       result_.stats.notes.push_back("cell data skipped: " + names);
     }
     return fields;
@@ -826,8 +832,8 @@ class VtuReader {
     for (int i = 0; i < 3; ++i)
       if (!*slots[i])
         failLine(where, std::string(p.cellsLine ? "<Cells>" : "<Piece> (which has no <Cells>)") +
-                            " has no DataArray named '" + names[i] + "', but NumberOfCells is " +
-                            std::to_string(nc));
+                            " has no DataArray named " + quoted(names[i]) +
+                            ", but NumberOfCells is " + std::to_string(nc));
     ArrayDesc &connA = *p.connectivity, &offA = *p.offsets, &typeA = *p.types;
     const std::string ncs = "NumberOfCells = " + std::to_string(nc);
     IntArray offsets = readInts(offA, {nc, nc + 1, ncs});
@@ -915,8 +921,8 @@ class VtuReader {
       }
       if (!everywhere) {
         noted.push_back(f.name);
-        result_.stats.notes.push_back("point data '" + f.name +
-                                      "' skipped: not every piece has it");
+        result_.stats.notes.push_back("point data " + quoted(f.name) +
+                                      " skipped: not every piece has it");
         continue;
       }
       Field merged = std::move(f);
@@ -935,8 +941,8 @@ class VtuReader {
       for (const Field& g : pieceFields[p])
         if (g.components != 0 && std::find(noted.begin(), noted.end(), g.name) == noted.end()) {
           noted.push_back(g.name);
-          result_.stats.notes.push_back("point data '" + g.name +
-                                        "' skipped: not every piece has it");
+          result_.stats.notes.push_back("point data " + quoted(g.name) +
+                                        " skipped: not every piece has it");
         }
     if (pieces_.size() > 1)
       result_.stats.notes.push_back(std::to_string(pieces_.size()) +

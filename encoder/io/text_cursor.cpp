@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "encoder/io/quote.h"
 namespace tetspray::io {
 
 namespace {
@@ -12,10 +13,7 @@ bool isSpace(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
 }
 std::string shown(std::string_view t) {
-  if (t.empty()) return "end of file";
-  std::string s(t.substr(0, 40));
-  if (t.size() > 40) s += "...";
-  return "'" + s + "'";
+  return t.empty() ? "end of file" : quoted(t);
 }
 }  // namespace
 

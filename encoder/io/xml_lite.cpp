@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "encoder/io/mesh_io.h"
+#include "encoder/io/quote.h"
 
 namespace tetspray::io::xml {
 
@@ -189,7 +190,8 @@ void Scanner::parseTag(Tag& tag) {
   tag.name.assign(data_.substr(nameStart, p - nameStart));
   while (true) {
     while (p < n && isSpace(data_[p])) ++p;
-    if (p >= n) fail(tag.line, "tag <" + tag.name + " is not closed before the end of the file");
+    if (p >= n)
+      fail(tag.line, "tag <" + printable(tag.name) + " is not closed before the end of the file");
     char c = data_[p];
     if (c == '>') {
       ++p;
@@ -200,25 +202,27 @@ void Scanner::parseTag(Tag& tag) {
       p += 2;
       break;
     }
-    if (tag.closing) fail(lineAt(p), "expected '>' to end </" + tag.name + ">");
+    if (tag.closing) fail(lineAt(p), "expected '>' to end </" + printable(tag.name) + ">");
     size_t attrStart = p;
     while (p < n && !isNameEnd(data_[p]) && data_[p] != '"' && data_[p] != '\'') ++p;
     if (p == attrStart)
-      fail(lineAt(p), std::string("unexpected character '") + c + "' in tag <" + tag.name + ">");
+      fail(lineAt(p), "unexpected character " + quoted(std::string_view(&c, 1)) + " in tag <" +
+                          printable(tag.name) + ">");
     Attribute attr;
     attr.name.assign(data_.substr(attrStart, p - attrStart));
     while (p < n && isSpace(data_[p])) ++p;
     if (p >= n || data_[p] != '=')
-      fail(lineAt(p), "expected '=' after attribute '" + attr.name + "' in <" + tag.name + ">");
+      fail(lineAt(p), "expected '=' after attribute " + quoted(attr.name) + " in <" +
+                          printable(tag.name) + ">");
     ++p;
     while (p < n && isSpace(data_[p])) ++p;
     if (p >= n || (data_[p] != '"' && data_[p] != '\''))
-      fail(lineAt(p),
-           "expected a quoted value for attribute '" + attr.name + "' in <" + tag.name + ">");
+      fail(lineAt(p), "expected a quoted value for attribute " + quoted(attr.name) + " in <" +
+                          printable(tag.name) + ">");
     char quote = data_[p++];
     size_t close = data_.find(quote, p);
     if (close == std::string_view::npos)
-      fail(lineAt(p), "value of attribute '" + attr.name + "' in <" + tag.name +
+      fail(lineAt(p), "value of attribute " + quoted(attr.name) + " in <" + printable(tag.name) +
                           "> is not closed before the end of the file");
     // Some writers (VTK 9.1's among them) put names into attributes unescaped, quotes included:
     // Name="a "b" c". A quote after which the tag cannot go on is then taken as part of the
