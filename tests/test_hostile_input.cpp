@@ -183,6 +183,11 @@ std::vector<BadFile> badFiles() {
                          kNasty + "\n0 0 0\n"},
       {"type.vtu", "<VTKFile type=\"" + kNasty + "\" version=\"1.0\">\n</VTKFile>\n"},
       {"tag.vtu", "<VTKFile type=\"UnstructuredGrid\">\n<" + kNasty + ">\n"},
+      {"compressor.vtu",
+       "<VTKFile type=\"UnstructuredGrid\" compressor=\"" + kNasty +
+           "\"><UnstructuredGrid><Piece NumberOfPoints=\"1\" NumberOfCells=\"0\"><Points>"
+           "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"binary\">AAAA"
+           "</DataArray></Points></Piece></UnstructuredGrid></VTKFile>\n"},
       {"array.vtu",
        "<VTKFile type=\"UnstructuredGrid\"><UnstructuredGrid><Piece NumberOfPoints=\"1\" "
        "NumberOfCells=\"0\"><Points><DataArray type=\"" +

@@ -355,7 +355,7 @@ class VtuReader {
                              " file; tetspray reads only type=\"UnstructuredGrid\" (.vtu)");
     if (const std::string* v = tag.find("version")) {
       if (*v != "0.1" && *v != "1.0" && *v != "2.0" && *v != "2.1" && *v != "2.2")
-        result_.stats.notes.push_back("VTKFile version \"" + *v +
+        result_.stats.notes.push_back("VTKFile version \"" + printable(*v) +
                                       "\" is not one tetspray knows; read as version 2.2");
     }
     if (const std::string* bo = tag.find("byte_order")) {
@@ -685,7 +685,7 @@ class VtuReader {
 
   std::string readBinary(ArrayDesc& a, const Expected& ex) {
     if (compression_ == Compression::Unsupported)
-      failLine(vtkFileLine_, "compressor \"" + compressor_ +
+      failLine(vtkFileLine_, "compressor \"" + printable(compressor_) +
                                  "\" is not supported: tetspray reads vtkZLibDataCompressor or "
                                  "uncompressed binary data (needed for " +
                                  label(a) + ")");
