@@ -1,0 +1,175 @@
+// libFuzzer target: small mesh -> encode -> decode -> the same mesh.
+//
+// The input describes the mesh: a grid of up to 4 x 4 x 4 cubes, each present or not (so the
+// mesh can be several pieces, or cubes touching only at an edge or a corner: pinched vertices),
+// each cube cut into six tets, vertices moved by small offsets (which may turn tets over; the
+// reader's repair flips them back, giving overlapping tets, as broken input files do), an
+// optional scalar field, and the encoder's options. A mesh that validate() accepts must encode,
+// and the stream must decode completely to the input's tets on the input's quantized positions.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "decoder/decoder.h"
+#include "encoder/encode.h"
+#include "encoder/io/mesh_io.h"
+#include "fuzz/fuzz_check.h"
+
+namespace {
+
+using namespace tetspray;
+
+// Reads the input front to back; zeros once it runs out.
+class Bytes {
+ public:
+  Bytes(const uint8_t* d, size_t n) : d_(d), n_(n) {}
+  uint8_t next() { return at_ < n_ ? d_[at_++] : 0; }
+  bool bit() {
+    if (bits_ == 0) {
+      cur_ = next();
+      bits_ = 8;
+    }
+    --bits_;
+    return (cur_ >> bits_) & 1;
+  }
+
+ private:
+  const uint8_t* d_;
+  size_t n_, at_ = 0;
+  uint8_t cur_ = 0;
+  int bits_ = 0;
+};
+
+template <typename T>
+std::array<T, 4> canonicalOriented(std::array<T, 4> t) {
+  const size_t m = size_t(std::min_element(t.begin(), t.end()) - t.begin());
+  if (m == 1) t = {t[1], t[0], t[3], t[2]};
+  if (m == 2) t = {t[2], t[3], t[0], t[1]};
+  if (m == 3) t = {t[3], t[2], t[1], t[0]};
+  while (t[2] < t[1] || t[3] < t[1]) t = {t[0], t[2], t[3], t[1]};
+  return t;
+}
+
+using Q = std::array<uint32_t, 3>;
+
+// The encoder's quantization (encoder/encode.cpp): nearest level in the bounding box.
+std::vector<Q> quantize(const TetMesh& m, unsigned bits) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (const Vec3& p : m.positions)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  const double steps = double((uint64_t(1) << bits) - 1);
+  std::vector<Q> q(m.vertexCount());
+  for (size_t v = 0; v < q.size(); ++v)
+    for (int k = 0; k < 3; ++k) {
+      const double range = hi[k] - lo[k];
+      q[v][k] = range > 0 ? uint32_t(std::llround((m.positions[v][k] - lo[k]) / range * steps)) : 0;
+    }
+  return q;
+}
+
+// The tets as sorted, canonically rotated quadruples of quantized positions.
+std::vector<std::array<Q, 4>> positionTets(const std::vector<Tet>& tets, const std::vector<Q>& q) {
+  std::vector<std::array<Q, 4>> out;
+  out.reserve(tets.size());
+  for (const Tet& t : tets)
+    out.push_back(canonicalOriented(std::array<Q, 4>{q[t[0]], q[t[1]], q[t[2]], q[t[3]]}));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TetMesh gridMesh(Bytes& in, uint32_t n[3], bool withField) {
+  const uint32_t vx = n[0] + 1, vy = n[1] + 1, vz = n[2] + 1;
+  auto vid = [&](uint32_t i, uint32_t j, uint32_t k) { return (k * vy + j) * vx + i; };
+  TetMesh m;
+  m.positions.resize(size_t(vx) * vy * vz);
+  static const int kPerms[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1},
+                                   {1, 0, 2}, {0, 2, 1}, {2, 1, 0}};
+  for (uint32_t k = 0; k < n[2]; ++k)
+    for (uint32_t j = 0; j < n[1]; ++j)
+      for (uint32_t i = 0; i < n[0]; ++i) {
+        if (!in.bit()) continue;
+        for (int p = 0; p < 6; ++p) {
+          uint32_t c[3] = {i, j, k};
+          Tet t;
+          t[0] = vid(c[0], c[1], c[2]);
+          for (int s = 0; s < 3; ++s) {
+            ++c[kPerms[p][s]];
+            t[s + 1] = vid(c[0], c[1], c[2]);
+          }
+          if (p >= 3) std::swap(t[2], t[3]);  // odd permutations: keep the orientation positive
+          m.tets.push_back(t);
+        }
+      }
+  for (uint32_t k = 0; k < vz; ++k)
+    for (uint32_t j = 0; j < vy; ++j)
+      for (uint32_t i = 0; i < vx; ++i) {
+        const double c[3] = {double(i), double(j), double(k)};
+        Vec3& p = m.positions[vid(i, j, k)];
+        for (int a = 0; a < 3; ++a) p[a] = c[a] + (int8_t(in.next()) / 128.0) * 0.45;
+      }
+  if (withField) {
+    Field f;
+    f.name = "f";
+    f.components = 1;
+    for (size_t v = 0; v < m.positions.size(); ++v) f.values.push_back(float(in.next()) - 100.0f);
+    m.fields.push_back(std::move(f));
+  }
+  return m;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  Bytes in(data, size);
+  uint32_t n[3];
+  for (uint32_t& x : n) x = 1 + in.next() % 4;
+  const uint8_t flags = in.next();
+  EncodeOptions opt;
+  opt.paper = flags & 1;
+  opt.keepOrder = flags & 2;
+  const bool withField = flags & 4;
+  const uint32_t baseChoice = (flags >> 3) & 3;
+  opt.baseVertices = baseChoice == 0 ? 0 : baseChoice == 1 ? 4 : 4 + in.next() % 60;
+  opt.coordBits = 8 + in.next() % 17;
+
+  io::ReadResult r;
+  r.mesh = gridMesh(in, n, withField);
+  if (r.mesh.tets.empty()) return 0;
+  try {
+    io::finishMesh("fuzz-input", r);  // drops the vertices of absent cubes, flips inverted tets
+  } catch (const io::MeshIoError&) {
+    return 0;
+  }
+  const TetMesh& m = r.mesh;
+  if (!validate(m).ok()) return 0;  // e.g. a flat tet; the encoder refuses those by design
+
+  EncodeReport rep;
+  std::string stream;
+  try {
+    stream = encodeMesh(m, opt, &rep);
+  } catch (const std::exception& e) {
+    FUZZ_CHECK(false, "encodeMesh threw on a valid mesh: %s", e.what());
+  }
+  Decoder d;
+  const DecodeStatus st = d.append(reinterpret_cast<const uint8_t*>(stream.data()), stream.size());
+  if (rep.degenerateAfterQuantization > 0) return 0;  // flat at these bits: no promise on levels
+  FUZZ_CHECK(st == DecodeStatus::Complete, "the encoder's stream does not decode: %s",
+             d.errorMessage().c_str());
+  FUZZ_CHECK(d.vertexCount() == m.vertexCount() && d.tetCount() == m.tetCount(),
+             "decoded %zu vertices / %zu tets, encoded %zu / %zu", size_t(d.vertexCount()),
+             size_t(d.tetCount()), m.vertexCount(), m.tetCount());
+  const std::vector<Q> qin = quantize(m, opt.coordBits);
+  std::vector<Q> qout;
+  for (const auto& p : d.quantizedPositions()) qout.push_back({p[0], p[1], p[2]});
+  if (opt.keepOrder) {
+    const std::vector<uint32_t>& perm = d.permutation();
+    FUZZ_CHECK(perm.size() == m.vertexCount(), "permutation of %zu", perm.size());
+    for (size_t i = 0; i < perm.size(); ++i)
+      FUZZ_CHECK(perm[i] < qin.size() && qout[i] == qin[perm[i]], "vertex %zu moved", i);
+  }
+  FUZZ_CHECK(positionTets(d.tets(), qout) == positionTets(m.tets, qin),
+             "the decoded tets are not the input's");
+  return 0;
+}
