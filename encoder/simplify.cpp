@@ -339,93 +339,84 @@ class Simplifier {
 
   // The link of a vertex must be a sphere (interior) or a disc (boundary) for its split to be
   // codable as a walk: consistently oriented (every directed edge in one triangle at most, as the
-  // decoder's buildLink() demands), every link vertex surrounded by a single fan (a fan per
-  // vertex and Euler's formula alone would let through two discs sharing a vertex), connected,
-  // Euler characteristic 2 or 1. A valid input can still have vertices that fail this (pinched
+  // decoder's buildLink() demands), every link vertex surrounded by a single fan (Euler's formula
+  // alone lets through two discs sharing a vertex, or two spheres sharing two), connected, Euler
+  // characteristic 2 or 1. A valid input can still have vertices that fail this (pinched
   // vertices, overlapping tets); they are simply never collapsed.
   bool manifoldVertex(uint32_t v) const {
+    // The link's directed edges a -> b, each with the third vertex c of its triangle (a, b, c):
+    // sorted, the edges out of a are a's fan, one arc b -> c per triangle at a.
+    std::vector<std::pair<uint64_t, uint32_t>>& directed = mvDirected_;
     std::vector<uint32_t>& verts = mvVerts_;
-    std::vector<uint64_t>& edges = mvEdges_;
-    std::vector<std::array<uint32_t, 3>>& arcs = mvArcs_;  // (centre, from, to) around each
+    directed.clear();
     verts.clear();
-    edges.clear();
-    arcs.clear();
     const size_t triangles = vt_[v].size();
     for (uint32_t t : vt_[v]) {
       const Tet& tet = tets_[t];
       int k = 0;
       while (tet[k] != v) ++k;
       const Tri f = tetFace(tet, k);  // outward from the tet, the orientation buildLink() uses
-      for (int e = 0; e < 3; ++e) {
-        const uint32_t a = f[e], b = f[(e + 1) % 3], c = f[(e + 2) % 3];
-        edges.push_back((uint64_t(a) << 32) | b);  // directed
-        arcs.push_back({a, b, c});
-        verts.push_back(a);
-      }
+      for (int e = 0; e < 3; ++e)
+        directed.push_back({(uint64_t(f[e]) << 32) | f[(e + 1) % 3], f[(e + 2) % 3]});
     }
-    std::sort(edges.begin(), edges.end());
-    if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
-    bool border = false;
-    for (uint64_t e : edges)
-      if (!std::binary_search(edges.begin(), edges.end(), (e << 32) | (e >> 32))) border = true;
-    if (!singleFans(arcs)) return false;
-    for (uint64_t& e : edges) e = pack(uint32_t(e >> 32), uint32_t(e));
-    sortUnique(edges);
-    sortUnique(verts);
-    const long chi = long(verts.size()) - long(edges.size()) + long(triangles);
-    if (chi != (border ? 1 : 2)) return false;
+    std::sort(directed.begin(), directed.end());
+    auto find = [&](size_t lo, size_t hi, uint64_t key) {
+      auto it = std::lower_bound(directed.begin() + ptrdiff_t(lo), directed.begin() + ptrdiff_t(hi),
+                                 std::pair<uint64_t, uint32_t>{key, 0});
+      return it != directed.begin() + ptrdiff_t(hi) && it->first == key
+                 ? size_t(it - directed.begin())
+                 : hi;
+    };
+    size_t borderEdges = 0;
+    for (size_t i = 0; i < directed.size();) {
+      const uint32_t a = uint32_t(directed[i].first >> 32);
+      size_t j = i;
+      while (j < directed.size() && uint32_t(directed[j].first >> 32) == a) ++j;
+      verts.push_back(a);
+      // a's fan: arcs b -> c for each edge a -> b. An arc starts an open fan where b -> a is
+      // missing (a border edge); the walk from there (or from anywhere, for a closed fan) must
+      // take in every arc.
+      size_t start = i, starts = 0;
+      for (size_t k = i; k < j; ++k) {
+        if (k > i && directed[k].first == directed[k - 1].first) return false;  // two on one side
+        const uint32_t b = uint32_t(directed[k].first);
+        if (find(0, directed.size(), (uint64_t(b) << 32) | a) == directed.size())
+          start = k, ++starts, ++borderEdges;
+      }
+      if (starts > 1) return false;
+      size_t steps = 1;
+      for (size_t k = start; steps <= j - i; ++steps) {
+        const uint32_t c = directed[k].second;
+        if (c == uint32_t(directed[start].first)) break;  // the fan closed
+        k = find(i, j, (uint64_t(a) << 32) | c);
+        if (k == j) break;  // the open fan ended
+      }
+      if (steps != j - i) return false;
+      i = j;
+    }
+    // Every directed edge is in one triangle; an undirected one in two, or in one on the border.
+    const size_t edges = (directed.size() + borderEdges) / 2;
+    const long chi = long(verts.size()) - long(edges) + long(triangles);
+    if (chi != (borderEdges ? 1 : 2)) return false;
     // Connected: union-find over the link's vertices.
     std::vector<uint32_t> parent(verts.size());
     std::iota(parent.begin(), parent.end(), 0u);
     auto idx = [&](uint32_t x) {
       return uint32_t(std::lower_bound(verts.begin(), verts.end(), x) - verts.begin());
     };
-    auto find = [&](uint32_t x) {
+    auto root = [&](uint32_t x) {
       while (parent[x] != x) x = parent[x] = parent[parent[x]];
       return x;
     };
     size_t comps = verts.size();
-    for (uint64_t e : edges) {
-      uint32_t a = find(idx(uint32_t(e >> 32))), b = find(idx(uint32_t(e)));
+    for (const auto& e : directed) {
+      uint32_t a = root(idx(uint32_t(e.first >> 32))), b = root(idx(uint32_t(e.first)));
       if (a != b) {
         parent[a] = b;
         --comps;
       }
     }
     return comps == 1;
-  }
-
-  // True when, around every link vertex, the arcs (from -> to, one per triangle at it) chain
-  // into one path or one cycle. Directed edges are known to be unique, so each vertex starts and
-  // ends at most one arc per centre; more than one chain means a pinched link.
-  static bool singleFans(std::vector<std::array<uint32_t, 3>>& arcs) {
-    std::sort(arcs.begin(), arcs.end());
-    std::vector<uint32_t> tos;
-    for (size_t i = 0; i < arcs.size();) {
-      size_t j = i;
-      while (j < arcs.size() && arcs[j][0] == arcs[i][0]) ++j;
-      // A chain starts where no arc ends; a cycle may start anywhere.
-      tos.clear();
-      for (size_t k = i; k < j; ++k) tos.push_back(arcs[k][2]);
-      std::sort(tos.begin(), tos.end());
-      uint32_t start = arcs[i][1];
-      size_t starts = 0;
-      for (size_t k = i; k < j; ++k)
-        if (!std::binary_search(tos.begin(), tos.end(), arcs[k][1])) start = arcs[k][1], ++starts;
-      if (starts > 1) return false;
-      size_t steps = 0;
-      for (uint32_t x = start; steps <= j - i;) {
-        auto it = std::lower_bound(arcs.begin() + ptrdiff_t(i), arcs.begin() + ptrdiff_t(j),
-                                   std::array<uint32_t, 3>{arcs[i][0], x, 0});
-        if (it == arcs.begin() + ptrdiff_t(j) || (*it)[1] != x) break;
-        ++steps;
-        x = (*it)[2];
-        if (x == start) break;
-      }
-      if (steps != j - i) return false;
-      i = j;
-    }
-    return true;
   }
 
   // manifoldVertex() remembered until the vertex's star changes.
@@ -625,8 +616,7 @@ class Simplifier {
   mutable std::vector<std::pair<uint64_t, uint32_t>> faceScratch_;
   mutable std::vector<Tri> bfScratch_;
   mutable std::vector<uint32_t> mvVerts_;
-  mutable std::vector<uint64_t> mvEdges_;
-  mutable std::vector<std::array<uint32_t, 3>> mvArcs_;
+  mutable std::vector<std::pair<uint64_t, uint32_t>> mvDirected_;
 };
 
 }  // namespace
