@@ -334,41 +334,79 @@ class Simplifier {
   }
 
   // The link of a vertex must be a sphere (interior) or a disc (boundary) for its split to be
-  // codable as a walk: connected, every edge in at most two triangles, Euler characteristic 2
-  // or 1.
+  // codable as a walk: consistently oriented (every directed edge in one triangle at most, as the
+  // decoder's buildLink() demands), every link vertex surrounded by a single fan (Euler's formula
+  // alone lets through two discs sharing a vertex, or two spheres sharing two), connected, Euler
+  // characteristic 2 or 1. A valid input can still have vertices that fail this (pinched
+  // vertices, overlapping tets); they are simply never collapsed.
   bool manifoldVertex(uint32_t v) const {
+    // The link's directed edges a -> b, each with the third vertex c of its triangle (a, b, c):
+    // sorted, the edges out of a are a's fan, one arc b -> c per triangle at a.
+    std::vector<std::pair<uint64_t, uint32_t>>& directed = mvDirected_;
     std::vector<uint32_t>& verts = mvVerts_;
-    std::vector<uint64_t>& edges = mvEdges_;
+    directed.clear();
     verts.clear();
-    edges.clear();
     const size_t triangles = vt_[v].size();
-    addLinkTriangles(v, verts, edges);
-    std::sort(edges.begin(), edges.end());
-    bool border = false;
-    for (size_t i = 0; i < edges.size();) {
-      size_t j = i + 1;
-      while (j < edges.size() && edges[j] == edges[i]) ++j;
-      if (j - i > 2) return false;
-      if (j - i == 1) border = true;
+    for (uint32_t t : vt_[v]) {
+      const Tet& tet = tets_[t];
+      int k = 0;
+      while (tet[k] != v) ++k;
+      const Tri f = tetFace(tet, k);  // outward from the tet, the orientation buildLink() uses
+      for (int e = 0; e < 3; ++e)
+        directed.push_back({(uint64_t(f[e]) << 32) | f[(e + 1) % 3], f[(e + 2) % 3]});
+    }
+    std::sort(directed.begin(), directed.end());
+    auto find = [&](size_t lo, size_t hi, uint64_t key) {
+      auto it = std::lower_bound(directed.begin() + ptrdiff_t(lo), directed.begin() + ptrdiff_t(hi),
+                                 std::pair<uint64_t, uint32_t>{key, 0});
+      return it != directed.begin() + ptrdiff_t(hi) && it->first == key
+                 ? size_t(it - directed.begin())
+                 : hi;
+    };
+    size_t borderEdges = 0;
+    for (size_t i = 0; i < directed.size();) {
+      const uint32_t a = uint32_t(directed[i].first >> 32);
+      size_t j = i;
+      while (j < directed.size() && uint32_t(directed[j].first >> 32) == a) ++j;
+      verts.push_back(a);
+      // a's fan: arcs b -> c for each edge a -> b. An arc starts an open fan where b -> a is
+      // missing (a border edge); the walk from there (or from anywhere, for a closed fan) must
+      // take in every arc.
+      size_t start = i, starts = 0;
+      for (size_t k = i; k < j; ++k) {
+        if (k > i && directed[k].first == directed[k - 1].first) return false;  // two on one side
+        const uint32_t b = uint32_t(directed[k].first);
+        if (find(0, directed.size(), (uint64_t(b) << 32) | a) == directed.size())
+          start = k, ++starts, ++borderEdges;
+      }
+      if (starts > 1) return false;
+      size_t steps = 1;
+      for (size_t k = start; steps <= j - i; ++steps) {
+        const uint32_t c = directed[k].second;
+        if (c == uint32_t(directed[start].first)) break;  // the fan closed
+        k = find(i, j, (uint64_t(a) << 32) | c);
+        if (k == j) break;  // the open fan ended
+      }
+      if (steps != j - i) return false;
       i = j;
     }
-    sortUnique(edges);
-    sortUnique(verts);
-    const long chi = long(verts.size()) - long(edges.size()) + long(triangles);
-    if (chi != (border ? 1 : 2)) return false;
+    // Every directed edge is in one triangle; an undirected one in two, or in one on the border.
+    const size_t edges = (directed.size() + borderEdges) / 2;
+    const long chi = long(verts.size()) - long(edges) + long(triangles);
+    if (chi != (borderEdges ? 1 : 2)) return false;
     // Connected: union-find over the link's vertices.
     std::vector<uint32_t> parent(verts.size());
     std::iota(parent.begin(), parent.end(), 0u);
     auto idx = [&](uint32_t x) {
       return uint32_t(std::lower_bound(verts.begin(), verts.end(), x) - verts.begin());
     };
-    auto find = [&](uint32_t x) {
+    auto root = [&](uint32_t x) {
       while (parent[x] != x) x = parent[x] = parent[parent[x]];
       return x;
     };
     size_t comps = verts.size();
-    for (uint64_t e : edges) {
-      uint32_t a = find(idx(uint32_t(e >> 32))), b = find(idx(uint32_t(e)));
+    for (const auto& e : directed) {
+      uint32_t a = root(idx(uint32_t(e.first >> 32))), b = root(idx(uint32_t(e.first)));
       if (a != b) {
         parent[a] = b;
         --comps;
@@ -574,7 +612,7 @@ class Simplifier {
   mutable std::vector<std::pair<uint64_t, uint32_t>> faceScratch_;
   mutable std::vector<Tri> bfScratch_;
   mutable std::vector<uint32_t> mvVerts_;
-  mutable std::vector<uint64_t> mvEdges_;
+  mutable std::vector<std::pair<uint64_t, uint32_t>> mvDirected_;
 };
 
 }  // namespace
