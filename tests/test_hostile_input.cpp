@@ -175,6 +175,12 @@ std::vector<BadFile> badFiles() {
       {"header.mesh", kNasty + "\n"},
       {"section.mesh", "MeshVersionFormatted 2\nDimension 3\n" + kNasty + " 3\n"},
       {"vertex.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n1\n" + kNasty + " 0 0 1\n"},
+      {"repeated.mesh",
+       [] {
+         std::string s = "MeshVersionFormatted 2\nDimension 3\n";
+         for (int i = 0; i < 300; ++i) s += "Tetrahedra\n0\n";
+         return s;
+       }()},
       {"mfem.mesh", "MFEM mesh v1." + kNasty + "\n"},
       {"section.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$" + kNasty + "\n"},
       {"format.msh", "$MeshFormat\n" + kNasty + " 0 8\n$EndMeshFormat\n"},

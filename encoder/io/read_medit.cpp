@@ -11,6 +11,7 @@
 // Only the vertices and tetrahedra are kept; vertex and element references (region labels) are
 // dropped. A section whose keyword is unknown cannot be skipped, because its row width is
 // unknown, so it is an error.
+#include <algorithm>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -201,7 +202,13 @@ void readMedit(const std::string& name, const std::string& data, ReadResult& res
   if (version == 0) cur.fail("no MeshVersionFormatted line");
   if (!haveVertices || !haveTets) {
     std::string seen;
-    for (const std::string& s : sectionsSeen) seen += (seen.empty() ? "" : ", ") + s;
+    // Named once each, and only the first few: a broken file can repeat a keyword endlessly.
+    std::vector<std::string> names;
+    for (const std::string& s : sectionsSeen)
+      if (std::find(names.begin(), names.end(), s) == names.end()) names.push_back(s);
+    for (size_t i = 0; i < names.size() && i < 8; ++i)
+      seen += (seen.empty() ? "" : ", ") + printable(names[i]);
+    if (names.size() > 8) seen += ", ...";
     throw MeshIoError(name + ": no " + std::string(haveVertices ? "Tetrahedra" : "Vertices") +
                       " section (the file has: " + (seen.empty() ? "nothing" : seen) + ")");
   }
