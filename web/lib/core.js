@@ -47,6 +47,9 @@ function instantiate(loader) {
           .then((r) => receiveInstance(r instanceof WebAssembly.Instance ? r : r.instance), reject);
         return {};
       },
+      // Given, so that the glue does not resolve the .wasm against its import.meta.url, which is
+      // not a valid base where the module runs from embedded code (a blob: worker).
+      locateFile: (file) => file,
       // The glue prints only when the module aborts (out of memory); that becomes an error message.
       print() {},
       printErr() {},

@@ -1,6 +1,8 @@
 // The tetspray module worker (`new Worker(url, { type: 'module' })`; decodeInWorker starts it).
 // Requests and messages: WorkerRequest and WorkerMessage in tetspray.d.ts. One decode at a time: a
-// new 'decode' or 'decodeBytes' cancels the running one, and a cancelled decode posts nothing more.
+// new 'decode', 'decodeBytes' or 'decodeChunks' cancels the running one, and a cancelled decode
+// posts nothing more. 'decodeChunks' takes its bytes from the 'chunk' messages that follow it (the
+// page's own download), up to an 'end'; they are kept while the module loads.
 // Each 'level' message carries copies made for it, with their ArrayBuffers in the transfer list.
 import { createDecoder } from './index.js';
 import { appendEachLevel, cutShortMessage } from './core.js';
@@ -56,13 +58,23 @@ async function run(current, request) {
     return decoder.complete;
   };
   // The download starts at once, while the module loads: the first level comes sooner.
+  if (request.type === 'decodeChunks') contentLength = request.contentLength;
   const responsePromise =
     request.type === 'decode' ? fetch(request.url, { signal: current.controller.signal }) : null;
   responsePromise?.catch(() => {});  // its failure is reported where it is awaited
   try {
-    decoder = await createDecoder({ maxLod: request.maxLod });
+    const options = { maxLod: request.maxLod };
+    if (request.wasmBinary) options.wasmBinary = request.wasmBinary;
+    if (request.wasmUrl) options.wasmUrl = request.wasmUrl;
+    decoder = await createDecoder(options);
     if (current.cancelled) return;
-    if (request.type === 'decodeBytes') {
+    if (request.type === 'decodeChunks') {
+      for (;;) {
+        const piece = await current.chunks.next();
+        if (current.cancelled || piece.done) break;
+        if (feed(new Uint8Array(piece.bytes))) break;
+      }
+    } else if (request.type === 'decodeBytes') {
       const all = new Uint8Array(request.bytes);
       for (let at = 0; at < all.length && !current.cancelled; at += BYTES_PIECE) {
         if (feed(all.subarray(at, at + BYTES_PIECE))) break;
@@ -98,6 +110,27 @@ async function run(current, request) {
   }
 }
 
+// The 'chunk' messages of a 'decodeChunks' decode, queued until the decoder takes them.
+class ChunkQueue {
+  constructor() {
+    this.items = [];
+    this.wake = null;
+  }
+
+  push(item) {
+    this.items.push(item);
+    this.wake?.();
+    this.wake = null;
+  }
+
+  async next() {
+    while (!this.items.length) await new Promise((resolve) => (this.wake = resolve));
+    const item = this.items.shift();
+    if (item.error) throw new Error(item.error);
+    return item;
+  }
+}
+
 function cancel() {
   if (!job) return;
   job.cancelled = true;
@@ -110,10 +143,14 @@ self.onmessage = (event) => {
   if (!request || typeof request !== 'object') return;
   if (request.type === 'cancel') {
     cancel();
-  } else if (request.type === 'decode' || request.type === 'decodeBytes') {
+  } else if (request.type === 'decode' || request.type === 'decodeBytes' || request.type === 'decodeChunks') {
     cancel();
-    job = { cancelled: false, controller: new AbortController() };
+    job = { cancelled: false, controller: new AbortController(), chunks: new ChunkQueue() };
     run(job, request);
+  } else if (request.type === 'chunk') {
+    job?.chunks.push({ done: false, bytes: request.bytes });
+  } else if (request.type === 'end') {
+    job?.chunks.push({ done: true, error: request.error });
   } else {
     const message = `tetspray worker: unknown request type '${request.type}'`;
     self.postMessage({ type: 'error', message, lodCount: 0 });

@@ -215,3 +215,37 @@ export function edgePositions(positions, edges) {
     for (let k = 0; k < 3; ++k) out[3 * i + k] = positions[3 * edges[i] + k];
   return out;
 }
+
+// The front of the model for each up axis: -y when z is up (the usual CAD and FEM convention),
+// +z when y is up (scanned models such as the Stanford ones face +z), +z or -z when x is up.
+const fronts = { x: [0, 0, 1], y: [0, 0, 1], z: [0, -1, 0] };
+
+/**
+ * The camera frame for an up axis ('+x' ... '-z'): up, front (towards the viewer of the default
+ * view) and iso, the default view's direction: from the front, right and above.
+ */
+export function axisFrame(upAxis) {
+  const a = 'xyz'.indexOf(upAxis[1]);
+  const sign = upAxis[0] === '-' ? -1 : 1;
+  const up = [0, 0, 0];
+  up[a] = sign;
+  const front = fronts[upAxis[1]].map((c) => c * sign);
+  const right = [up[1] * front[2] - up[2] * front[1], up[2] * front[0] - up[0] * front[2], up[0] * front[1] - up[1] * front[0]];
+  const iso = [0, 1, 2].map((k) => 1.35 * front[k] + 0.85 * right[k] + 1.15 * up[k]);
+  return { up, front, iso };
+}
+
+/**
+ * The up axis a mesh most likely has, from its bounds [minX, minY, minZ, maxX, maxY, maxZ]: +y
+ * when y is clearly its longest extent (a standing figure, scanned or modelled y-up), else +z
+ * (CAD and FEM meshes, and anything flat or wide).
+ */
+export function detectUpAxis(bounds) {
+  const e = [bounds[3] - bounds[0], bounds[4] - bounds[1], bounds[5] - bounds[2]];
+  return e[1] > 1.15 * Math.max(e[0], e[2]) ? '+y' : '+z';
+}
+
+/** Whether a range [min, max] holds one value only. */
+export function isConstantRange(range) {
+  return Boolean(range) && range[0] === range[1];
+}

@@ -4,13 +4,24 @@
 //
 // State for tests and for pages that embed the viewer: window.viewerState (see `state` below).
 //
-// three.js (the renderer, render.js) is imported dynamically, after the download has started: so
-// the worker, its WebAssembly and the first bytes load while three.js is fetched and parsed.
+// The download starts before this module loads (index.html's inline script fetches the stream,
+// and load() hands that response to the worker); three.js (the renderer, render.js) is imported
+// dynamically, so the worker, its WebAssembly and the first bytes load while three.js is fetched.
 import { decodeInWorker } from '../lib/index.js';
 import { colorMapGradient, colorMapNames } from './colormaps.js';
-import { channelValues, fieldChannels, normalize, valueRange } from './geometry.js';
+import { channelValues, detectUpAxis, fieldChannels, isConstantRange, normalize, valueRange } from './geometry.js';
 
 const defaultSource = 'data/default.spray';
+// The static build (web/build.mjs) puts the worker and the .wasm beside this bundle; unbundled,
+// the package finds its own files.
+/* global __TETSPRAY_STATIC_BUILD__ */
+const decoderFiles = typeof __TETSPRAY_STATIC_BUILD__ !== 'undefined'
+  ? { workerUrl: new URL('./worker.js', import.meta.url), wasmUrl: new URL('./tetspray_decoder.wasm', import.meta.url) }
+  : {};
+// Following the stream, each level is drawn for at least one frame before the next replaces it,
+// unless the page has fallen this far behind the levels' arrival: then it shows the newest and
+// says how many levels came at once.
+const catchUpMs = 400;
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -20,7 +31,8 @@ const ui = {
   message: $('message'), legend: $('legend'), legendTitle: $('legend-title'), legendBar: $('legend-bar'),
   legendMin: $('legend-min'), legendMax: $('legend-max'), drop: $('drop'), progressBar: $('progress-bar'),
   bytes: $('bytes'), lodText: $('lod-text'), counts: $('counts'), timing: $('timing'), cutText: $('cut-text'),
-  lod: $('lod'), view: $('view'),
+  lod: $('lod'), view: $('view'), progress: $('progress'), clipMode: $('clip-mode'), rangeMode: $('range-mode'),
+  rangeMin: $('range-min'), rangeMax: $('range-max'), upAxis: $('up-axis'), viewFrom: $('view-from'),
 };
 
 /**
@@ -34,13 +46,21 @@ const ui = {
  * received: one entry per level as it arrived { lod, vertices, tets, bytesReceived, ms };
  * startedMs: when the download started (performance.now(), ms since the page's navigation);
  * droppedLevels: levels let go to stay within memory (see keepLevel); cutTets: tets the clipping
- * plane cuts; clipKeep: the side it keeps (+1: coordinates above it); frames: frames drawn.
+ * plane cuts; clipKeep: the side it keeps (+1: coordinates above it); frames: frames drawn;
+ * clipMode: 'cut' (the cut tets) or 'slice' (the exact cross-section); slicePoints,
+ * sliceTriangles: of the slice shown; up: the up axis ('+x' ... '-z'), upDetected: whether it was
+ * guessed from the mesh (not chosen); view: the view direction chosen last ('iso' or an axis);
+ * rangeMode: 'auto' or 'fixed'; range: the colour range [min, max] in use (null: none);
+ * fieldConstant: the field shown has one value only; constantFields: the channels that do;
+ * shownLevels: the levels drawn, in order; levelsAtOnce: levels passed over at once (catching up).
  */
 const state = {
   src: '', lod: -1, lodCount: 0, totalLods: 0, vertices: 0, tets: 0, bytesReceived: 0, totalBytes: 0,
   contentLength: undefined, done: false, error: null, notice: null, firstLodMs: null, firstShownMs: null,
   lastLodMs: null, startedMs: null, received: [], droppedLevels: 0, cutTets: 0,
   frames: 0, field: null, colorMap: 'viridis', clipAxis: -1, clipPosition: 0.5, clipKeep: 0, edges: false,
+  clipMode: 'cut', slicePoints: 0, sliceTriangles: 0, up: '+z', upDetected: true, view: 'iso', rangeMode: 'auto',
+  range: null, fieldConstant: false, constantFields: [], shownLevels: [], levelsAtOnce: 0,
 };
 window.viewerState = state;
 
@@ -49,7 +69,10 @@ let view = null;  // the Renderer, once render.js (and three.js) have loaded
 let levels = [];        // the levels received, index = lod (null: let go, see keepLevel)
 let keptBytes = 0;      // the bytes of the arrays in `levels`
 let channels = [];      // the colour choices of the stream's fields
-let range = null;       // [min, max] of the channel shown, over the newest level
+let range = null;       // [min, max] of the colours: the channel's over the newest level, or fixed
+let channelRanges = new Map();  // channel id -> its [min, max] over the newest level
+let fieldPicked = false;        // the person chose the field: no automatic choice any more
+let upPicked = false;           // the person chose the up axis
 let job = null;         // { id, cancel, t0, objectUrl }
 let jobCounter = 0;
 let wantedLod = -1;     // the level to show (state.lod once it is drawn)
@@ -83,7 +106,10 @@ function updateStatus() {
   ui.bytes.textContent = total
     ? `${formatBytes(state.bytesReceived)} of ${formatBytes(total)}`
     : `${formatBytes(state.bytesReceived)} received`;
-  ui.progressBar.style.width = total ? `${Math.min(100, (100 * state.bytesReceived) / total).toFixed(1)}%` : '0';
+  const percent = total ? Math.min(100, (100 * state.bytesReceived) / total) : 0;
+  ui.progressBar.style.width = `${percent.toFixed(1)}%`;
+  ui.progress.setAttribute('aria-valuenow', percent.toFixed(0));
+  ui.progress.setAttribute('aria-valuetext', ui.bytes.textContent);
   ui.lodText.textContent =
     state.lod < 0 ? 'LOD –' : `LOD ${state.lod} of ${Math.max(0, (state.totalLods || state.lodCount) - 1)}`;
   ui.counts.textContent =
@@ -91,8 +117,11 @@ function updateStatus() {
   const t = [];
   if (state.firstLodMs !== null) t.push(`first LOD ${formatMs(state.firstLodMs)}`);
   if (state.done && !state.error && state.lastLodMs !== null) t.push(`last ${formatMs(state.lastLodMs)}`);
+  if (state.levelsAtOnce) t.push(`${state.levelsAtOnce + 1} levels arrived at once`);
   ui.timing.textContent = t.join(' · ');
-  ui.cutText.textContent = state.clipAxis >= 0 && state.lod >= 0 ? `${integer.format(state.cutTets)} tets cut` : '';
+  ui.cutText.textContent = state.clipAxis < 0 || state.lod < 0 ? ''
+    : state.clipMode === 'slice' ? `slice through ${integer.format(state.cutTets)} tets`
+      : `${integer.format(state.cutTets)} tets cut`;
   ui.lod.max = String(Math.max(0, levels.length - 1));
   ui.lod.disabled = levels.length < 2;
   if (wantedLod >= 0) ui.lod.value = String(wantedLod);
@@ -107,19 +136,65 @@ function updateLegend() {
   const channel = currentChannel();
   ui.legend.hidden = !(channel && range);
   if (ui.legend.hidden) return;
-  ui.legendTitle.textContent = channel.label;
+  const own = channelRanges.get(channel.id);
+  const constant = isConstantRange(own);
+  ui.legendTitle.textContent = constant ? `${channel.label} (constant: ${formatValue(own[0])})` : channel.label;
   ui.legendBar.style.background = colorMapGradient(state.colorMap);
-  ui.legendMin.textContent = formatValue(range[0]);
-  ui.legendMax.textContent = formatValue(range[1]);
+  ui.legendMin.textContent = constant && state.rangeMode === 'auto' ? '' : formatValue(range[0]);
+  ui.legendMax.textContent = constant && state.rangeMode === 'auto' ? '' : formatValue(range[1]);
 }
 
-// The range of the channel over the newest level: it holds every vertex of the older ones too,
-// so colours keep their meaning when stepping back.
-function updateRange() {
+// The range of each channel over the newest level: it holds every vertex of the older ones too,
+// so colours keep their meaning when stepping back. Constant channels are labelled so.
+function updateChannelRanges() {
   const newest = levels[levels.length - 1];
-  const values = newest && channelValues(newest, currentChannel());
-  range = values ? valueRange(values) : null;
+  channelRanges = new Map();
+  if (!newest) return;
+  for (const c of channels) {
+    const values = channelValues(newest, c);
+    channelRanges.set(c.id, values ? valueRange(values) : null);
+  }
+  state.constantFields = channels.filter((c) => isConstantRange(channelRanges.get(c.id))).map((c) => c.id);
+  for (const option of ui.field.options) {
+    const c = channels.find((x) => x.id === option.value);
+    if (c) option.textContent = isConstantRange(channelRanges.get(c.id)) ? `${c.label} (constant)` : c.label;
+  }
+  // Until the person picks one: the first field that is not constant (none if all are).
+  if (!fieldPicked && (state.field === null || state.constantFields.includes(state.field))) {
+    const varying = channels.find((c) => channelRanges.get(c.id) && !isConstantRange(channelRanges.get(c.id)));
+    state.field = varying ? varying.id : null;
+    ui.field.value = state.field ?? '';
+  }
+}
+
+function updateRange() {
+  const own = channelRanges.get(state.field) ?? null;
+  state.fieldConstant = isConstantRange(own);
+  if (state.rangeMode === 'fixed' && currentChannel()) {
+    const lo = Number(ui.rangeMin.value), hi = Number(ui.rangeMax.value);
+    range = Number.isFinite(lo) && Number.isFinite(hi) && ui.rangeMin.value !== '' && ui.rangeMax.value !== ''
+      ? [Math.min(lo, hi), Math.max(lo, hi)] : own;
+  } else {
+    range = currentChannel() ? own : null;
+  }
+  state.range = range ? [...range] : null;
+  if (state.rangeMode === 'auto' && range) {
+    ui.rangeMin.value = String(range[0]);
+    ui.rangeMax.value = String(range[1]);
+  }
   updateLegend();
+}
+
+function setRangeMode(mode) {
+  state.rangeMode = mode;
+  ui.rangeMode.value = mode;
+  ui.rangeMin.disabled = ui.rangeMax.disabled = mode !== 'fixed';
+  recolor();
+}
+
+function recolor() {
+  updateRange();
+  if (view && state.lod >= 0) view.setColors(colorCoordinates(levels[state.lod]));
 }
 
 function colorCoordinates(level) {
@@ -132,16 +207,18 @@ function setChannels(fieldInfo) {
   ui.field.replaceChildren();
   ui.field.append(new Option('none', ''));
   for (const c of channels) ui.field.append(new Option(c.label, c.id));
-  state.field = channels.length ? channels[0].id : null;
-  ui.field.value = state.field ?? '';
+  // Chosen once the first level shows which fields are constant (updateChannelRanges).
+  state.field = null;
+  ui.field.value = '';
   ui.field.disabled = channels.length === 0;
+  updateChannelRanges();
 }
 
 function selectField(id) {
+  fieldPicked = true;
   state.field = id || null;
   ui.field.value = id ?? '';
-  updateRange();
-  if (view && state.lod >= 0) view.setColors(colorCoordinates(levels[state.lod]));
+  recolor();
 }
 
 function selectColorMap(name) {
@@ -181,24 +258,46 @@ function keptNear(lod, dir = -1) {
 }
 
 let showPending = false;
-// Shows level `lod` at the next frame: levels can arrive faster than they can be drawn, and only
-// the newest matters then. viewerState's lod, vertices and tets change together, when it is shown.
+// Shows level `lod` from the next frame on. viewerState's lod, vertices and tets change together,
+// when it is shown. Following the stream, the levels in between are drawn first, one a frame.
 function show(lod) {
   wantedLod = lod;
   if (showPending || !view) return;  // the renderer shows wantedLod when it is ready
   showPending = true;
-  requestAnimationFrame(() => {
-    showPending = false;
-    const level = levels[wantedLod];
-    if (!level) return;
-    view.setLevel(level, colorCoordinates(level));
-    state.lod = wantedLod;
-    state.vertices = level.vertexCount;
-    state.tets = level.tetCount;
-    state.cutTets = view.cutInfo.tetCount;
-    settle();
-    updateStatus();
-  });
+  requestAnimationFrame(drawWanted);
+}
+
+// The level to draw now: the next one in order while following the stream and not far behind.
+function nextToDraw() {
+  const next = state.lod + 1;
+  if (!follow || state.lod < 0 || wantedLod <= next || !levels[next]) return wantedLod;
+  const arrived = job ? job.t0 + state.received[next].ms : 0;
+  if (performance.now() - arrived < catchUpMs) return next;
+  state.levelsAtOnce = Math.max(state.levelsAtOnce, wantedLod - state.lod - 1);
+  return wantedLod;
+}
+
+function drawWanted() {
+  showPending = false;
+  const lod = nextToDraw();
+  const level = levels[lod];
+  if (!level) return;
+  view.setLevel(level, colorCoordinates(level));
+  state.lod = lod;
+  state.shownLevels.push(lod);
+  state.vertices = level.vertexCount;
+  state.tets = level.tetCount;
+  noteCut();
+  settle();
+  updateStatus();
+  if (lod !== wantedLod) show(wantedLod);
+}
+
+function noteCut() {
+  state.cutTets = view.cutInfo.tetCount;
+  const slice = view.cutInfo.slice;
+  state.slicePoints = slice ? slice.pointCount : 0;
+  state.sliceTriangles = slice ? slice.triangles.length / 3 : 0;
 }
 
 // viewerState.done turns true once the stream has ended (or failed) and the page shows what it
@@ -224,10 +323,11 @@ function stepLevel(delta) {
 let clipPending = false;
 // The plane wanted: axis (-1: off), position (0..1 of the bounds), keep (the side kept; 0: the
 // side away from the camera, chosen when drawn). viewerState's clip fields follow when drawn.
-const clip = { axis: -1, position: 0.5, keep: 0 };
-function setClip(axis, position, keep = axis === clip.axis ? view?.clip.keep || clip.keep : 0) {
-  Object.assign(clip, { axis, position: Math.min(1, Math.max(0, position)), keep });
+const clip = { axis: -1, position: 0.5, keep: 0, mode: 'cut' };
+function setClip(axis, position, keep = axis === clip.axis ? view?.clip.keep || clip.keep : 0, mode = clip.mode) {
+  Object.assign(clip, { axis, position: Math.min(1, Math.max(0, position)), keep, mode });
   ui.clipAxis.value = String(axis);
+  ui.clipMode.value = mode;
   ui.clipPosition.value = String(Math.round(clip.position * 1000));
   ui.clipPosition.disabled = ui.clipFlip.disabled = axis < 0;
   if (clipPending || !view) return;
@@ -235,11 +335,12 @@ function setClip(axis, position, keep = axis === clip.axis ? view?.clip.keep || 
   // Drawn at the next frame: the slider can move faster than the cut can be redone.
   requestAnimationFrame(() => {
     clipPending = false;
-    clip.keep = view.setClip(clip.axis, clip.position, clip.keep);
+    clip.keep = view.setClip(clip.axis, clip.position, clip.keep, clip.mode);
     state.clipAxis = clip.axis;
     state.clipPosition = clip.position;
     state.clipKeep = clip.axis >= 0 ? clip.keep : 0;
-    state.cutTets = view.cutInfo.tetCount;
+    state.clipMode = clip.mode;
+    noteCut();
     updateStatus();
   });
 }
@@ -247,6 +348,27 @@ function flipClip() {
   if (clip.axis >= 0) setClip(clip.axis, clip.position, -(view?.clip.keep || clip.keep || 1));
 }
 let lastClipAxis = 0;
+function setClipMode(mode) {
+  // Choosing a mode with the plane off turns it on, across the axis used last.
+  setClip(clip.axis >= 0 ? clip.axis : lastClipAxis, clip.position, undefined, mode);
+}
+
+// ---- up axis and views ----
+const upAxes = ['+x', '-x', '+y', '-y', '+z', '-z'];
+function setUpAxis(up, detected = false) {
+  if (!detected) upPicked = true;
+  state.up = up;
+  state.upDetected = detected;
+  state.view = 'iso';
+  ui.upAxis.value = up;
+  ui.viewFrom.value = 'iso';
+  view?.setUpAxis(up);
+}
+function viewFrom(direction) {
+  state.view = direction;
+  ui.viewFrom.value = direction;
+  view?.viewFrom(direction);
+}
 
 function setEdges(on) {
   state.edges = on;
@@ -266,10 +388,13 @@ function resetForLoad(src) {
   keptBytes = 0;
   wantedLod = -1;
   follow = true;
+  channelRanges = new Map();
+  fieldPicked = false;
   Object.assign(state, {
     src, lod: -1, lodCount: 0, totalLods: 0, vertices: 0, tets: 0, bytesReceived: 0, totalBytes: 0,
     done: false, error: null, notice: null, contentLength: undefined, firstLodMs: null, firstShownMs: null,
-    lastLodMs: null, startedMs: null, received: [], droppedLevels: 0, cutTets: 0,
+    lastLodMs: null, startedMs: null, received: [], droppedLevels: 0, cutTets: 0, shownLevels: [], levelsAtOnce: 0,
+    constantFields: [], fieldConstant: false,
   });
   showMessage();
   updateStatus();
@@ -307,7 +432,9 @@ function onMessage(id, m) {
       });
       if (state.firstLodMs === null) {
         state.firstLodMs = ms;
-        view?.setBounds(level.bounds);  // those of the final level: the view fits them from the start
+        // The bounds are the final level's: the up axis and the view fit them from the start.
+        if (!upPicked) setUpAxis(detectUpAxis(level.bounds), true);
+        view?.setBounds(level.bounds);
       }
       state.lastLodMs = ms;
       // Fields without a header message (none is expected): taken from the level itself.
@@ -316,6 +443,7 @@ function onMessage(id, m) {
         setChannels(Object.entries(level.fields).map(([name, a]) => ({ name, components: components(a) })));
       }
       if (follow) {
+        updateChannelRanges();
         updateRange();
         show(level.lod);
       }
@@ -369,15 +497,17 @@ async function probeLength(id, url) {
   }
 }
 
-function load(url, label = url) {
+// Loads `url`; `early` is a download of it started already ({ response, startedMs }), whose bytes
+// the worker takes over.
+function load(url, label = url, early = null) {
   resetForLoad(label);
   ui.source.textContent = label;
   ui.source.title = label;
   const id = ++jobCounter;
-  const t0 = performance.now();
+  const t0 = early?.startedMs ?? performance.now();
   state.startedMs = t0;
   try {
-    const started = decodeInWorker(url, (m) => onMessage(id, m));
+    const started = decodeInWorker(early ? early.response : url, (m) => onMessage(id, m), decoderFiles);
     job = { id, t0, label, cancel: () => started.cancel(), objectUrl: url.startsWith('blob:') ? url : null };
     probeLength(id, url);
   } catch (err) {
@@ -402,6 +532,11 @@ ui.file.addEventListener('change', () => {
   ui.file.value = '';
 });
 ui.field.addEventListener('change', () => selectField(ui.field.value));
+ui.clipMode.addEventListener('change', () => setClipMode(ui.clipMode.value));
+ui.rangeMode.addEventListener('change', () => setRangeMode(ui.rangeMode.value));
+for (const input of [ui.rangeMin, ui.rangeMax]) input.addEventListener('change', () => recolor());
+ui.upAxis.addEventListener('change', () => setUpAxis(ui.upAxis.value));
+ui.viewFrom.addEventListener('change', () => viewFrom(ui.viewFrom.value));
 ui.colormap.addEventListener('change', () => selectColorMap(ui.colormap.value));
 ui.clipAxis.addEventListener('change', () => {
   const axis = Number(ui.clipAxis.value);
@@ -463,6 +598,8 @@ window.addEventListener('keydown', (e) => {
     y: () => setClip((lastClipAxis = 1), clip.position),
     z: () => setClip((lastClipAxis = 2), clip.position),
     i: () => flipClip(),
+    s: () => setClipMode(clip.mode === 'slice' ? 'cut' : 'slice'),
+    u: () => setUpAxis(upAxes[(upAxes.indexOf(state.up) + 1) % upAxes.length]),
     '[': () => clip.axis >= 0 && setClip(clip.axis, clip.position - 0.02),
     ']': () => clip.axis >= 0 && setClip(clip.axis, clip.position + 0.02),
     ',': () => stepLevel(-1),
@@ -471,6 +608,7 @@ window.addEventListener('keydown', (e) => {
     End: () => stepLevel(Infinity),
     v: () => {
       const ids = ['', ...channels.map((c) => c.id)];
+      fieldPicked = true;
       selectField(ids[(ids.indexOf(state.field ?? '') + 1) % ids.length]);
     },
     m: () => selectColorMap(colorMapNames[(colorMapNames.indexOf(state.colorMap) + 1) % colorMapNames.length]),
@@ -484,8 +622,9 @@ window.addEventListener('keydown', (e) => {
   action();
 });
 
-const src = new URLSearchParams(location.search).get('src');
-load(src ?? defaultSource);
+const src = new URLSearchParams(location.search).get('src') ?? defaultSource;
+const prefetch = window.tetsprayPrefetch;
+load(src, src, prefetch && prefetch.src === src ? prefetch : null);
 
 // The renderer, once three.js has loaded: it catches up with what happened meanwhile.
 import('./render.js').then(
@@ -497,6 +636,7 @@ import('./render.js').then(
       },
     });
     view.setColorMap(state.colorMap);
+    view.upAxis = state.up;
     // Compiling the shaders takes a good part of the first frame: done now if nothing is waiting.
     if (!levels.length) view.precompile();
     if (levels.length) view.setBounds(levels[0].bounds);

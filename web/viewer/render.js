@@ -1,10 +1,13 @@
 // The three.js side of the viewer: scene, camera and controls, and the meshes of one level of
-// detail (the clipped boundary surface, the faces of the tets the clipping plane cuts, edges).
+// detail (the clipped boundary surface; where the plane cuts, either the faces of the tets it cuts
+// or the exact slice through them; edges). The camera's up axis and view direction are chosen by
+// the page (upAxis: '+x' ... '-z').
 // Draws on demand: something that changes the picture calls requestRender().
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { colorMapTable } from './colormaps.js';
-import { cutTets, edgePositions, triangleArrays, uniqueEdges, updateTriangleUv } from './geometry.js';
+import { interpolateAtSlice, sliceTets } from '../lib/slice.js';
+import { axisFrame, cutTets, edgePositions, triangleArrays, uniqueEdges, updateTriangleUv } from './geometry.js';
 
 const surfaceGrey = 0xc9ced6;
 const cutGrey = 0xa9b0bb;
@@ -26,6 +29,7 @@ export class Renderer {
 
     this.scene = new THREE.Scene();
     this.camera = new THREE.PerspectiveCamera(35, 1, 0.01, 1000);
+    this.upAxis = '+z';
     this.camera.up.set(0, 0, 1);
     // A hemisphere light for the shadowed sides, and a light that travels with the camera (above
     // and left of it), so that whatever faces the viewer is lit.
@@ -35,8 +39,7 @@ export class Renderer {
     this.camera.add(this.headlight);
     this.scene.add(this.camera);
 
-    this.controls = new OrbitControls(this.camera, this.canvas);
-    this.controls.addEventListener('change', () => this.requestRender());
+    this.makeControls();
 
     this.plane = new THREE.Plane(new THREE.Vector3(1, 0, 0), 0);
     this.colorTexture = null;
@@ -66,16 +69,48 @@ export class Renderer {
     this.t = null;  // per-vertex colour-map coordinate, or null for no field
     // axis -1: no clipping; position: 0..1 of the bounds; keep: +1 keeps coordinates >= the
     // plane's, -1 those <= it, 0 not decided yet (see setClip).
-    this.clip = { axis: -1, position: 0.5, keep: 0 };
+    // mode: 'cut' shows the cut tets' faces, 'slice' the plane's exact cross-section.
+    this.clip = { axis: -1, position: 0.5, keep: 0, mode: 'cut' };
     this.showEdges = false;
     this.bounds = null;
-    this.cutInfo = { tetCount: 0, faces: new Uint32Array(0) };
+    this.cutInfo = { tetCount: 0, faces: new Uint32Array(0), slice: null };
     this.framesDrawn = 0;
     this.pending = false;
 
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
     this.resize();
+  }
+
+  // OrbitControls take the camera's up direction when made: new ones for a new up axis.
+  makeControls() {
+    const target = this.controls?.target.clone();
+    this.controls?.dispose();
+    this.controls = new OrbitControls(this.camera, this.canvas);
+    if (target) this.controls.target.copy(target);
+    this.controls.addEventListener('change', () => this.requestRender());
+  }
+
+  /** Sets the up axis ('+x', '-x', '+y', '-y', '+z', '-z') and resets the view to it. */
+  setUpAxis(up) {
+    this.upAxis = up;
+    this.resetView();
+  }
+
+  /**
+   * Looks along an axis: view '+x' puts the camera on the +x side looking towards -x; 'iso' is
+   * the default view from the front right and above (for the up axis chosen).
+   */
+  viewFrom(view) {
+    const frame = axisFrame(this.upAxis);
+    this.camera.up.set(...frame.up);
+    this.makeControls();
+    if (view === 'iso') return this.fit(new THREE.Vector3(...frame.iso));
+    const dir = new THREE.Vector3();
+    dir.setComponent('xyz'.indexOf(view[1]), view[0] === '-' ? -1 : 1);
+    // Looking along the up axis, the controls need a direction that is not quite it.
+    if (Math.abs(dir.dot(this.camera.up)) > 0.99) dir.addScaledVector(new THREE.Vector3(...frame.front), 1e-3);
+    this.fit(dir);
   }
 
   /**
@@ -175,10 +210,9 @@ export class Renderer {
     this.requestRender();
   }
 
-  /** The default view: from the front right and above, the whole mesh in view. */
+  /** The default view: from the front right and above (for the up axis), the whole mesh in view. */
   resetView() {
-    this.camera.up.set(0, 0, 1);
-    this.fit(new THREE.Vector3(0.85, -1.35, 1.15));
+    this.viewFrom('iso');
   }
 
   /** New bounds, of a new stream: the view is reset to them when they differ from the last. */
@@ -225,8 +259,8 @@ export class Renderer {
    * kept: +1 or -1, or 0 for the side away from the camera (so that the cut faces the viewer),
    * decided once there is a mesh. Returns the side kept (0 while undecided).
    */
-  setClip(axis, position, keep = 0) {
-    this.clip = { axis, position, keep };
+  setClip(axis, position, keep = 0, mode = this.clip.mode) {
+    this.clip = { axis, position, keep, mode };
     this.updateCut();
     return this.clip.keep;
   }
@@ -244,7 +278,7 @@ export class Renderer {
     this.surfaceMaterial.clippingPlanes = planes;
     this.edgeMaterial.clippingPlanes = planes;
     if (!on) {
-      this.cutInfo = { tetCount: 0, faces: new Uint32Array(0) };
+      this.cutInfo = { tetCount: 0, faces: new Uint32Array(0), slice: null };
       this.cut.visible = this.cutEdges.visible = false;
       this.requestRender();
       return;
@@ -256,9 +290,17 @@ export class Renderer {
     const normal = new THREE.Vector3();
     normal.setComponent(axis, keep);
     this.plane.set(normal, -keep * p);
-    this.cutInfo = cutTets(this.level, axis, p, keep);
     const l = this.level;
-    this.replaceGeometry(this.cut, triangleArrays(l.positions, l.vertexCount, this.cutInfo.faces, this.t, 0));
+    if (this.clip.mode === 'slice') {
+      const n = [0, 0, 0];
+      n[axis] = 1;
+      const slice = sliceTets({ ...l, fields: {} }, n, p);
+      this.cutInfo = { tetCount: slice.tetCount, faces: slice.triangles, slice };
+      this.replaceGeometry(this.cut, sliceArrays(slice, this.t, axis, -keep));
+    } else {
+      this.cutInfo = { ...cutTets(l, axis, p, keep), slice: null };
+      this.replaceGeometry(this.cut, triangleArrays(l.positions, l.vertexCount, this.cutInfo.faces, this.t, 0));
+    }
     this.cut.visible = true;
     this.updateCutEdges();
     this.requestRender();
@@ -284,9 +326,29 @@ export class Renderer {
     const on = this.showEdges && this.level && this.cut.visible;
     this.cutEdges.visible = Boolean(on);
     if (on) {
-      const edges = uniqueEdges(this.cutInfo.faces, this.level.vertexCount);
-      this.replaceGeometry(this.cutEdges, { position: edgePositions(this.level.positions, edges) });
+      const slice = this.cutInfo.slice;
+      const positions = slice ? slice.positions : this.level.positions;
+      const edges = uniqueEdges(this.cutInfo.faces, slice ? slice.pointCount : this.level.vertexCount);
+      this.replaceGeometry(this.cutEdges, { position: edgePositions(positions, edges) });
     }
   }
 
+}
+
+// Unindexed arrays of a slice (web/lib/slice.js): the plane's normal facing the removed side, and
+// the colour-map coordinate interpolated along the cut edges as the field is.
+function sliceArrays(slice, t, axis, facing) {
+  const tris = slice.triangles;
+  const position = new Float32Array(3 * tris.length);
+  const normal = new Float32Array(3 * tris.length);
+  const uv = new Float32Array(2 * tris.length);
+  const tp = t ? interpolateAtSlice(slice, t) : null;
+  for (let i = 0; i < tris.length; ++i) {
+    const p = tris[i];
+    for (let k = 0; k < 3; ++k) position[3 * i + k] = slice.positions[3 * p + k];
+    normal[3 * i + axis] = facing;
+    uv[2 * i] = tp ? tp[p] : 0.5;
+    uv[2 * i + 1] = 0.5;
+  }
+  return { position, normal, uv };
 }
