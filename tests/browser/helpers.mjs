@@ -4,7 +4,7 @@
 //   TETSPRAY_CLI   the `tetspray` CLI (default build/test/tetspray, which scripts/test builds)
 //   CHROMIUM       the browser (default /usr/bin/chromium, Debian's package)
 // Missing pieces make the suites skip, with a message saying what is missing.
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawn } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -218,4 +218,67 @@ export function differingFraction(a, b) {
     if (d > 30) ++differ;
   }
   return differ / (a.data.length / 4);
+}
+
+/**
+ * A synthetic mesh standing along y: TetGen meshes a 1 × 4 × 1 box (deterministic: the same mesh each
+ * time) and the CLI encodes it with two fields, 'zero' (constant 0) and 'height' (= y). Returns
+ * the stream's path and the native `tetspray info --json` figures.
+ */
+export function makeTallBox(dir, name = 'tall-y') {
+  const corners = [[0, 0, 0], [1, 0, 0], [1, 4, 0], [0, 4, 0], [0, 0, 1], [1, 0, 1], [1, 4, 1], [0, 4, 1]];
+  const faces = [[1, 2, 3, 4], [5, 6, 7, 8], [1, 2, 6, 5], [2, 3, 7, 6], [3, 4, 8, 7], [4, 1, 5, 8]];
+  const poly = [`8 3 0 0`, ...corners.map((c, i) => `${i + 1} ${c.join(' ')}`), `6 0`,
+    ...faces.map((f) => `1\n4 ${f.join(' ')}`), '0', '0'];
+  fs.writeFileSync(path.join(dir, `${name}.poly`), `${poly.join('\n')}\n`);
+  run('tetgen', ['-pq1.4a0.01Q', `${name}.poly`], dir);
+  const rows = fs.readFileSync(path.join(dir, `${name}.1.node`), 'utf8').split('\n');
+  const [np] = rows[0].trim().split(/\s+/).map(Number);
+  const out = [`${np} 3 2 0`, '# tetspray-fields: zero:1 height:1'];
+  for (const line of rows.slice(1)) {
+    const t = line.trim().split(/\s+/);
+    if (line.trim().startsWith('#') || t.length < 4) continue;
+    out.push([t[0], t[1], t[2], t[3], 0, t[2]].join(' '));
+  }
+  fs.writeFileSync(path.join(dir, `${name}-fields.node`), `${out.join('\n')}\n`);
+  fs.copyFileSync(path.join(dir, `${name}.1.ele`), path.join(dir, `${name}-fields.ele`));
+  run(cli, ['encode', '--quiet', `${name}-fields.node`, `${name}.spray`], dir);
+  const info = JSON.parse(run(cli, ['info', '--json', `${name}.spray`], dir));
+  return { file: path.join(dir, `${name}.spray`), info };
+}
+
+/**
+ * Python's own static file server (`python3 -m http.server`), a plain server that knows nothing
+ * of the project, serving `dir`. Resolves with { url, close() }.
+ */
+export function startPlainServer(dir) {
+  return new Promise((resolve, reject) => {
+    const child = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1', '--directory', dir], {
+      stdio: ['ignore', 'pipe', 'ignore'],
+    });
+    let out = '';
+    const timer = setTimeout(() => reject(new Error(`python3 -m http.server did not start: ${out}`)), 15000);
+    child.on('error', reject);
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = /port (\d+)/.exec(out);
+      if (!m) return;
+      clearTimeout(timer);
+      child.stdout.removeAllListeners('data');
+      child.stdout.resume();
+      resolve({
+        url: `http://127.0.0.1:${m[1]}/`,
+        close: () => new Promise((done) => {
+          if (child.exitCode !== null) return done();
+          child.once('exit', () => done());
+          child.kill();
+        }),
+      });
+    });
+  });
+}
+
+/** Whether python3 is there (the plain static server of the static-build tests). */
+export function hasPython() {
+  return onPath('python3');
 }

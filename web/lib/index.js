@@ -12,11 +12,8 @@
 //   in that case, through dynamic imports that such a bundler bundles);
 // - options.wasmUrl, wasmBinary and workerUrl override both (for a strict Content-Security-Policy
 //   that forbids blob: workers, or for files served from elsewhere).
-import { createDecoderWith, decodeStreamWith } from './core.js';
-
-function toBytes(b) {
-  return b instanceof ArrayBuffer ? b : new Uint8Array(b.buffer, b.byteOffset, b.byteLength);
-}
+import { createDecoder as createDecoderBy } from './browser.js';
+import { decodeStreamWith } from './core.js';
 
 // The .wasm as the bundler left the URL (a function: import.meta.url is a blob: URL in a worker
 // started from embedded code, which cannot be a base URL).
@@ -59,35 +56,16 @@ export function embeddedWasmBinary() {
   return embeddedWasm;
 }
 
-async function fetchWasm(url, imports) {
-  const response = await fetch(url, { credentials: 'same-origin' });
-  if (!response.ok)
-    throw new Error(`tetspray: cannot fetch the decoder's WebAssembly from ${url}: HTTP ${response.status}`);
-  // Streaming compilation needs the application/wasm type; other servers get the plain path.
-  const type = response.headers.get('content-type') ?? '';
-  if (typeof WebAssembly.instantiateStreaming === 'function' && type.split(';')[0].trim() === 'application/wasm')
-    return WebAssembly.instantiateStreaming(response, imports);
-  return WebAssembly.instantiate(await response.arrayBuffer(), imports);
-}
-
-const browserLoader = {
-  async instantiate(imports, options) {
-    if (options.wasmBinary) return WebAssembly.instantiate(toBytes(options.wasmBinary), imports);
-    if (options.wasmUrl) return fetchWasm(options.wasmUrl, imports);
-    if (!packagedFilesFound()) return WebAssembly.instantiate(await embeddedWasmBinary(), imports);
-    // Written as one expression so that bundlers see the asset and copy it.
-    return fetchWasm(new URL('../dist/tetspray_decoder.wasm', import.meta.url), imports);
-  },
-};
-
 /**
  * Creates a decoder. The WebAssembly module is instantiated on the first call and shared by every
  * later decoder in this page or worker (options.wasmBinary and options.wasmUrl matter only then).
  * @param {import('./tetspray.d.ts').DecoderOptions} [options]
  * @returns {Promise<import('./tetspray.d.ts').Decoder>}
  */
-export function createDecoder(options) {
-  return createDecoderWith(browserLoader, options ?? {});
+export async function createDecoder(options = {}) {
+  if (!options.wasmBinary && !options.wasmUrl && !packagedFilesFound())
+    options = { ...options, wasmBinary: await embeddedWasmBinary() };
+  return createDecoderBy(options);
 }
 
 /**
@@ -103,12 +81,13 @@ export function decodeStream(source, onLevel, options) {
 // copy, which loads asynchronously) and keeps the requests that come meanwhile, so that
 // decodeInWorker can hand out its Worker at once.
 const bootstrapSource = `let queue = [];
+let starting = false;
 self.onmessage = (e) => {
-  if (queue && e.data && e.data.type === 'tetspray:start') {
-    const waiting = queue;
-    queue = null;
+  if (!starting && e.data && e.data.type === 'tetspray:start') {
+    starting = true;
+    // The worker's module sets its own onmessage as it runs; the requests kept go to it after.
     import(e.data.url).then(
-      () => { for (const data of waiting) self.onmessage({ data }); },
+      () => { const waiting = queue; queue = null; for (const data of waiting) self.onmessage({ data }); },
       (err) => self.postMessage({ type: 'error', message: 'tetspray: the worker could not start: ' + err.message, lodCount: 0 }));
   } else if (queue) queue.push(e.data);
 };`;
@@ -220,7 +199,7 @@ export function decodeInWorker(source, onMessage, options = {}) {
     else worker.postMessage({ ...request, type: 'decode', url: absolute(source) });
   };
   if (options.wasmBinary) send(options.wasmBinary);
-  else if (embedded && !options.wasmUrl)
+  else if (!options.wasmUrl && (embedded || !packagedFilesFound()))
     embeddedWasmBinary().then(send, (e) => worker.dispatchEvent(new ErrorEvent('error', { message: e.message })));
   else send(null);
   return {

@@ -4,7 +4,7 @@
 // posts nothing more. 'decodeChunks' takes its bytes from the 'chunk' messages that follow it (the
 // page's own download), up to an 'end'; they are kept while the module loads.
 // Each 'level' message carries copies made for it, with their ArrayBuffers in the transfer list.
-import { createDecoder } from './index.js';
+import { createDecoder } from './browser.js';
 import { appendEachLevel, cutShortMessage } from './core.js';
 
 // Bytes of a 'decodeBytes' request are fed in pieces of this size, for 'progress' messages and

@@ -8,6 +8,7 @@
 // and load() hands that response to the worker); three.js (the renderer, render.js) is imported
 // dynamically, so the worker, its WebAssembly and the first bytes load while three.js is fetched.
 import { decodeInWorker } from '../lib/index.js';
+import { interpolateAtSlice } from '../lib/slice.js';
 import { colorMapGradient, colorMapNames } from './colormaps.js';
 import { channelValues, detectUpAxis, fieldChannels, isConstantRange, normalize, valueRange } from './geometry.js';
 
@@ -63,6 +64,19 @@ const state = {
   range: null, fieldConstant: false, constantFields: [], shownLevels: [], levelsAtOnce: 0,
 };
 window.viewerState = state;
+// For tests: the slice shown (its points, the field shown interpolated at them, the plane).
+window.viewerInspect = {
+  slice() {
+    const slice = view?.cutInfo.slice;
+    if (!slice || state.lod < 0) return null;
+    const values = channelValues(levels[state.lod], currentChannel());
+    return {
+      lod: state.lod, axis: clip.axis, offset: view.clipCoordinate(), positions: [...slice.positions],
+      field: state.field, values: values ? [...interpolateAtSlice(slice, values)] : null,
+      triangles: slice.triangles.length / 3, tetCount: slice.tetCount,
+    };
+  },
+};
 
 let view = null;  // the Renderer, once render.js (and three.js) have loaded
 
