@@ -29,7 +29,7 @@ function packagedWasmUrl() {
  * Whether `new URL(…, import.meta.url)` finds the package's files: this module is the package's own
  * web/lib/index.js, or a bundler rewrote the .wasm's URL (to its own asset name).
  */
-export function packagedFilesFound() {
+function packagedFilesFound() {
   const wasm = packagedWasmUrl();
   if (!wasm) return false;
   if (new URL(import.meta.url).pathname.endsWith('/lib/index.js')) return true;
@@ -45,7 +45,7 @@ function base64Bytes(text) {
 
 let embeddedWasm = null;
 /** The .wasm bytes embedded in web/dist/tetspray_decoder.wasm.js (loaded once). */
-export function embeddedWasmBinary() {
+function embeddedWasmBinary() {
   embeddedWasm ??= import('../dist/tetspray_decoder.wasm.js').then(
     (m) => base64Bytes(m.default),
     (e) => {

@@ -42,10 +42,29 @@ export interface DecoderOptions {
   wasmBinary?: ArrayBuffer | Uint8Array;
   /**
    * Where to fetch the .wasm from; default: web/dist/tetspray_decoder.wasm next to the package's
-   * module (new URL('../dist/tetspray_decoder.wasm', import.meta.url), which bundlers understand).
-   * In Node: a file path or file: URL (read with node:fs) or an http(s) URL.
+   * module (new URL('../dist/tetspray_decoder.wasm', import.meta.url), which Vite, webpack 5, Parcel
+   * and Rollup's URL plugin follow and copy). Bundled by a bundler that leaves that expression
+   * alone (esbuild), the browser entry uses the copy embedded in web/dist/tetspray_decoder.wasm.js
+   * instead. In Node: a file path or file: URL (read with node:fs) or an http(s) URL.
    */
   wasmUrl?: string | URL;
+}
+
+/** Where the browser entry finds its files when the defaults do not do (see DecoderOptions). */
+export interface WorkerOptions {
+  /** Decode levels 0..maxLod only. */
+  maxLod?: number;
+  /**
+   * The worker script (web/lib/worker.js, export 'tetspray/worker', or a bundle of it). Default: the
+   * package's own, found as the .wasm is; bundled by esbuild, a blob: worker made from the copy
+   * embedded in web/dist/tetspray_worker.js (give workerUrl where a Content-Security-Policy forbids
+   * blob: workers).
+   */
+  workerUrl?: string | URL;
+  /** The .wasm's URL, passed to the worker (resolved against the page). */
+  wasmUrl?: string | URL;
+  /** The .wasm's bytes, passed to the worker (copied). */
+  wasmBinary?: ArrayBuffer | Uint8Array;
 }
 
 export interface Decoder {
@@ -134,9 +153,22 @@ export function decodeStream(
  * 'progress' after every piece of bytes, 'level' for every level in order (its arrays are copies made
  * for the message, with their ArrayBuffers in the transfer list), then exactly one 'done' or 'error'.
  */
+/** Where the worker's decoder gets the .wasm (default: the worker's own package files). */
+interface WasmSource {
+  wasmUrl?: string;
+  wasmBinary?: ArrayBuffer | Uint8Array;
+}
 export type WorkerRequest =
-  | { type: 'decode'; url: string; maxLod?: number }
-  | { type: 'decodeBytes'; bytes: ArrayBuffer; maxLod?: number }
+  | ({ type: 'decode'; url: string; maxLod?: number } & WasmSource)
+  | ({ type: 'decodeBytes'; bytes: ArrayBuffer; maxLod?: number } & WasmSource)
+  /**
+   * Decodes the bytes of the 'chunk' messages that follow, up to an 'end' (with `error`, the
+   * download failed: that is the decode's error). The worker keeps chunks that come before its
+   * decoder is ready. contentLength is repeated in the 'progress' messages.
+   */
+  | ({ type: 'decodeChunks'; maxLod?: number; contentLength?: number | null } & WasmSource)
+  | { type: 'chunk'; bytes: ArrayBuffer }
+  | { type: 'end'; error?: string }
   | { type: 'cancel' };
 export type WorkerMessage =
   | { type: 'header'; totalLods: number; finalVertexCount: number; finalTetCount: number; streamBytes: number; fields: FieldInfo[] }
@@ -145,7 +177,7 @@ export type WorkerMessage =
       bytesReceived: number;
       /** The header's declared stream length (0 until the header has arrived). */
       totalBytes: number;
-      /** For 'decode': the response's Content-Length (null when the server sent none). */
+      /** For 'decode' and 'decodeChunks': the response's Content-Length (null when the server sent none). */
       contentLength?: number | null;
     }
   | { type: 'level'; level: Level }
@@ -153,14 +185,18 @@ export type WorkerMessage =
   | { type: 'error'; message: string; lodCount: number };
 
 /**
- * Starts the tetspray worker (a same-origin module worker, no blob: URL; default: worker.js next to
- * this module) and decodes `url` in it (a relative URL is resolved against the page, not the
- * worker). Levels arrive through onMessage with their arrays transferred, not copied. The worker is
- * terminated after the 'done' or 'error' message; cancel() stops the decode, terminates the worker,
- * and no message follows. Browser only: the Node entry throws.
+ * Starts the tetspray worker (a module worker: worker.js next to this module, options.workerUrl, or
+ * the embedded copy, see WorkerOptions) and decodes `source` in it: a URL, fetched by the worker
+ * (a relative URL is resolved against the page, not the worker), or a Response or a promise of one,
+ * read in this thread and its bytes passed to the worker as they come (so a download started
+ * before the worker, e.g. by an inline script, is used; the worker keeps the bytes until its
+ * decoder is ready). Levels arrive through onMessage with their arrays transferred, not copied.
+ * The worker is terminated after the 'done' or 'error' message; cancel() stops the decode (and the
+ * reading of a Response), terminates the worker, and no message follows. Browser only: the Node
+ * entry throws.
  */
 export function decodeInWorker(
-  url: string,
+  source: string | URL | Response | Promise<Response>,
   onMessage: (message: WorkerMessage) => void,
-  options?: { maxLod?: number; workerUrl?: string | URL },
+  options?: WorkerOptions,
 ): { worker: Worker; cancel(): void };

@@ -112,8 +112,8 @@ export class SprayLoader extends Loader {
   }
 
   /**
-   * Streams `url` and calls onLoad(geometry) with the last level's geometry; onProgress gets
-   * { loaded, total, lengthComputable } after every piece of bytes; onError(error) on a failure
+   * Streams `url` and calls onLoad(geometry, level) with the last level's geometry; onProgress
+   * gets a ProgressEvent { loaded, total, lengthComputable } after every piece of bytes; onError(error) on a failure
    * (levels delivered through onLevel before it stay valid). Returns { cancel() }.
    */
   load(url, onLoad, onProgress, onError) {
@@ -155,7 +155,7 @@ export class SprayLoader extends Loader {
         }
       } else if (m.type === 'progress') {
         const total = m.contentLength || m.totalBytes;
-        onProgress?.({ loaded: m.bytesReceived, total, lengthComputable: total > 0 });
+        onProgress?.(new ProgressEvent('progress', { loaded: m.bytesReceived, total, lengthComputable: total > 0 }));
       } else if (m.type === 'done') {
         if (!geometry) return fail('the stream holds no level');
         try {

@@ -1,0 +1,34 @@
+// Type check of tetspray/three (web/three/SprayLoader.d.ts) as a three.js user sees it:
+// tsc -p tests/browser/types (run by tests/browser/types.test.mjs).
+import * as THREE from 'three';
+import { SprayLoader, fieldAttributeName, levelToGeometry, sliceGeometry } from 'tetspray/three';
+import type { SprayGeometryData, SprayProgress } from 'tetspray/three';
+import type { Level } from 'tetspray';
+
+export function use(scene: THREE.Scene): () => void {
+  const mesh = new THREE.Mesh(new THREE.BufferGeometry(), new THREE.MeshStandardMaterial());
+  scene.add(mesh);
+  const loader = new SprayLoader(THREE.DefaultLoadingManager)
+    .setDecoderOptions({ wasmUrl: '/tetspray_decoder.wasm', workerUrl: new URL('https://example.org/worker.js') })
+    .setMaxLod(8);
+  loader.onLevel = (geometry: THREE.BufferGeometry, level: Level) => {
+    mesh.geometry = geometry;
+    const data = geometry.userData as SprayGeometryData;
+    console.log(level.tetCount, data.fields.map((f) => f.attribute), fieldAttributeName('normal'));
+  };
+  const handle = loader.load(
+    'mesh.spray',
+    (geometry, level) => {
+      const slice = sliceGeometry(level, new THREE.Plane(new THREE.Vector3(1, 0, 0), -0.5));
+      scene.add(new THREE.Mesh(slice, new THREE.MeshBasicMaterial({ side: THREE.DoubleSide })));
+      console.log(geometry.attributes.position?.count, levelToGeometry(level).index?.count);
+    },
+    (event: SprayProgress) => console.log(event.loaded / event.total),
+    (error) => console.error(error instanceof Error ? error.message : error),
+  );
+  loader.parse(new Uint8Array(8), (g) => console.log(g.boundingSphere));
+  // @ts-expect-error: slices need a plane
+  sliceGeometry({} as Level, 3);
+  loader.loadAsync('other.spray').then((g: THREE.BufferGeometry) => console.log(g.id));
+  return () => handle.cancel();
+}
