@@ -1,6 +1,6 @@
 // The npm package as a three.js user gets it: `npm pack`, unpacked into a tiny app's node_modules
 // (with the repository's three.js beside it, the peer dependency), the app bundled by esbuild and
-// by Vite, each bundle served by Python's plain static server and run in headless Chromium. The
+// by Vite, each bundle served by a plain static server (Python's http.server) and run in headless Chromium. The
 // app streams a .spray with SprayLoader (tetspray/three) and draws it: both bundles must find the
 // worker and the .wasm on their own (Vite copies them; esbuild leaves new URL() alone, so the
 // package's embedded copies are used) and end with the stream's final counts on screen.
@@ -11,12 +11,11 @@ import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { buildPackageAssets } from '../../web/build.mjs';
 import {
-  canvasPixels, hasPython, launchBrowser, makeFixtures, missing, openPage, pixelStats, root, screenshotDir, settle,
+  canvasPixels, launchBrowser, makeFixtures, missing, openPage, pixelStats, root, screenshotDir, settle,
   startPlainServer, tempDir, waitInPage,
 } from './helpers.mjs';
 
-const why = missing() ?? (hasPython() ? null : 'python3 is not installed (the plain static server)')
-  ?? (['esbuild', 'vite'].find((p) => !fs.existsSync(path.join(root, 'node_modules', p)))
+const why = missing() ?? (['esbuild', 'vite'].find((p) => !fs.existsSync(path.join(root, 'node_modules', p)))
     ? 'node_modules lacks esbuild or vite (scripts/setup runs npm ci)' : null);
 if (why) console.log(`# bundler tests skipped: ${why}`);
 

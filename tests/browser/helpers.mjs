@@ -248,10 +248,15 @@ export function makeTallBox(dir, name = 'tall-y') {
 }
 
 /**
- * Python's own static file server (`python3 -m http.server`), a plain server that knows nothing
- * of the project, serving `dir`. Resolves with { url, close() }.
+ * A plain static file server that knows nothing of the project, serving `dir`: Python's own
+ * (`python3 -m http.server`) where python3 is installed, else the few lines of genericServer().
+ * Resolves with { url, close(), kind }.
  */
 export function startPlainServer(dir) {
+  return onPath('python3') ? startPython(dir) : genericServer(dir);
+}
+
+function startPython(dir) {
   return new Promise((resolve, reject) => {
     const child = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1', '--directory', dir], {
       stdio: ['ignore', 'pipe', 'ignore'],
@@ -267,6 +272,7 @@ export function startPlainServer(dir) {
       child.stdout.removeAllListeners('data');
       child.stdout.resume();
       resolve({
+        kind: 'python3 -m http.server',
         url: `http://127.0.0.1:${m[1]}/`,
         close: () => new Promise((done) => {
           if (child.exitCode !== null) return done();
@@ -278,7 +284,30 @@ export function startPlainServer(dir) {
   });
 }
 
-/** Whether python3 is there (the plain static server of the static-build tests). */
-export function hasPython() {
-  return onPath('python3');
+// What any static host does: a file for its path (index.html for a folder), its type from the
+// extension, 404 otherwise. No mapping, no special cases.
+async function genericServer(dir) {
+  const http = await import('node:http');
+  const types = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.wasm': 'application/wasm',
+    '.json': 'application/json', '.map': 'application/json' };
+  const server = http.createServer((req, res) => {
+    let file = path.join(dir, decodeURIComponent(new URL(req.url, 'http://x').pathname));
+    if (!file.startsWith(dir)) file = dir;
+    if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
+    if (!fs.existsSync(file) || !fs.statSync(file).isFile()) {
+      res.writeHead(404);
+      return res.end();
+    }
+    res.writeHead(200, { 'Content-Type': types[path.extname(file)] ?? 'application/octet-stream' });
+    fs.createReadStream(file).pipe(res);
+  });
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  return {
+    kind: 'a generic node static server',
+    url: `http://127.0.0.1:${server.address().port}/`,
+    close: () => new Promise((done) => {
+      server.closeAllConnections?.();
+      server.close(() => done());
+    }),
+  };
 }

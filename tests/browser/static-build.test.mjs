@@ -1,5 +1,5 @@
 // The static build of the viewer (web/build.mjs, what `npm run build` writes to build/web/) served
-// by Python's plain static file server from a sub-path (/sub/viewer/), in headless Chromium: it
+// by a plain static file server (Python's http.server) from a sub-path (/sub/viewer/), in headless Chromium: it
 // decodes streams to their final counts without the project's server, the three.js example page
 // works, the up axis is guessed from the mesh, constant fields are not chosen, the exact slice
 // matches web/lib/slice.js on the decoded level, and the page's controls all have names and fit.
@@ -11,11 +11,11 @@ import { after, before, describe, test } from 'node:test';
 import { buildViewer } from '../../web/build.mjs';
 import { sliceTets } from '../../web/lib/slice.js';
 import {
-  canvasPixels, differingFraction, hasPython, launchBrowser, makeFixtures, makeTallBox, missing, openPage, pixelStats,
+  canvasPixels, differingFraction, launchBrowser, makeFixtures, makeTallBox, missing, openPage, pixelStats,
   screenshotDir, settle, startPlainServer, tempDir, waitDone, waitInPage,
 } from './helpers.mjs';
 
-const why = missing() ?? (hasPython() ? null : 'python3 is not installed (the plain static server)');
+const why = missing();
 if (why) console.log(`# static build tests skipped: ${why}`);
 
 // The screen box of the pixels that are not background, in canvas pixels (half resolution).

@@ -83,6 +83,15 @@ describe('viewer', { skip: why ?? false, timeout: 110000 }, () => {
     // What was on screen only ever went up, and it went through several levels on the way.
     for (let i = 1; i < shown.length; ++i) assert.ok(shown[i] > shown[i - 1], `levels shown: ${shown}`);
     assert.ok(shown.length >= 3, `only levels ${shown} were shown while streaming`);
+    // Every level after the first drawn was drawn for a frame, in order; or, where the page had
+    // fallen behind, the status bar says how many arrived at once.
+    const drawn = state.shownLevels;
+    for (let i = 1; i < drawn.length; ++i) assert.ok(drawn[i] > drawn[i - 1], `levels drawn: ${drawn}`);
+    const passedOver = drawn.length && drawn.at(-1) - drawn[0] + 1 - drawn.length;
+    if (passedOver > 0) {
+      assert.ok(state.levelsAtOnce > 0, `levels ${drawn} were drawn, yet none is said to have come at once`);
+      assert.match(await page.textContent('#timing'), /\d+ levels arrived at once/);
+    }
 
     // The first level was on screen long before the server had sent everything.
     assert.ok(firstSeen && !firstSeen.serverComplete, `first level seen too late: ${JSON.stringify(firstSeen)}`);
