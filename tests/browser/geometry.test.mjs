@@ -125,3 +125,20 @@ test('field channels: scalars, vector magnitude and components; ranges and norma
   assert.deepEqual([...normalize(Float32Array.of(20, 55, 90), [20, 90])], [0, 0.5, 1]);
   assert.deepEqual([...normalize(Float32Array.of(4, 4), [4, 4])], [0.5, 0.5], 'a constant field: the middle');
 });
+
+test('up axis: +y for a mesh clearly tallest along y, else +z; camera frames for every axis', async () => {
+  const { axisFrame, detectUpAxis } = await import('../../web/viewer/geometry.js');
+  assert.equal(detectUpAxis([0, 0, 0, 1, 4, 1]), '+y', 'a column along y');
+  assert.equal(detectUpAxis([-0.5, -0.3, -0.4, 0.5, 0.9, 0.4]), '+y', 'a figure standing along y');
+  assert.equal(detectUpAxis([0, 0, 0, 4, 2, 1]), '+z', 'a flat part');
+  assert.equal(detectUpAxis([0, 0, 0, 1, 1, 3]), '+z', 'a column along z');
+  assert.equal(detectUpAxis([0, 0, 0, 1, 1.1, 1]), '+z', 'a cube-like mesh keeps the CAD convention');
+  for (const up of ['+x', '-x', '+y', '-y', '+z', '-z']) {
+    const { up: u, front, iso } = axisFrame(up);
+    const axis = 'xyz'.indexOf(up[1]);
+    assert.equal(u[axis], up[0] === '-' ? -1 : 1);
+    assert.equal(u[0] * front[0] + u[1] * front[1] + u[2] * front[2], 0, `front is across ${up}`);
+    // The default view looks from above: its direction leans towards up.
+    assert.ok(iso[axis] * u[axis] > 0, `the view of ${up} is from above`);
+  }
+});
