@@ -79,7 +79,8 @@ function show(geometry, level) {
   render();
 }
 
-const loader = new SprayLoader();
+// Sharp normals at the part's edges (35°), smooth on its curves.
+const loader = new SprayLoader().setCreaseAngle((35 * Math.PI) / 180);
 // The static build puts the worker and the .wasm beside this page's bundle.
 if (typeof __TETSPRAY_STATIC_BUILD__ !== 'undefined')
   loader.setDecoderOptions({

@@ -10,7 +10,7 @@ export interface SprayGeometryData {
   tetCount: number;
   /** The final mesh's bounds: [minX, minY, minZ, maxX, maxY, maxZ]. */
   bounds: [number, number, number, number, number, number];
-  /** The level's vertex index of each geometry vertex. */
+  /** The level's vertex index of each geometry vertex (of each corner, with a crease angle). */
   vertexIds: Uint32Array;
   /** The fields, each a vertex attribute named `attribute` (see fieldAttributeName). */
   fields: { name: string; components: 1 | 3; attribute: string }[];
@@ -27,9 +27,10 @@ export function fieldAttributeName(name: string): string;
 
 /**
  * A level's boundary surface: an indexed BufferGeometry of the vertices it uses, with position,
- * normal (smooth) and one attribute per field; geometry.userData is a SprayGeometryData.
+ * normal (smooth) and one attribute per field; geometry.userData is a SprayGeometryData. With a
+ * crease angle (radians): unindexed, normals sharp where the surface turns by more than it.
  */
-export function levelToGeometry(level: Level): BufferGeometry;
+export function levelToGeometry(level: Level, creaseAngle?: number | null): BufferGeometry;
 
 /**
  * The exact cross-section of a level's tets by a plane (normal · p + constant = 0), as an indexed
@@ -46,6 +47,9 @@ export class SprayLoader extends Loader<BufferGeometry> {
   /** Called for every level of detail as it is decoded, in order, with its geometry and arrays. */
   onLevel: ((geometry: BufferGeometry, level: Level) => void) | null;
   maxLod: number | undefined;
+  creaseAngle: number | null;
+  /** Sharp normals at edges turning by more than `angle` radians (unindexed geometry); null: smooth. */
+  setCreaseAngle(angle: number | null): this;
   decoderOptions: Omit<WorkerOptions, 'maxLod'>;
   /** Where the decoder's worker and .wasm are, when the defaults do not find them. */
   setDecoderOptions(options: Omit<WorkerOptions, 'maxLod'>): this;

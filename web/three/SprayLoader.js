@@ -9,6 +9,7 @@
 // attribute). sliceGeometry() gives the exact planar cross-section of a level's tets. `three` is a
 // peer dependency: this module imports it by name and brings no copy of its own.
 import { BufferAttribute, BufferGeometry, Loader } from 'three';
+import { toCreasedNormals } from 'three/addons/utils/BufferGeometryUtils.js';
 import { decodeInWorker } from '../lib/index.js';
 import { sliceTets } from '../lib/slice.js';
 
@@ -29,8 +30,11 @@ function componentsOf(values, vertexCount) {
  * the vertices the surface uses: attributes position, normal (smooth, from three.js's
  * computeVertexNormals) and each field; userData { lod, vertexCount, tetCount, bounds, vertexIds
  * (the level's index of each geometry vertex), fields ([{name, components, attribute}]) }.
+ * With a crease angle (radians), the geometry is unindexed instead, each corner with its own
+ * normal: smooth across edges flatter than the angle, sharp at the others (three.js's
+ * toCreasedNormals), as CAD and FEM parts want.
  */
-export function levelToGeometry(level) {
+export function levelToGeometry(level, creaseAngle = null) {
   const tris = level.boundaryTriangles;
   const remap = new Int32Array(level.vertexCount).fill(-1);
   const ids = [];
@@ -58,14 +62,21 @@ export function levelToGeometry(level) {
     geometry.setAttribute(attribute, new BufferAttribute(out, components));
     fields.push({ name, components, attribute });
   }
-  geometry.computeVertexNormals();
-  geometry.computeBoundingBox();
-  geometry.computeBoundingSphere();
-  geometry.userData = {
-    lod: level.lod, vertexCount: level.vertexCount, tetCount: level.tetCount, bounds: level.bounds,
-    vertexIds: Uint32Array.from(ids), fields,
+  let vertexIds = Uint32Array.from(ids);
+  let result = geometry;
+  if (creaseAngle === null || creaseAngle === undefined) {
+    geometry.computeVertexNormals();
+  } else {
+    result = toCreasedNormals(geometry, creaseAngle);
+    geometry.dispose();
+    vertexIds = Uint32Array.from(index, (i) => ids[i]);
+  }
+  result.computeBoundingBox();
+  result.computeBoundingSphere();
+  result.userData = {
+    lod: level.lod, vertexCount: level.vertexCount, tetCount: level.tetCount, bounds: level.bounds, vertexIds, fields,
   };
-  return geometry;
+  return result;
 }
 
 /**
@@ -96,7 +107,17 @@ export class SprayLoader extends Loader {
     /** Called with (geometry, level) for every level of detail as it is decoded, in order. */
     this.onLevel = null;
     this.maxLod = undefined;
+    this.creaseAngle = null;
     this.decoderOptions = {};
+  }
+
+  /**
+   * Normals sharp at edges where the surface turns by more than `angle` (radians), smooth
+   * elsewhere; the geometries are unindexed then. null (the default): smooth, indexed.
+   */
+  setCreaseAngle(angle) {
+    this.creaseAngle = angle;
+    return this;
   }
 
   /** { wasmUrl, wasmBinary, workerUrl } for the tetspray decoder (see the tetspray package). */
@@ -147,7 +168,7 @@ export class SprayLoader extends Loader {
     return decodeInWorker(source, (m) => {
       if (m.type === 'level') {
         level = m.level;
-        geometry = levelToGeometry(level);
+        geometry = levelToGeometry(level, this.creaseAngle);
         try {
           this.onLevel?.(geometry, level);
         } catch (e) {

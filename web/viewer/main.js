@@ -33,7 +33,7 @@ const ui = {
   legendMin: $('legend-min'), legendMax: $('legend-max'), drop: $('drop'), progressBar: $('progress-bar'),
   bytes: $('bytes'), lodText: $('lod-text'), counts: $('counts'), timing: $('timing'), cutText: $('cut-text'),
   lod: $('lod'), view: $('view'), progress: $('progress'), clipMode: $('clip-mode'), rangeMode: $('range-mode'),
-  rangeMin: $('range-min'), rangeMax: $('range-max'), upAxis: $('up-axis'), viewFrom: $('view-from'),
+  rangeMin: $('range-min'), rangeMax: $('range-max'), upAxis: $('up-axis'), viewFrom: $('view-from'), more: $('more'),
 };
 
 /**
@@ -569,6 +569,10 @@ ui.lod.addEventListener('input', () => {
   show(lod);
 });
 const toggleHelp = (on = ui.help.hidden) => (ui.help.hidden = !on);
+// The View menu closes on a click elsewhere, as menus do.
+document.addEventListener('pointerdown', (e) => {
+  if (ui.more.open && !ui.more.contains(e.target)) ui.more.open = false;
+});
 ui.helpButton.addEventListener('click', () => toggleHelp());
 ui.helpClose.addEventListener('click', () => toggleHelp(false));
 
@@ -597,7 +601,10 @@ window.addEventListener('drop', (e) => {
 window.addEventListener('keydown', (e) => {
   if (e.ctrlKey || e.metaKey || e.altKey) return;
   const target = e.target;
-  if (e.key === 'Escape') return toggleHelp(false);
+  if (e.key === 'Escape') {
+    ui.more.open = false;
+    return toggleHelp(false);
+  }
   const typing = target instanceof HTMLInputElement && target.type !== 'checkbox' && target.type !== 'range';
   if (target instanceof HTMLSelectElement || typing) return;
   // A slider has keys of its own (arrows, Home, End, Page Up and Down).

@@ -10,7 +10,8 @@ export function use(scene: THREE.Scene): () => void {
   scene.add(mesh);
   const loader = new SprayLoader(THREE.DefaultLoadingManager)
     .setDecoderOptions({ wasmUrl: '/tetspray_decoder.wasm', workerUrl: new URL('https://example.org/worker.js') })
-    .setMaxLod(8);
+    .setMaxLod(8)
+    .setCreaseAngle(Math.PI / 6);
   loader.onLevel = (geometry: THREE.BufferGeometry, level: Level) => {
     mesh.geometry = geometry;
     const data = geometry.userData as SprayGeometryData;
