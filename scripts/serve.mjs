@@ -12,7 +12,8 @@
 //                      else (the page, its code, the WebAssembly) is sent at full speed.
 //   --no-length        sends no Content-Length (chunked transfer encoding): the case of a server
 //                      that does not say how long the body is.
-//   --root DIR         serve DIR instead of web/ at /.
+//   --root DIR         serve DIR instead of web/ at /: scripts/demo serves the static build
+//                      (build/web/, which needs none of this server's mapping) this way.
 // Also a module: startServer(options) for the browser tests.
 import fs from 'node:fs';
 import http from 'node:http';

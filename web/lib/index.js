@@ -130,6 +130,7 @@ async function forwardResponse(source, worker, request, job) {
     post({ ...request, contentLength: undefined });
     return post({ type: 'end', error: e && e.message ? e.message : String(e) });
   }
+  if (job.finished) return response.body?.cancel().catch(() => {});
   const length = response.headers?.get?.('content-length');
   post({ ...request, contentLength: length == null || !(Number(length) >= 0) ? null : Number(length) });
   if (!response.ok)
