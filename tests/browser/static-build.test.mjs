@@ -145,6 +145,8 @@ describe('static build', { skip: why ?? false, timeout: 150000 }, () => {
     await page.press('#range-max', 'Enter');
     await waitInPage(page, () => window.viewerState.range?.[1] === 3 && window.viewerState.range[0] === 1, undefined,
       5000, 'the fixed range');
+    await settle(page);
+    await page.screenshot({ path: path.join(screenshotDir, 'static-view-menu.png') });
     assert.equal(await page.textContent('#legend-max'), '3');
 
     // The up control: +z lays the box down (seen from the front right and above, it runs across
