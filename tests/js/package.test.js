@@ -26,7 +26,9 @@ function importsOf(file) {
   const specs = [];
   const statics = /(?:^|[;\s])(?:import|export)\s*(?:[\w*{}\s,]+from\s*)?['"]([^'"]+)['"]/g;
   for (const m of text.matchAll(statics)) specs.push(m[1]);
-  for (const m of text.matchAll(/\bimport\s*\(\s*([^)]*)\)/g)) specs.push(m[1].trim());
+  // Dynamic imports of a literal are followed; one of a computed URL (index.js imports the
+  // worker's module URL inside the embedded worker) names no file and is left out.
+  for (const m of text.matchAll(/\bimport\s*\(\s*(['"])([^'"]+)\1\s*\)/g)) specs.push(m[2]);
   return specs;
 }
 
@@ -43,8 +45,13 @@ describe('package', { skip }, () => {
     };
     visit(path.join(root, 'web/lib/index.js'));
     visit(path.join(root, 'web/lib/worker.js'));
+    // The embedded copies (web/dist/*.js, made by web/build.mjs) serve bundlers that leave
+    // new URL(..., import.meta.url) alone.
     assert.deepEqual([...seen].map((f) => path.relative(root, f)).sort(), [
       'web/dist/tetspray_decoder.mjs',
+      'web/dist/tetspray_decoder.wasm.js',
+      'web/dist/tetspray_worker.js',
+      'web/lib/browser.js',
       'web/lib/core.js',
       'web/lib/index.js',
       'web/lib/worker.js',
@@ -64,11 +71,17 @@ describe('package', { skip }, () => {
       ...(existsSync(path.join(root, 'README.md')) ? ['README.md'] : []),
       'web/dist/tetspray_decoder.mjs',
       'web/dist/tetspray_decoder.wasm',
+      'web/dist/tetspray_decoder.wasm.js',
+      'web/dist/tetspray_worker.js',
+      'web/lib/browser.js',
       'web/lib/core.js',
       'web/lib/index.js',
       'web/lib/index.node.js',
+      'web/lib/slice.js',
       'web/lib/tetspray.d.ts',
       'web/lib/worker.js',
+      'web/three/SprayLoader.d.ts',
+      'web/three/SprayLoader.js',
     ].sort());
     const app = path.join(dir, 'app');
     execFileSync('mkdir', ['-p', app]);
