@@ -13,10 +13,6 @@ endif()
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
-option(TETSPRAY_FUZZ_CHECK_ORIENTATION
-       "decoder_fuzz also checks that every tet handed out is positively oriented" OFF)
-option(TETSPRAY_FUZZ_SAME_MESSAGES
-       "decoder_fuzz also checks that whole and split decodes give the same error message" OFF)
 
 get_filename_component(TETSPRAY_ROOT ${PROJECT_SOURCE_DIR}/.. ABSOLUTE)
 set(SANITIZERS address,undefined)
@@ -42,12 +38,6 @@ function(fuzz_target name source lib)
 endfunction()
 
 fuzz_target(decoder_fuzz decoder_fuzz.cpp fuzz_decoder)
-if(TETSPRAY_FUZZ_CHECK_ORIENTATION)
-  target_compile_definitions(decoder_fuzz PRIVATE TETSPRAY_FUZZ_CHECK_ORIENTATION)
-endif()
-if(TETSPRAY_FUZZ_SAME_MESSAGES)
-  target_compile_definitions(decoder_fuzz PRIVATE TETSPRAY_FUZZ_SAME_MESSAGES)
-endif()
 fuzz_target(roundtrip_fuzz roundtrip_fuzz.cpp fuzz_encoder)
 # One reader target per format (fuzz/reader_fuzz.cpp), named as scripts/fuzz and the corpora are.
 set(READERS tetgen medit mfem gmsh vtk vtu)

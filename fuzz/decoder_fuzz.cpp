@@ -6,13 +6,10 @@
 // sanitizers catch a short array) and checked against the others: status and error agree,
 // counts never exceed the header's, every tet index is below the vertex count and no tet
 // repeats a vertex, boundary triangles and the permutation are in range. The whole and the
-// split decode must end in the same status, error and mesh.
-//
-// Two stronger checks that the decoder does not pass yet (issue 11), off by default:
-//  -DTETSPRAY_FUZZ_CHECK_ORIENTATION: every tet handed out is positively oriented on the decoded
-//   positions;
-//  -DTETSPRAY_FUZZ_SAME_MESSAGES: the whole and the split decode end with the same error message,
-//   not only the same error code (fuzz/findings/decoder-message-depends-on-pieces.spray).
+// split decode must end in the same status, error, error message and mesh. Every tet handed out
+// must be positively oriented: the decoder promises it on its integer grid, which the C API does
+// not show, so the test here is on the decoded positions and only fails where the floating-point
+// determinant is negative beyond its rounding error (the affine dequantization keeps the sign).
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -48,8 +45,9 @@ struct Seen {
   }
 };
 
-#ifdef TETSPRAY_FUZZ_CHECK_ORIENTATION
-double orient(const double* p, const uint32_t* t) {
+// True when the tet is certainly inverted: its determinant is below minus a bound on the rounding
+// error of computing it (a Shewchuk-style bound, made generous).
+bool certainlyInverted(const double* p, const uint32_t* t) {
   const double* a = p + 3 * size_t(t[0]);
   const double* b = p + 3 * size_t(t[1]);
   const double* c = p + 3 * size_t(t[2]);
@@ -57,9 +55,12 @@ double orient(const double* p, const uint32_t* t) {
   const double bx = b[0] - a[0], by = b[1] - a[1], bz = b[2] - a[2];
   const double cx = c[0] - a[0], cy = c[1] - a[1], cz = c[2] - a[2];
   const double dx = d[0] - a[0], dy = d[1] - a[1], dz = d[2] - a[2];
-  return bx * (cy * dz - cz * dy) + by * (cz * dx - cx * dz) + bz * (cx * dy - cy * dx);
+  const double det = bx * (cy * dz - cz * dy) + by * (cz * dx - cx * dz) + bz * (cx * dy - cy * dx);
+  const double permanent = std::fabs(bx) * (std::fabs(cy * dz) + std::fabs(cz * dy)) +
+                           std::fabs(by) * (std::fabs(cz * dx) + std::fabs(cx * dz)) +
+                           std::fabs(bz) * (std::fabs(cx * dy) + std::fabs(cy * dx));
+  return det < -1e-12 * permanent;
 }
-#endif
 
 // Reads every accessor of `d` after an append that returned `status`, checking each.
 Seen look(tetspray_decoder* d, int status) {
@@ -122,9 +123,7 @@ Seen look(tetspray_decoder* d, int status) {
       for (int j = 0; j < k; ++j)
         FUZZ_CHECK(x[j] != x[k], "tet %zu names vertex %u twice (level %u)", t, x[k], s.lods);
     }
-#ifdef TETSPRAY_FUZZ_CHECK_ORIENTATION
-    FUZZ_CHECK(orient(s.positions.data(), x) > 0, "tet %zu is not positively oriented", t);
-#endif
+    FUZZ_CHECK(!certainlyInverted(s.positions.data(), x), "tet %zu is inverted", t);
   }
 
   uint32_t nb = 0;
@@ -228,10 +227,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   FUZZ_CHECK(split.status == whole.status && split.error == whole.error,
              "whole: status %d error %d '%s'; in pieces: status %d error %d '%s'", whole.status,
              whole.error, whole.message.c_str(), split.status, split.error, split.message.c_str());
-#ifdef TETSPRAY_FUZZ_SAME_MESSAGES
   FUZZ_CHECK(split.message == whole.message, "whole: '%s'; in pieces: '%s'", whole.message.c_str(),
              split.message.c_str());
-#endif
   FUZZ_CHECK(split.sameMesh(whole), "whole and split decodes differ at level %u / %u", whole.lods,
              split.lods);
   return 0;

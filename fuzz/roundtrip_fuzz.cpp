@@ -4,8 +4,9 @@
 // mesh can be several pieces, or cubes touching only at an edge or a corner: pinched vertices),
 // each cube cut into six tets, vertices moved by small offsets (which may turn tets over; the
 // reader's repair flips them back, giving overlapping tets, as broken input files do), an
-// optional scalar field, and the encoder's options. A mesh that validate() accepts must encode,
-// and the stream must decode completely to the input's tets on the input's quantized positions.
+// optional scalar field, and the encoder's options. A mesh that validate() accepts must encode
+// (unless it has overlapping tets or slivers no grid keeps positive, which the encoder must
+// refuse), and the stream must decode completely to the input's tets on the encoder's grid.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,8 +14,10 @@
 #include <vector>
 
 #include "decoder/decoder.h"
+#include "decoder/level_check.h"
 #include "encoder/encode.h"
 #include "encoder/io/mesh_io.h"
+#include "encoder/quantize.h"
 #include "fuzz/fuzz_check.h"
 
 namespace {
@@ -54,18 +57,12 @@ std::array<T, 4> canonicalOriented(std::array<T, 4> t) {
 
 using Q = std::array<uint32_t, 3>;
 
-// The encoder's quantization (encoder/encode.cpp): nearest level in the bounding box.
-std::vector<Q> quantize(const TetMesh& m, unsigned bits) {
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (const Vec3& p : m.positions)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-  const double steps = double((uint64_t(1) << bits) - 1);
-  std::vector<Q> q(m.vertexCount());
+// The encoder's grid positions (encoder/quantize.h: the nearest grid point, but for vertices of
+// slivers moved to keep every tet positive; tests/test_quantize.cpp checks that contract).
+std::vector<Q> quantize(const Quantization& qz) {
+  std::vector<Q> q(qz.q.size());
   for (size_t v = 0; v < q.size(); ++v)
-    for (int k = 0; k < 3; ++k) {
-      const double range = hi[k] - lo[k];
-      q[v][k] = range > 0 ? uint32_t(std::llround((m.positions[v][k] - lo[k]) / range * steps)) : 0;
-    }
+    for (int k = 0; k < 3; ++k) q[v][k] = uint32_t(qz.q[v][k]);
   return q;
 }
 
@@ -145,22 +142,34 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const TetMesh& m = r.mesh;
   if (!validate(m).ok()) return 0;  // e.g. a flat tet; the encoder refuses those by design
 
+  // The encoder refuses, by design, what no decoded level could show: two tets on the same side
+  // of a face (moved vertices fold the grid), and slivers that no grid point within two steps
+  // keeps positive. Everything else must encode.
+  const bool overlapping = !checkManifoldFaces(m.tets).empty();
+  Quantization qz;
+  bool gridless = false;
+  try {
+    qz = quantizePositions(m, opt.coordBits);
+  } catch (const std::runtime_error&) {
+    gridless = true;
+  }
   EncodeReport rep;
   std::string stream;
   try {
     stream = encodeMesh(m, opt, &rep);
   } catch (const std::exception& e) {
-    FUZZ_CHECK(false, "encodeMesh threw on a valid mesh: %s", e.what());
+    FUZZ_CHECK(overlapping || gridless, "encodeMesh threw on a valid mesh: %s", e.what());
+    return 0;
   }
+  FUZZ_CHECK(!overlapping && !gridless, "encodeMesh accepted a mesh it must refuse");
   Decoder d;
   const DecodeStatus st = d.append(reinterpret_cast<const uint8_t*>(stream.data()), stream.size());
-  if (rep.degenerateAfterQuantization > 0) return 0;  // flat at these bits: no promise on levels
   FUZZ_CHECK(st == DecodeStatus::Complete, "the encoder's stream does not decode: %s",
              d.errorMessage().c_str());
   FUZZ_CHECK(d.vertexCount() == m.vertexCount() && d.tetCount() == m.tetCount(),
              "decoded %zu vertices / %zu tets, encoded %zu / %zu", size_t(d.vertexCount()),
              size_t(d.tetCount()), m.vertexCount(), m.tetCount());
-  const std::vector<Q> qin = quantize(m, opt.coordBits);
+  const std::vector<Q> qin = quantize(qz);
   std::vector<Q> qout;
   for (const auto& p : d.quantizedPositions()) qout.push_back({p[0], p[1], p[2]});
   if (opt.keepOrder) {

@@ -202,6 +202,24 @@ std::vector<BadFile> badFiles() {
   };
 }
 
+// Two positive tets on the same side of a face overlap: validate() counts no problem (the face
+// has two tets), but no decoded level may show them (decoder/level_check.h), so the encoder
+// refuses the mesh, naming the tets, instead of writing a stream its decoder rejects.
+TEST(HostileMeshes, OverlappingTetsAreRefusedNamingThem) {
+  TetMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.2, 0.2, 0.5}};
+  m.tets = {{0, 1, 2, 3}, {0, 1, 2, 4}};
+  ASSERT_TRUE(validate(m).ok());
+  try {
+    encodeMesh(m, EncodeOptions());
+    FAIL() << "expected a refusal";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("tets 0 and 1 lie on the same side of a shared face"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(HostileReaders, MessagesAreShortAndPrintable) {
   TempDir dir;
   for (const BadFile& f : badFiles()) {
