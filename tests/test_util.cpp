@@ -31,6 +31,11 @@ bool requireAll() {
   return v && std::string(v) == "1";
 }
 
+bool sharedDataMayBeAbsent() {
+  const char* v = std::getenv("TETSPRAY_ALLOW_NO_SHARED_DATA");
+  return v && std::string(v) == "1" && sharedDataDir().empty();
+}
+
 std::string sharedDataDir() {
   std::filesystem::path p = std::filesystem::path(TETSPRAY_SOURCE_DIR) / ".." / "shared" / "data";
   std::error_code ec;

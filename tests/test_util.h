@@ -28,13 +28,19 @@ class TempDir {
 // True when the environment sets TETSPRAY_REQUIRE_ALL=1 (scripts/test, and so CI, does): then
 // every skip is a failure, so that a run that silently tested less cannot pass.
 bool requireAll();
+// True when TETSPRAY_ALLOW_NO_SHARED_DATA=1 and ../shared/data is absent: scripts/test sets it on
+// a checkout with no shared folder beside it (never in CI), so that the real-mesh tests alone may
+// skip there, with their message, while every other skip still fails.
+bool sharedDataMayBeAbsent();
 
 // The one way a suite skips a test: GTEST_SKIP with `message`, or, under TETSPRAY_REQUIRE_ALL=1,
 // a failure with the same message. Use it as a statement inside a TEST body (it returns).
 #define TETSPRAY_SKIP(message)                                                              \
   do {                                                                                      \
     const std::string tetsprayWhy_ = (message);                                             \
-    if (::tetspray::test::requireAll())                                                     \
+    if (::tetspray::test::requireAll() &&                                                   \
+        !(tetsprayWhy_ == ::tetspray::test::kNoSharedData &&                                \
+          ::tetspray::test::sharedDataMayBeAbsent()))                                       \
       FAIL() << tetsprayWhy_ << " (TETSPRAY_REQUIRE_ALL=1 turns this skip into a failure)"; \
     GTEST_SKIP() << tetsprayWhy_;                                                           \
   } while (0)

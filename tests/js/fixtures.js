@@ -155,7 +155,9 @@ export function makeFixtures({ small = false } = {}) {
   add('random-paper', tetgenRandom(dir, 'rp', 1500, 2), ['--mode', 'paper']);
   add('random-fields', tetgenRandom(dir, 'rf', 1200, 3, { fields: true }), ['--keep-order']);
   add('random-fields-paper', tetgenRandom(dir, 'rfp', 600, 4, { fields: true }), ['--mode', 'paper', '--bits', '20']);
-  if (!small && !skipReason(!existsSync(sharedDataDir) && `${sharedDataDir} is absent`, 'the shared-mesh fixtures')) {
+  if (!small && !skipReason(!existsSync(sharedDataDir) && `${sharedDataDir} is absent`, 'the shared-mesh fixtures', {
+      sharedData: true,
+    })) {
     for (const f of [
       'mfem_beam-tet.mesh',
       'sfepy_octahedron.node',

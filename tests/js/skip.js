@@ -8,12 +8,15 @@ export const requireAll = process.env.TETSPRAY_REQUIRE_ALL === '1';
 /**
  * @param {string | null | undefined} why  what is missing, or nothing
  * @param {string} what  the tests that would skip, for the log line
+ * @param {{ sharedData?: boolean }} [options]  sharedData: a skip for want of ../shared/data
  * @returns {string | false}
  */
-export function skipReason(why, what) {
+export function skipReason(why, what, { sharedData = false } = {}) {
   if (!why) return false;
   const message = `${what} skipped: ${why}`;
-  if (requireAll) throw new Error(`${message} (TETSPRAY_REQUIRE_ALL=1 turns this skip into a failure)`);
+  // scripts/test on a checkout without ../shared/data (never CI): the real-mesh tests alone skip.
+  const allowed = sharedData && process.env.TETSPRAY_ALLOW_NO_SHARED_DATA === '1';
+  if (requireAll && !allowed) throw new Error(`${message} (TETSPRAY_REQUIRE_ALL=1 turns this skip into a failure)`);
   console.log(`# ${message}`);
   return message;
 }
