@@ -10,6 +10,7 @@
 
 #include "codec_test_util.h"
 #include "decoder/decoder.h"
+#include "decoder/level_check.h"
 #include "encoder/encode.h"
 #include "encoder/io/mesh_io.h"
 #include "test_util.h"
@@ -129,7 +130,7 @@ TEST(HostileMeshes, RepointedTetsEncodeAndRoundTrip) {
   TempDir dir;
   const TetMesh base = readMeshOrFail(tetgenRandomPoints(dir.file("ball"), 400, 5) + ".node");
   std::mt19937 rng(11);
-  int tested = 0, pinched = 0;
+  int tested = 0, pinched = 0, overlapping = 0;
   for (int trial = 0; trial < 40 && tested < 16; ++trial) {
     io::ReadResult r;
     r.mesh = base;
@@ -143,11 +144,20 @@ TEST(HostileMeshes, RepointedTetsEncodeAndRoundTrip) {
     }
     if (!validate(r.mesh).ok()) continue;
     ++tested;
+    // Re-pointed tets may overlap (two on the same side of a face, which validate() does not
+    // count): no decoded level may hold those (decoder/level_check.h), so the encoder refuses
+    // exactly these meshes; the rest, pinched ones among them, encode and round-trip.
+    if (!checkManifoldFaces(r.mesh.tets).empty()) {
+      ++overlapping;
+      EXPECT_THROW(encodeMesh(r.mesh, EncodeOptions()), std::runtime_error) << "trial " << trial;
+      continue;
+    }
     pinched += pinchedVertices(r.mesh) > 0;
     for (bool paper : {false, true})
       expectRoundTrip(r.mesh, paper, 0, "trial " + std::to_string(trial));
   }
   EXPECT_GE(tested, 10);
+  EXPECT_GE(tested - overlapping, 6) << "too few meshes encoded to test anything";
   EXPECT_GE(pinched, 1);  // the hard case is among them
 }
 
