@@ -6,40 +6,9 @@
 #include <cstring>
 
 #include "decoder/level_check.h"
+#include "decoder/stream_bytes.h"
 
 namespace tetspray {
-
-namespace {
-
-uint16_t le16(const uint8_t* p) {
-  return uint16_t(p[0] | (p[1] << 8));
-}
-uint32_t le32(const uint8_t* p) {
-  return uint32_t(p[0]) | (uint32_t(p[1]) << 8) | (uint32_t(p[2]) << 16) | (uint32_t(p[3]) << 24);
-}
-uint64_t le64(const uint8_t* p) {
-  return uint64_t(le32(p)) | (uint64_t(le32(p + 4)) << 32);
-}
-double leDouble(const uint8_t* p) {
-  uint64_t u = le64(p);
-  double d;
-  std::memcpy(&d, &u, 8);
-  return d;
-}
-float leFloat(const uint8_t* p) {
-  uint32_t u = le32(p);
-  float f;
-  std::memcpy(&f, &u, 4);
-  return f;
-}
-uint64_t bytesForBits(uint64_t bits) {
-  return (bits + 7) / 8;
-}
-int32_t unzigzag(uint32_t z) {
-  return int32_t(z >> 1) ^ -int32_t(z & 1);
-}
-
-}  // namespace
 
 const char* decodeErrorName(DecodeError e) {
   switch (e) {
@@ -161,10 +130,12 @@ bool Decoder::parseHeader() {
   if (avail < 8) return false;
   const uint16_t version = le16(p + 4);
   if (version != format::kVersion)
-    return fail(DecodeError::UnsupportedVersion,
-                "stream format version " + std::to_string(version) +
-                    " is not supported by this decoder (it reads version " +
-                    std::to_string(format::kVersion) + ")");
+    return fail(
+        DecodeError::UnsupportedVersion,
+        "stream format version " + std::to_string(version) +
+            " is not supported by this decoder (it reads version " +
+            std::to_string(format::kVersion) +
+            (version < format::kVersion ? "; encode the mesh again with this tetspray)" : ")"));
   if (avail < 12) return false;
   const uint32_t headerBytes = le32(p + 8);
   if (headerBytes < format::kFixedHeaderBytes || headerBytes > 65536)
@@ -189,8 +160,10 @@ bool Decoder::parseHeader() {
     h.bboxMin[k] = leDouble(p + 36 + 8 * k);
     h.bboxMax[k] = leDouble(p + 60 + 8 * k);
   }
-  if (h.flags & ~(format::kFlagPaperCodes | format::kFlagPermutation))
+  if (h.flags & ~(format::kFlagPaperCodes | format::kFlagPermutation | format::kFlagGeometryFirst))
     return fail(DecodeError::BadHeader, "unknown header flags");
+  if ((h.flags & format::kFlagPaperCodes) && (h.flags & format::kFlagGeometryFirst))
+    return fail(DecodeError::BadHeader, "paper codes have no geometry-first walks");
   if (le16(p + 34) != 0)
     return fail(DecodeError::BadHeader, "reserved header bytes 34..35 are not zero");
   if (h.streamBytes < headerBytes)
@@ -225,9 +198,10 @@ bool Decoder::parseHeader() {
     f.name.assign(reinterpret_cast<const char*>(p + off), nameLen);
     off += nameLen;
     f.components = p[off++];
-    const uint8_t bits = p[off++];
-    if ((f.components != 1 && f.components != 3) || bits != format::kFieldBits)
-      return fail(DecodeError::BadHeader, "field '" + f.name + "' has an unsupported layout");
+    f.bits = p[off++];
+    if ((f.components != 1 && f.components != 3) || f.bits < 1 || f.bits > format::kMaxFieldBits)
+      return fail(DecodeError::BadHeader,
+                  "field " + std::to_string(i) + " has an unsupported layout");
     if (off + 8u * f.components > headerBytes)
       return fail(DecodeError::BadHeader, "field range cut short");
     for (unsigned c = 0; c < f.components; ++c) {
@@ -249,6 +223,7 @@ bool Decoder::parseHeader() {
   fieldCache_.assign(h.fields.size(), {});
   fieldCacheValid_.assign(h.fields.size(), 0);
   header_ = std::move(h);
+  prepareModels();
   haveHeader_ = true;
   bufferStart_ += headerBytes;
   consumed_ += headerBytes;
@@ -269,13 +244,15 @@ bool Decoder::decodeChunk(uint8_t type, const uint8_t* p, uint32_t size) {
 bool Decoder::decodeChunkBody(uint8_t type, const uint8_t* p, uint32_t size) {
   if (type == format::kChunkBase) {
     if (levels_ != 0) return fail(DecodeError::BadChunk, "a second base mesh chunk");
-    return decodeBase(p, size);
+    return (header_.flags & format::kFlagPaperCodes) ? decodeBasePaper(p, size)
+                                                     : decodeBaseV2(p, size);
   }
   if (type == format::kChunkLod) {
     if (levels_ == 0) return fail(DecodeError::BadChunk, "a LOD chunk before the base mesh");
     if (levels_ > header_.lods)
       return fail(DecodeError::BadChunk, "more LOD chunks than the header declares");
-    return decodeLod(p, size);
+    return (header_.flags & format::kFlagPaperCodes) ? decodeLodPaper(p, size)
+                                                     : decodeLodV2(p, size);
   }
   if (type == format::kChunkPermutation) {
     if (levels_ != header_.lods + 1u || !(header_.flags & format::kFlagPermutation) ||
@@ -284,67 +261,6 @@ bool Decoder::decodeChunkBody(uint8_t type, const uint8_t* p, uint32_t size) {
     return decodePermutation(p, size);
   }
   return fail(DecodeError::BadChunk, "unknown chunk type " + std::to_string(type));
-}
-
-bool Decoder::decodeBase(const uint8_t* p, uint32_t size) {
-  if (size < format::kBaseFixedBytes) return fail(DecodeError::BadChunk, "base chunk too short");
-  const uint32_t nv = le32(p), nt = le32(p + 4);
-  const uint32_t connBytes = le32(p + 8), geomBytes = le32(p + 12), fieldBytes = le32(p + 16);
-  if (nv < 4 || nt < 1 || nv > header_.vertices || nt > header_.tets)
-    return fail(DecodeError::BadChunk, "base mesh counts out of range");
-  const unsigned ib = bitsFor(nv);
-  uint64_t fieldBitsPerVertex = 0;
-  for (const auto& f : header_.fields)
-    fieldBitsPerVertex += uint64_t(f.components) * format::kFieldBits;
-  if (connBytes != bytesForBits(uint64_t(nt) * 4 * ib) ||
-      geomBytes != bytesForBits(uint64_t(nv) * 3 * header_.coordBits) ||
-      fieldBytes != bytesForBits(uint64_t(nv) * fieldBitsPerVertex) ||
-      uint64_t(connBytes) + geomBytes + fieldBytes + format::kBaseFixedBytes != size)
-    return fail(DecodeError::BadChunk, "base chunk section sizes do not match its counts");
-
-  const uint8_t* conn = p + format::kBaseFixedBytes;
-  BitReader in(conn, connBytes);
-  mesh_.tets.resize(nt);
-  for (auto& t : mesh_.tets)
-    for (auto& x : t) x = in.bits(ib);
-  if (!mesh_.rebuildIncidence(nv)) {
-    mesh_.tets.clear();
-    mesh_.vertexTets.clear();
-    return fail(DecodeError::BadBaseMesh, "a base tet names a vertex out of range or twice");
-  }
-  BitReader g(conn + connBytes, geomBytes);
-  qpos_.resize(nv);
-  for (auto& q : qpos_)
-    for (auto& c : q) c = g.bits(header_.coordBits);
-  for (const auto& q : qpos_)
-    for (int k = 0; k < 3; ++k)
-      if (q[k] > gridMax(k)) {
-        mesh_.tets.clear();
-        mesh_.vertexTets.clear();
-        qpos_.clear();
-        return fail(DecodeError::BadBaseMesh, "a base vertex lies outside the bounding box");
-      }
-  if (!checkBase()) return false;
-  BitReader fr(conn + connBytes + geomBytes, fieldBytes);
-  for (size_t i = 0; i < header_.fields.size(); ++i) {
-    const unsigned comps = header_.fields[i].components;
-    qfields_[i].resize(size_t(nv) * comps);
-  }
-  for (uint32_t v = 0; v < nv; ++v)
-    for (size_t i = 0; i < header_.fields.size(); ++i)
-      for (unsigned c = 0; c < header_.fields[i].components; ++c)
-        qfields_[i][size_t(v) * header_.fields[i].components + c] =
-            uint16_t(fr.bits(format::kFieldBits));
-  stats_.baseTetBits = uint64_t(nt) * 4 * ib;
-  stats_.baseVertices = nv;
-  stats_.baseTets = nt;
-  stats_.connectivityBytes += connBytes;
-  stats_.geometryBytes += geomBytes;
-  stats_.fieldBytes += fieldBytes;
-  stats_.framingBytes += format::kBaseFixedBytes;
-  levels_ = 1;
-  invalidateCaches();
-  return true;
 }
 
 // The base mesh is checked whole: every later level is valid if it is (level_check.h).
@@ -430,137 +346,6 @@ void Decoder::rollback(uint32_t vertices, size_t tets) {
   undo_.clear();
 }
 
-bool Decoder::decodeLod(const uint8_t* p, uint32_t size) {
-  if (size < format::kLodFixedBytes) return fail(DecodeError::BadChunk, "LOD chunk too short");
-  const uint32_t splits = le32(p), vAfter = le32(p + 4), tAfter = le32(p + 8);
-  const uint32_t connBytes = le32(p + 12), geomBytes = le32(p + 16), fieldBytes = le32(p + 20);
-  const uint32_t v0 = mesh_.vertexCount();
-  const size_t t0 = mesh_.tets.size();
-  if (splits < 1 || splits > v0 || uint64_t(vAfter) != uint64_t(v0) + splits ||
-      vAfter > header_.vertices || tAfter > header_.tets || tAfter <= t0)
-    return fail(DecodeError::BadChunk, "LOD chunk counts out of range");
-  if (tAfter - t0 > format::kMaxNewTetsPerChunkByte * size)
-    return fail(DecodeError::LimitExceeded, "a LOD chunk of " + std::to_string(size) +
-                                                " bytes cannot add " + std::to_string(tAfter - t0) +
-                                                " tets");
-  if (uint64_t(connBytes) + geomBytes + fieldBytes + format::kLodFixedBytes != size)
-    return fail(DecodeError::BadChunk, "LOD chunk section sizes do not add up");
-  if (uint64_t(connBytes) * 8 < v0)
-    return fail(DecodeError::BadChunk, "LOD chunk too short for its marking bits");
-  const bool paper = header_.flags & format::kFlagPaperCodes;
-  uint64_t fieldBitsPerVertex = 0;
-  for (const auto& f : header_.fields)
-    fieldBitsPerVertex += uint64_t(f.components) * format::kFieldBits;
-  if (fieldBytes != bytesForBits(uint64_t(splits) * fieldBitsPerVertex))
-    return fail(DecodeError::BadChunk, "LOD field section size does not match its split count");
-  if (paper && geomBytes != bytesForBits(uint64_t(splits) * 3 * header_.coordBits))
-    return fail(DecodeError::BadChunk, "LOD geometry section size does not match its split count");
-
-  WalkCoding coding;
-  coding.truncated = coding.pruneVisited = coding.openStartOnBorder = !paper;
-  BitReader in(p + format::kLodFixedBytes, connBytes);
-  std::vector<uint32_t> splitVertices;
-  splitVertices.reserve(splits);
-  undo_.clear();
-  WalkBits wb;
-  // Algorithm 3: visit the vertices of this level in order (new ones join at the next level),
-  // read a marking bit for each, and split the marked ones at once.
-  for (uint32_t v = 0; v < v0; ++v) {
-    if (!in.bit()) continue;
-    if (splitVertices.size() == splits || mesh_.vertexCount() >= vAfter) {
-      rollback(v0, t0);
-      return fail(DecodeError::BadSplit, "more marked vertices than the chunk's split count");
-    }
-    if (!buildLink(mesh_, v, link_) || link_.size() < 3 ||
-        !readWalk(in, link_, coding, walk_, &wb)) {
-      rollback(v0, t0);
-      return fail(DecodeError::BadSplit, "malformed skirt code for vertex " + std::to_string(v));
-    }
-    const size_t edgesInWalk = walk_.open ? walk_.verts.size() - 1 : walk_.verts.size();
-    if (mesh_.tets.size() + edgesInWalk > tAfter) {
-      rollback(v0, t0);
-      return fail(DecodeError::BadSplit, "splits make more tets than the chunk declares");
-    }
-    if (!applySplit(mesh_, v, link_, walk_, &undo_)) {
-      rollback(v0, t0);
-      return fail(DecodeError::BadSplit,
-                  "the skirt of vertex " + std::to_string(v) + " does not cut its link in two");
-    }
-    splitVertices.push_back(v);
-  }
-  if (!in.ok() || splitVertices.size() != splits || mesh_.tets.size() != tAfter) {
-    rollback(v0, t0);
-    return fail(DecodeError::BadSplit, in.ok()
-                                           ? "split or tet count differs from the chunk's counts"
-                                           : "connectivity section cut short");
-  }
-
-  // Geometry: the new vertex's position, plain (paper mode) or as a displacement from its
-  // split-vertex with one bit width per axis for the whole LOD.
-  const uint8_t* gp = p + format::kLodFixedBytes + connBytes;
-  BitReader g(gp, geomBytes);
-  const uint32_t qmax = uint32_t((uint64_t(1) << header_.coordBits) - 1);
-  qpos_.resize(vAfter);
-  if (paper) {
-    for (uint32_t i = 0; i < splits; ++i)
-      for (int k = 0; k < 3; ++k) qpos_[v0 + i][k] = g.bits(header_.coordBits);
-  } else {
-    unsigned width[3];
-    for (int k = 0; k < 3; ++k) {
-      width[k] = g.bits(5);
-      if (width[k] > header_.coordBits + 1u) {
-        rollback(v0, t0);
-        return fail(DecodeError::BadChunk, "displacement width out of range");
-      }
-    }
-    if (bytesForBits(15 + uint64_t(splits) * (width[0] + width[1] + width[2])) != geomBytes) {
-      rollback(v0, t0);
-      return fail(DecodeError::BadChunk,
-                  "LOD geometry section size does not match its split count");
-    }
-    for (uint32_t i = 0; i < splits; ++i)
-      for (int k = 0; k < 3; ++k) {
-        const int64_t q = int64_t(qpos_[splitVertices[i]][k]) + unzigzag(g.bits(width[k]));
-        if (q < 0 || q > qmax) {
-          rollback(v0, t0);
-          return fail(DecodeError::BadChunk, "a new vertex lies outside the bounding box");
-        }
-        qpos_[v0 + i][k] = uint32_t(q);
-      }
-  }
-  for (uint32_t i = 0; i < splits; ++i)
-    for (int k = 0; k < 3; ++k)
-      if (qpos_[v0 + i][k] > gridMax(k)) {
-        rollback(v0, t0);
-        return fail(DecodeError::BadChunk, "a new vertex lies outside the bounding box");
-      }
-  if (!checkSplits(t0)) {
-    rollback(v0, t0);
-    return false;
-  }
-  BitReader fr(gp + geomBytes, fieldBytes);
-  for (size_t i = 0; i < header_.fields.size(); ++i)
-    qfields_[i].resize(size_t(vAfter) * header_.fields[i].components);
-  for (uint32_t s = 0; s < splits; ++s)
-    for (size_t i = 0; i < header_.fields.size(); ++i)
-      for (unsigned c = 0; c < header_.fields[i].components; ++c)
-        qfields_[i][size_t(v0 + s) * header_.fields[i].components + c] =
-            uint16_t(fr.bits(format::kFieldBits));
-
-  undo_.clear();
-  stats_.markBits += v0;
-  stats_.startBits += wb.start;
-  stats_.loopBits += wb.loop;
-  stats_.splits += splits;
-  stats_.connectivityBytes += connBytes;
-  stats_.geometryBytes += geomBytes;
-  stats_.fieldBytes += fieldBytes;
-  stats_.framingBytes += format::kLodFixedBytes;
-  ++levels_;
-  invalidateCaches();
-  return true;
-}
-
 bool Decoder::decodePermutation(const uint8_t* p, uint32_t size) {
   const uint32_t nv = mesh_.vertexCount();
   const unsigned b = bitsFor(nv);
@@ -631,7 +416,7 @@ const std::vector<float>& Decoder::fieldValues(size_t i) {
     out.resize(qfields_[i].size());
     for (size_t j = 0; j < out.size(); ++j) {
       const unsigned c = unsigned(j % f.components);
-      out[j] = float(format::dequantize(qfields_[i][j], f.min[c], f.max[c], format::kFieldBits));
+      out[j] = float(format::dequantize(qfields_[i][j], f.min[c], f.max[c], f.bits));
     }
     fieldCacheValid_[i] = 1;
   }

@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "decoder/base_stage.h"
 #include "decoder/format.h"
+#include "decoder/lod_stage.h"
 #include "decoder/refine.h"
 
 namespace tetspray {
@@ -40,6 +42,10 @@ struct DecodeStats {
   uint64_t fieldBytes = 0;
   uint64_t permutationBytes = 0;
   uint64_t framingBytes = 0;  // header, chunk prefixes and counts
+  // Version-2 default mode: the information content of each kind of symbol, in 2^-16 bits
+  // (decoder/symbol_coder.h); paper mode counts exact bits in the fields above instead.
+  BaseCosts baseCosts;
+  LodCosts lodCosts;
 };
 
 class Decoder {
@@ -87,8 +93,11 @@ class Decoder {
   bool parseHeader();
   bool decodeChunk(uint8_t type, const uint8_t* p, uint32_t size);
   bool decodeChunkBody(uint8_t type, const uint8_t* p, uint32_t size);
-  bool decodeBase(const uint8_t* p, uint32_t size);
-  bool decodeLod(const uint8_t* p, uint32_t size);
+  bool decodeBasePaper(const uint8_t* p, uint32_t size);  // decoder/decode_paper.cpp
+  bool decodeLodPaper(const uint8_t* p, uint32_t size);
+  bool decodeBaseV2(const uint8_t* p, uint32_t size);  // decoder/decode_v2.cpp
+  bool decodeLodV2(const uint8_t* p, uint32_t size);
+  void prepareModels();
   bool decodePermutation(const uint8_t* p, uint32_t size);
   bool checkBase();
   uint32_t gridMax(int axis) const;
@@ -122,6 +131,11 @@ class Decoder {
 
   Link link_;
   Walk walk_;
+  BaseModels baseModels_;  // version 2: adaptive models, carried from chunk to chunk
+  LodModels lodModels_;
+  lod_detail::Scratch scratch_;
+  std::vector<uint8_t> fieldComponents_;  // per field
+  std::vector<uint32_t> fieldMax_;        // per field: 2^bits - 1
   DecodeStats stats_;
 
   bool positionsValid_ = false, positionsF32Valid_ = false, boundaryValid_ = false;

@@ -1,4 +1,4 @@
-// The .spray stream format, version 1 (docs/FORMAT.md is the full description).
+// The .spray stream format, version 2 (docs/FORMAT.md is the full description).
 //
 // Little-endian throughout. A fixed header (magic, version, counts, bounding box, quantization,
 // field descriptions), then chunks, each [u32 payload bytes][u8 type][payload]: one BASE chunk
@@ -12,11 +12,12 @@
 namespace tetspray::format {
 
 constexpr uint8_t kMagic[4] = {'T', 'S', 'P', 'R'};
-constexpr uint16_t kVersion = 1;
+constexpr uint16_t kVersion = 2;
 
 // Header flags.
-constexpr uint16_t kFlagPaperCodes = 1;   // fixed-length codes and plain positions (--mode paper)
-constexpr uint16_t kFlagPermutation = 2;  // a PERMUTATION chunk follows the last LOD chunk
+constexpr uint16_t kFlagPaperCodes = 1;     // fixed-length codes and plain positions (--mode paper)
+constexpr uint16_t kFlagPermutation = 2;    // a PERMUTATION chunk follows the last LOD chunk
+constexpr uint16_t kFlagGeometryFirst = 4;  // default mode: positions before walks (§6)
 
 constexpr uint8_t kChunkBase = 1;
 constexpr uint8_t kChunkLod = 2;
@@ -27,7 +28,10 @@ constexpr size_t kChunkPrefixBytes = 5;   // u32 length + u8 type
 constexpr size_t kLodFixedBytes = 24;     // six u32 counts at the start of a LOD payload
 constexpr size_t kBaseFixedBytes = 20;    // five u32 counts at the start of a BASE payload
 
-constexpr unsigned kFieldBits = 16;  // per-vertex field values are quantized to 16 bits
+constexpr unsigned kMaxFieldBits = 16;  // per-vertex field values: 1 .. 16 bits (--field-bits)
+// A default-mode LOD chunk's connectivity section has at least one byte per kMarksPerByte
+// vertices visited, so that the time spent on marking bits is bounded per byte received.
+constexpr uint64_t kMarksPerByte = 256;
 constexpr unsigned kMinCoordBits = 8, kMaxCoordBits = 24;
 // Hostile-stream limits. No stream may declare more tets than kMaxTetsPerByte per byte of its
 // length, and no LOD chunk may add more tets than kMaxNewTetsPerChunkByte per byte of its payload
@@ -40,6 +44,7 @@ constexpr uint32_t kMaxCount = 0x7FFFFFFFu;
 struct FieldInfo {
   std::string name;
   uint8_t components = 1;       // 1 or 3
+  uint8_t bits = 16;            // quantization bits per component, 1 .. 16
   std::vector<float> min, max;  // per component: the quantization range
 };
 

@@ -80,6 +80,8 @@ struct Link {
   std::vector<std::array<uint32_t, 2>> borderIn;
   std::vector<std::array<uint32_t, 3>> edgeScratch;
   mutable std::vector<uint32_t> walkPos, stack, choices;
+  mutable std::vector<uint64_t> scores;   // candidate ranking (decoder/model_walk.cpp)
+  mutable std::vector<uint32_t> turnPos;  // all kNone between uses (decoder/model_walk.cpp)
   mutable std::vector<uint8_t> side;
 };
 

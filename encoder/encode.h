@@ -10,9 +10,15 @@
 
 namespace tetspray {
 
+// Default mode's order of a split's position and skirt walk (docs/FORMAT.md §6): Auto writes
+// both and keeps the smaller stream.
+enum class WalkOrder { Auto, GeometryFirst, WalkFirst };
+
 struct EncodeOptions {
-  bool paper = false;         // --mode paper: the paper's constraints and fixed-length codes
-  unsigned coordBits = 16;    // 8..24
+  bool paper = false;       // --mode paper: the paper's constraints and fixed-length codes
+  unsigned coordBits = 16;  // 8..24
+  unsigned fieldBits = 16;  // 1..16, per field component
+  WalkOrder walkOrder = WalkOrder::Auto;
   uint32_t baseVertices = 0;  // 0: max(32, V / 16)
   bool keepOrder = false;     // store the permutation back to the input's vertex numbering
   // Progress per LOD: (lod, vertices, tets, elapsed seconds).
@@ -26,6 +32,9 @@ struct EncodeReport {
   uint64_t degenerateAfterQuantization = 0;  // input tets that rounding made non-positive
   uint64_t verticesMovedByQuantization = 0;  // moved off their nearest grid point to fix them
   double simplifySeconds = 0, writeSeconds = 0;
+  bool geometryFirst = false;  // the stream's walk order (default mode)
+  // The LOD chunks' bytes in each order tried (0: not tried).
+  uint64_t geometryFirstLodBytes = 0, walkFirstLodBytes = 0;
 };
 
 // Throws std::runtime_error for meshes it cannot encode (empty, too large, bad options).

@@ -3,8 +3,46 @@
 #include <stdexcept>
 
 #include "decoder/decoder.h"
+#include "decoder/symbol_coder.h"
 
 namespace tetspray {
+
+namespace {
+
+double bits(uint64_t cost) {
+  return double(cost) / double(uint64_t(1) << kCostShift);
+}
+
+void symbolBits(const format::Header& h, const DecodeStats& s, StreamFigures& f) {
+  f.geometryBitsPerVertex = f.vertices ? double(f.geometryBytes) * 8 / f.vertices : 0;
+  if (h.flags & format::kFlagPaperCodes) {
+    // Exact bits; the open bit and the start, the steps and the stops are not told apart.
+    f.walkOrder = "paper";
+    f.markBits = double(s.markBits);
+    f.startBits = double(s.startBits);
+    f.stepBits = double(s.loopBits);
+    f.baseConnectivityBits = double(s.baseTetBits);
+    f.baseGeometryBits = double(s.baseVertices) * 3 * h.coordBits;
+    f.refinementGeometryBits = double(f.vertices - s.baseVertices) * 3 * h.coordBits;
+    for (const auto& fi : h.fields)
+      f.fieldBits.push_back(double(f.vertices) * fi.components * fi.bits);
+    return;
+  }
+  f.walkOrder = (h.flags & format::kFlagGeometryFirst) ? "geometry-first" : "walk-first";
+  const LodCosts& l = s.lodCosts;
+  f.markBits = bits(l.marks);
+  f.openBits = bits(l.open);
+  f.startBits = bits(l.start);
+  f.stepBits = bits(l.step);
+  f.stopBits = bits(l.stop);
+  f.baseConnectivityBits = bits(s.baseCosts.connectivity);
+  f.baseGeometryBits = bits(s.baseCosts.geometry);
+  f.refinementGeometryBits = bits(l.geometry);
+  for (size_t i = 0; i < h.fields.size(); ++i)
+    f.fieldBits.push_back(bits(s.baseCosts.fields[i]) + bits(l.fields[i]));
+}
+
+}  // namespace
 
 StreamFigures analyzeStream(const std::string& bytes) {
   Decoder d;
@@ -59,6 +97,7 @@ StreamFigures analyzeStream(const std::string& bytes) {
   f.totalBytes = bytes.size();
   for (const auto& fi : h.fields) f.fields.push_back(fi.name);
   f.permutation = h.flags & format::kFlagPermutation;
+  symbolBits(h, s, f);
   return f;
 }
 

@@ -22,6 +22,13 @@ struct StreamFigures {
   std::vector<std::string> fields;
   bool permutation = false;
   std::vector<uint32_t> lodVertices, lodTets;  // per level, 0..lods
+  // Bits per kind of symbol: exact in paper mode, the models' information content in default
+  // mode (docs/FORMAT.md §11).
+  std::string walkOrder;  // "geometry-first", "walk-first" or "paper"
+  double markBits = 0, openBits = 0, startBits = 0, stepBits = 0, stopBits = 0;
+  double baseConnectivityBits = 0, baseGeometryBits = 0, refinementGeometryBits = 0;
+  std::vector<double> fieldBits;     // per field, base and refinement
+  double geometryBitsPerVertex = 0;  // geometry bytes * 8 / vertices
 };
 
 // Throws std::runtime_error with the decoder's message on a malformed stream.

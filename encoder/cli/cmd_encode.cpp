@@ -10,7 +10,8 @@ namespace tetspray::cli {
 
 namespace {
 const char* kEncodeHelp =
-    "usage: tetspray encode IN OUT.spray [--mode paper|default] [--bits N] [--base-vertices N]\n"
+    "usage: tetspray encode IN OUT.spray [--mode paper|default] [--bits N] [--field-bits N]\n"
+    "                       [--walk-order auto|geometry|walk] [--base-vertices N]\n"
     "                       [--keep-order] [--json] [--quiet]\n"
     "\n"
     "Simplifies IN (any readable mesh format) by batches of edge collapses and writes a "
@@ -19,9 +20,13 @@ const char* kEncodeHelp =
     "\n"
     "  --mode paper       the paper's collapse constraints and fixed-length codes (compare with "
     "its\n"
-    "                     Table 1); default: link condition and truncated binary codes\n"
+    "                     Table 1); default: link condition, context-modelled arithmetic coding\n"
     "  --bits N           bits per coordinate, 8..24 (default 16); decoded positions are "
     "quantized\n"
+    "  --field-bits N     bits per field component, 1..16 (default 16)\n"
+    "  --walk-order O     default mode: send each new vertex's position before its skirt walk\n"
+    "                     (geometry), after it (walk), or try both and keep the smaller (auto,\n"
+    "                     the default); --json reports both sizes\n"
     "  --base-vertices N  stop simplifying at N vertices (default max(32, V/16))\n"
     "  --keep-order       also store the vertex permutation, so decoding restores the input's\n"
     "                     vertex numbering (costs V * ceil(log2 V) bits)\n"
@@ -38,7 +43,8 @@ uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, u
 }
 }  // namespace
 
-void printStreamFigures(const StreamFigures& f, const std::string& path, bool json);
+void printStreamFigures(const StreamFigures& f, const std::string& path, bool json,
+                        const EncodeReport* encoded = nullptr);
 
 int runEncode(Args& args) {
   if (args.flag("help")) {
@@ -53,6 +59,14 @@ int runEncode(Args& args) {
     opt.paper = v == "paper";
   }
   if (args.option("bits", v)) opt.coordBits = parseCount("bits", v, 8, 24);
+  if (args.option("field-bits", v)) opt.fieldBits = parseCount("field-bits", v, 1, 16);
+  if (args.option("walk-order", v)) {
+    if (v != "auto" && v != "geometry" && v != "walk")
+      throw UsageError{"--walk-order is auto, geometry or walk, not '" + v + "'"};
+    opt.walkOrder = v == "auto"       ? WalkOrder::Auto
+                    : v == "geometry" ? WalkOrder::GeometryFirst
+                                      : WalkOrder::WalkFirst;
+  }
   if (args.option("base-vertices", v))
     opt.baseVertices = parseCount("base-vertices", v, 4, 0x7FFFFFFF);
   opt.keepOrder = args.flag("keep-order");
@@ -89,7 +103,7 @@ int runEncode(Args& args) {
                  "tetspray: wrote %s: %zu bytes, %u LODs, base %u vertices / %u tets (%.2f s)\n",
                  files[1].c_str(), stream.size(), rep.lods, rep.baseVertices, rep.baseTets,
                  rep.simplifySeconds + rep.writeSeconds);
-  if (json) printStreamFigures(analyzeStream(stream), files[1], true);
+  if (json) printStreamFigures(analyzeStream(stream), files[1], true, &rep);
   return 0;
 }
 

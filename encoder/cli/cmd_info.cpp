@@ -4,6 +4,7 @@
 
 #include "decoder/mesh.h"
 #include "encoder/cli/cli.h"
+#include "encoder/encode.h"
 #include "encoder/stream_info.h"
 
 namespace tetspray::cli {
@@ -34,7 +35,8 @@ constexpr Problem kProblems[] = {
 
 }  // namespace
 
-void printStreamFigures(const StreamFigures& f, const std::string& path, bool json);
+void printStreamFigures(const StreamFigures& f, const std::string& path, bool json,
+                        const EncodeReport* encoded = nullptr);
 
 int runInfo(Args& args) {
   if (args.flag("help")) {

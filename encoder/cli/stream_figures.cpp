@@ -2,11 +2,14 @@
 #include <cstdio>
 
 #include "encoder/cli/cli.h"
+#include "encoder/encode.h"
 #include "encoder/stream_info.h"
 
 namespace tetspray::cli {
 
-void printStreamFigures(const StreamFigures& f, const std::string& path, bool json) {
+// `encoded`: the encoder's report, for `encode --json` (the LOD bytes in each walk order tried).
+void printStreamFigures(const StreamFigures& f, const std::string& path, bool json,
+                        const EncodeReport* encoded) {
   if (json) {
     Json j;
     j.beginObject()
@@ -32,7 +35,23 @@ void printStreamFigures(const StreamFigures& f, const std::string& path, bool js
         .value("permutation_bytes", f.permutationBytes)
         .value("framing_bytes", f.framingBytes)
         .value("total_bytes", f.totalBytes)
-        .value("permutation", f.permutation);
+        .value("permutation", f.permutation)
+        .value("walk_order", f.walkOrder)
+        .value("mark_bits", f.markBits)
+        .value("open_bits", f.openBits)
+        .value("start_bits", f.startBits)
+        .value("step_bits", f.stepBits)
+        .value("stop_bits", f.stopBits)
+        .value("base_connectivity_bits", f.baseConnectivityBits)
+        .value("base_geometry_bits", f.baseGeometryBits)
+        .value("refinement_geometry_bits", f.refinementGeometryBits)
+        .value("geometry_bits_per_vertex", f.geometryBitsPerVertex);
+    if (encoded)
+      j.value("geometry_first_lod_bytes", encoded->geometryFirstLodBytes)
+          .value("walk_first_lod_bytes", encoded->walkFirstLodBytes);
+    j.beginObject("field_bits");
+    for (size_t i = 0; i < f.fields.size(); ++i) j.value(f.fields[i].c_str(), f.fieldBits[i]);
+    j.endObject();
     j.beginArray("fields");
     for (const auto& n : f.fields) j.value(nullptr, n);
     j.endArray().beginArray("lod_vertices");
@@ -62,6 +81,16 @@ void printStreamFigures(const StreamFigures& f, const std::string& path, bool js
       (unsigned long long)f.connectivityBytes, (unsigned long long)f.geometryBytes, f.coordBits,
       (unsigned long long)f.fieldBytes, (unsigned long long)f.permutationBytes,
       (unsigned long long)f.framingBytes, (unsigned long long)f.totalBytes);
+  std::printf("walk order:                 %s\n", f.walkOrder.c_str());
+  std::printf(
+      "bits by symbol:             marks %.0f, open %.0f, starts %.0f, steps %.0f, stops %.0f, "
+      "base connectivity %.0f, base geometry %.0f, refinement geometry %.0f\n",
+      f.markBits, f.openBits, f.startBits, f.stepBits, f.stopBits, f.baseConnectivityBits,
+      f.baseGeometryBits, f.refinementGeometryBits);
+  std::printf("geometry bits per vertex:   %.2f\n", f.geometryBitsPerVertex);
+  for (size_t i = 0; i < f.fields.size(); ++i)
+    std::printf("field bits:                 %s %.0f (%.2f per vertex)\n", f.fields[i].c_str(),
+                f.fieldBits[i], f.vertices ? f.fieldBits[i] / f.vertices : 0.0);
   std::printf("fields:                     ");
   if (f.fields.empty()) std::printf("none");
   for (size_t i = 0; i < f.fields.size(); ++i)

@@ -1,0 +1,223 @@
+// One refinement step of stream version 2 (docs/FORMAT.md §4.2, §5 – §7), written once for both
+// directions: the decoder runs it with DecodingCoders and a source that knows nothing, the encoder
+// (encoder/write_lods.cpp) with EncodingCoders and a source that knows the simplifier's answers.
+// Everything either side decides — which vertices are visited, which marking bits are free, the
+// links, the candidate orders, the predictions and contexts — happens here, once.
+//
+// Per vertex v = 0 .. V_i - 1 of the level (paper Algorithm 3):
+//   skip v if a split earlier in this step blocked it (decoder/model_marks.h), else its mark;
+//   if marked: its link; in geometry-first streams the new vertex's position (predicted by v's);
+//   the skirt walk (decoder/model_walk.h); the split (decoder/refine.h); in walk-first streams the
+//   position (predicted by the new vertex's neighbours); each field component (likewise); then
+//   v's and the new vertex's neighbours are blocked for the rest of the step.
+// Marks and walks go to the connectivity section, positions to the geometry section, field values
+// to the field section: three range-coded sections read side by side.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "decoder/model_marks.h"
+#include "decoder/model_values.h"
+#include "decoder/model_walk.h"
+#include "decoder/refine.h"
+
+namespace tetspray {
+
+// The models of all refinement steps: they keep adapting from step to step.
+struct LodModels {
+  MarkModel marks;
+  WalkModel walk;
+  ValueModel geometry;
+  std::vector<ValueModel> fields;  // one per field component, header order
+  MarkHistory history;
+};
+
+// Cost counters (2^-16 bits, decoder/symbol_coder.h) of each symbol kind.
+struct LodCosts {
+  uint64_t marks = 0, open = 0, start = 0, step = 0, stop = 0, geometry = 0;
+  std::vector<uint64_t> fields;  // per field
+};
+
+// The mesh state a step works on.
+struct LodTarget {
+  RefineMesh* mesh = nullptr;
+  std::vector<GridPoint>* q = nullptr;
+  std::vector<std::vector<uint16_t>>* fields = nullptr;  // per field: components per vertex
+  std::vector<uint8_t> fieldComponents;                  // per field
+  std::vector<uint32_t> fieldMax;                        // per field: 2^bits - 1
+  uint32_t gridMax[3] = {0, 0, 0};
+  bool geometryFirst = false;
+  uint32_t step = 1;  // 1 for the first LOD chunk
+  std::vector<std::pair<uint32_t, Tet>>* undo = nullptr;
+};
+
+enum class LodFailure {
+  None,
+  TooManyMarks,
+  BadLink,
+  BadWalk,
+  TooManyTets,
+  NoSeparation,
+  BadValue,
+  CutShort,
+  CountMismatch
+};
+
+struct LodOutcome {
+  LodFailure failure = LodFailure::None;
+  uint32_t vertex = 0;  // the vertex being split when it failed
+  uint32_t splits = 0;
+};
+
+namespace lod_detail {
+
+// The distinct neighbours of v (every vertex of its tets but v), appended to out; `stamp` has one
+// entry per vertex and `epoch` makes clearing it unnecessary.
+inline void neighbours(const RefineMesh& mesh, uint32_t v, std::vector<uint32_t>& out,
+                       std::vector<uint32_t>& stamp, uint32_t& epoch) {
+  if (stamp.size() < mesh.vertexCount()) stamp.resize(mesh.vertexCount(), 0);
+  if (++epoch == 0) std::fill(stamp.begin(), stamp.end(), 0), epoch = 1;
+  stamp[v] = epoch;
+  out.clear();
+  for (uint32_t t : mesh.vertexTets[v])
+    for (uint32_t x : mesh.tets[t])
+      if (stamp[x] != epoch) stamp[x] = epoch, out.push_back(x);
+}
+
+struct Scratch {
+  std::vector<uint32_t> nbrs, stamp;
+  uint32_t epoch = 0;
+};
+
+// Geometry first: coordinate k of the new vertex predicted by v's, in the context of the mean
+// distance of v's link vertices from v along k.
+inline Prediction predictAt(const std::vector<GridPoint>& q, uint32_t v,
+                            const std::vector<uint32_t>& linkVerts, int k) {
+  Prediction p;
+  p.value = q[v][k];
+  uint64_t deviation = 0;
+  for (uint32_t x : linkVerts) {
+    const int64_t d = int64_t(q[x][k]) - p.value;
+    deviation += uint64_t(d < 0 ? -d : d);
+  }
+  const unsigned c = bitLength(deviation / linkVerts.size());
+  p.spreadClass = c < kSpreadClasses - 1 ? c : kSpreadClasses - 2;
+  return p;
+}
+
+template <class C>
+bool codePosition(C& c, ValueModel& m, const std::vector<GridPoint>& q, const uint32_t* nbrs,
+                  size_t n, const GridPoint& truth, const uint32_t gridMax[3], GridPoint& out) {
+  for (int k = 0; k < 3; ++k) {
+    const Prediction p = predictMean(
+        nbrs, n, [&](uint32_t x) { return int64_t(q[x][k]); }, 0);
+    const int64_t value = codeValue(c, m, p, truth[k]);
+    if (value < 0 || value > gridMax[k]) return false;
+    out[k] = uint32_t(value);
+  }
+  return true;
+}
+
+template <class C, class Source>
+bool codeFields(C& c, LodModels& models, LodTarget& t, LodCosts& costs, const uint32_t* nbrs,
+                size_t n, uint32_t created, Source& src) {
+  size_t model = 0;
+  for (size_t f = 0; f < t.fieldComponents.size(); ++f) {
+    c.cost.sink = &costs.fields[f];
+    std::vector<uint16_t>& values = (*t.fields)[f];
+    const unsigned comps = t.fieldComponents[f];
+    for (unsigned k = 0; k < comps; ++k, ++model) {
+      const Prediction p = predictMean(
+          nbrs, n, [&](uint32_t x) { return int64_t(values[size_t(x) * comps + k]); }, 0);
+      const int64_t value = codeValue(c, models.fields[model], p, src.field(created, f, k));
+      if (value < 0 || value > t.fieldMax[f]) return false;
+      values.push_back(uint16_t(value));
+    }
+  }
+  return true;
+}
+
+}  // namespace lod_detail
+
+// Codes one step that ends with `splits` splits and `tetsAfter` tets. Source (see
+// decoder/decode_lod.cpp and encoder/write_lods.cpp) answers, when encoding, marked(v),
+// walk(v, link) (a Walk*), position(created) and field(created, f, k), and hears split(v, created);
+// when decoding it answers 0 / nullptr and ignores split().
+template <class C, class Source>
+LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, LodCosts& costs,
+                   Link& link, Walk& walk, lod_detail::Scratch& s, Source& src, uint32_t splits,
+                   uint64_t tetsAfter) {
+  using namespace lod_detail;
+  RefineMesh& mesh = *t.mesh;
+  std::vector<GridPoint>& q = *t.q;
+  LodOutcome out;
+  const uint32_t v0 = mesh.vertexCount();
+  models.history.resize(v0);
+  const WalkSinks sinks{&costs.open, &costs.start, &costs.step, &costs.stop};
+  auto fail = [&](LodFailure f, uint32_t v) {
+    out.failure = f;
+    out.vertex = v;
+    return out;
+  };
+  for (uint32_t v = 0; v < v0; ++v) {
+    MarkHistory& h = models.history;
+    if (h.blockedIn[v] == t.step) continue;
+    conn.cost.sink = &costs.marks;
+    const unsigned age = h.age(v, t.step);
+    if (!codeMark(conn, models.marks, age, mesh.vertexTets[v].size(), src.marked(v))) continue;
+    if (out.splits == splits) return fail(LodFailure::TooManyMarks, v);
+    if (!buildLink(mesh, v, link) || link.size() < 3) return fail(LodFailure::BadLink, v);
+    const uint32_t created = mesh.vertexCount();
+    WalkGeometry g;
+    if (t.geometryFirst) {
+      // Predicted by v alone: the new vertex is one short edge away, in an unknown direction; the
+      // link's spread around v sets the context.
+      geom.cost.sink = &costs.geometry;
+      for (int k = 0; k < 3; ++k) {
+        const Prediction p = predictAt(q, v, link.verts, k);
+        const int64_t value = codeValue(geom, models.geometry, p, src.position(created)[k]);
+        if (value < 0 || value > t.gridMax[k]) return fail(LodFailure::BadValue, v);
+        g.created[k] = uint32_t(value);
+      }
+      g.q = &q;
+      g.v = v;
+    }
+    const Walk* truth = src.walk(v, link);
+    if (!codeWalk(conn, models.walk, link, t.geometryFirst ? &g : nullptr, walk, truth, sinks) ||
+        !conn.ok())
+      return fail(LodFailure::BadWalk, v);
+    const size_t edges = walk.open ? walk.verts.size() - 1 : walk.verts.size();
+    if (mesh.tets.size() + edges > tetsAfter) return fail(LodFailure::TooManyTets, v);
+    if (!applySplit(mesh, v, link, walk, t.undo)) return fail(LodFailure::NoSeparation, v);
+    src.split(v, created);
+    ++out.splits;
+    neighbours(mesh, created, s.nbrs, s.stamp, s.epoch);
+    if (t.geometryFirst) {
+      q.push_back(g.created);
+    } else {
+      GridPoint p;
+      geom.cost.sink = &costs.geometry;
+      if (!codePosition(geom, models.geometry, q, s.nbrs.data(), s.nbrs.size(),
+                        src.position(created), t.gridMax, p))
+        return fail(LodFailure::BadValue, v);
+      q.push_back(p);
+    }
+    if (!codeFields(fld, models, t, costs, s.nbrs.data(), s.nbrs.size(), created, src))
+      return fail(LodFailure::BadValue, v);
+    if (!geom.ok() || !fld.ok()) return fail(LodFailure::CutShort, v);
+    // Requirement 1 of the batch: nothing that touches this split's stars is split in this step.
+    h.resize(mesh.vertexCount());
+    h.createdIn[created] = t.step;
+    h.splitIn[v] = t.step;
+    for (uint32_t x : s.nbrs) h.blockedIn[x] = t.step;
+    neighbours(mesh, v, s.nbrs, s.stamp, s.epoch);
+    for (uint32_t x : s.nbrs) h.blockedIn[x] = t.step;
+  }
+  if (!conn.ok()) return fail(LodFailure::CutShort, v0);
+  if (out.splits != splits || mesh.tets.size() != tetsAfter)
+    return fail(LodFailure::CountMismatch, v0);
+  return out;
+}
+
+}  // namespace tetspray

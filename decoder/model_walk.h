@@ -1,0 +1,136 @@
+// Skirt walks of stream version 2 (docs/FORMAT.md §6): the open/closed bit, the start vertex,
+// every step and the stop bits of an open walk, each context-modelled.
+//
+// Candidate order. Every choice is coded as a rank in an ordered candidate list (RankModel in
+// decoder/model_integers.h), so the better the order, the cheaper the walk:
+//  - geometry first (header flag 4): the new vertex's position is known before its walk. The
+//    walk runs around the edge (v, new) (its vertices are the link of that edge), and each walk
+//    edge x -> y makes the tet (new, y, x, v), which must be positive (§6.5). So a step candidate
+//    y after x is dropped unless orient3dExact(new, y, x, v) > 0 — the true walk never needs it
+//    — and the rest, like the start candidates, are ranked by their distance from the plane that
+//    bisects the edge (v, new), computed as |d(y, new)^2 - d(y, v)^2| (ties by local number):
+//    the ring of the edge lies between the removed vertex's cap and v's side of the link.
+//    An open walk's stop bit is not sent when no candidate would continue it.
+//  - walk first (flag clear): no geometry is known. The start candidates keep local order; a step
+//    after the first lists the neighbours of the walk's last vertex x in the order met turning
+//    left from the edge it came in by (the new vertex's triangles lie left of the walk, so the
+//    walk bends around them), then any not met (beyond a border) in local order.
+// A closed walk may start anywhere on its cycle; the encoder starts it at the vertex of best rank.
+//
+// Contexts: the open bit 1 model; the start rank 2 (open or closed walk); a step rank 6 (first
+// step, later step, later step with the closing start among the candidates; open or closed);
+// the stop bit 2 (walk of 2 vertices or longer).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "decoder/model_integers.h"
+#include "decoder/refine.h"
+
+namespace tetspray {
+
+using GridPoint = std::array<uint32_t, 3>;
+
+// The positions a geometry-first walk is ranked with: every existing vertex's, the split vertex
+// v (global number) and the new vertex's.
+struct WalkGeometry {
+  const std::vector<GridPoint>* q = nullptr;
+  uint32_t v = 0;
+  GridPoint created{};
+};
+
+struct WalkModel {
+  BitModel open;
+  RankModel start[2];
+  RankModel step[6];
+  BitModel stop[2];
+};
+
+// Where the costs of each kind of walk symbol go (CostMeter sinks; null: not counted).
+struct WalkSinks {
+  uint64_t *open = nullptr, *start = nullptr, *step = nullptr, *stop = nullptr;
+};
+
+// The ordered candidate lists (decoder/model_walk.cpp).
+void rankStart(const Link& link, bool open, const WalkGeometry* g, std::vector<uint32_t>& out);
+void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
+               std::vector<uint32_t>& out, std::vector<uint64_t>& scratch);
+
+namespace walk_detail {
+inline uint32_t indexOf(const std::vector<uint32_t>& list, uint32_t x) {
+  for (uint32_t i = 0; i < list.size(); ++i)
+    if (list[i] == x) return i;
+  return uint32_t(list.size());
+}
+}  // namespace walk_detail
+
+// Codes a walk on `link`. Decoding (truth == nullptr) fills `walk`; encoding codes *truth (and
+// leaves the walk as coded, which for a closed walk may start elsewhere on the same cycle).
+// False on an invalid code (decoding) or a walk the model cannot express (encoding: a bug).
+template <class C>
+bool codeWalk(C& c, WalkModel& m, const Link& link, const WalkGeometry* g, Walk& walk,
+              const Walk* truth, const WalkSinks& sinks) {
+  using walk_detail::indexOf;
+  std::vector<uint32_t>& list = link.choices;
+  std::vector<uint64_t>& scratch = link.scores;
+  uint32_t open = 0;
+  if (link.open) {
+    c.cost.sink = sinks.open;
+    open = c.bit(m.open, truth && truth->open ? 1u : 0u);
+  }
+  walk.reset(link.size(), open != 0);
+  rankStart(link, open != 0, g, list);
+  if (list.empty()) return false;
+  // Encoding: the truth's vertex of best rank starts a closed walk.
+  uint32_t target = 0, rot = 0;
+  const size_t n = truth ? truth->verts.size() : 0;
+  if (truth) {
+    target = uint32_t(list.size());
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t r = indexOf(list, truth->verts[i]);
+      if (r < target && (i == 0 || !truth->open)) target = r, rot = uint32_t(i);
+    }
+    if (target == list.size()) return false;
+  }
+  c.cost.sink = sinks.start;
+  const uint32_t s = codeRank(c, m.start[open], uint32_t(list.size()), target);
+  if (!c.ok() || s >= list.size()) return false;
+  walk.push(list[s]);
+  for (size_t i = 1;; ++i) {
+    rankSteps(link, walk, g, list, scratch);
+    const size_t len = walk.verts.size();
+    if (list.empty()) return false;
+    const bool closing = !walk.open && len >= 3;
+    const unsigned ctx = (len == 1 ? 0u : closing ? 2u : 1u) + 3u * open;
+    if (truth) {
+      const uint32_t next = i < n ? truth->verts[(rot + i) % n] : truth->verts[rot];
+      target = indexOf(list, next);
+      if (target == list.size()) return false;
+    }
+    c.cost.sink = sinks.step;
+    const uint32_t r = codeRank(c, m.step[ctx], uint32_t(list.size()), target);
+    if (!c.ok() || r >= list.size()) return false;
+    const uint32_t next = list[r];
+    if (!walk.open && next == walk.verts[0]) break;  // the cycle closed (only offered at len >= 3)
+    if (walk.contains(next)) return false;
+    walk.push(next);
+    if (walk.verts.size() > link.size()) return false;
+    if (!walk.open || !link.onBorder[next]) continue;
+    // An open walk may stop at a border vertex; no bit when it could not go on.
+    rankSteps(link, walk, g, list, scratch);
+    uint32_t stop = 1;
+    if (!list.empty()) {
+      c.cost.sink = sinks.stop;
+      stop = c.bit(m.stop[walk.verts.size() > 2 ? 1 : 0], truth && i + 1 == n ? 1u : 0u);
+      if (!c.ok()) return false;
+    }
+    if (stop) break;
+  }
+  if (walk.open && !link.onBorder[walk.verts[0]]) return false;
+  if (truth && walk.verts.size() != n) return false;
+  return true;
+}
+
+}  // namespace tetspray

@@ -1,0 +1,81 @@
+// Stage 8: the header (docs/FORMAT.md §3), written last now that the stream length is known, the
+// PERMUTATION chunk, and the chunk framing the other writers share.
+#include "encoder/bit_writer.h"
+#include "encoder/stages/stages.h"
+
+namespace tetspray::stages {
+
+void putChunk(std::string& out, uint8_t type, const std::string& payload) {
+  putU32(out, uint32_t(payload.size()));
+  putU8(out, type);
+  out += payload;
+}
+
+// A BASE or LOD payload: its counts, the three section lengths, then the sections.
+std::string sectionsPayload(const std::vector<uint32_t>& counts,
+                            const std::vector<const std::vector<uint8_t>*>& sections) {
+  std::string payload;
+  for (uint32_t c : counts) putU32(payload, c);
+  for (const auto* w : sections) putU32(payload, uint32_t(w->size()));
+  for (const auto* w : sections) putBytes(payload, *w);
+  return payload;
+}
+
+namespace {
+
+std::string fieldDescriptions(const format::Header& h) {
+  std::string out;
+  for (const auto& f : h.fields) {
+    putU8(out, uint8_t(f.name.size()));
+    out += f.name;
+    putU8(out, f.components);
+    putU8(out, f.bits);
+    for (unsigned c = 0; c < f.components; ++c) {
+      putF32(out, f.min[c]);
+      putF32(out, f.max[c]);
+    }
+  }
+  return out;
+}
+
+std::string permutationChunk(const std::vector<uint32_t>& toInput) {
+  const uint32_t nv = uint32_t(toInput.size());
+  BitWriter perm;
+  const unsigned b = bitsFor(nv);
+  for (uint32_t v = 0; v < nv; ++v) perm.bits(toInput[v], b);
+  std::string payload, out;
+  putBytes(payload, perm.bytes());
+  putChunk(out, format::kChunkPermutation, payload);
+  return out;
+}
+
+}  // namespace
+
+std::string writeStream(const EncodeState& s, const std::string& lods,
+                        const std::vector<uint32_t>& toInput, bool keepOrder) {
+  const format::Header& h = s.header;
+  const std::string fields = fieldDescriptions(h);
+  const std::string perm = keepOrder ? permutationChunk(toInput) : std::string();
+  const uint32_t headerBytes = uint32_t(format::kFixedHeaderBytes + fields.size());
+  std::string out;
+  out.append(reinterpret_cast<const char*>(format::kMagic), 4);
+  putU16(out, format::kVersion);
+  putU16(out, h.flags);
+  putU32(out, headerBytes);
+  putU64(out, uint64_t(headerBytes) + s.baseChunk.size() + lods.size() + perm.size());
+  putU32(out, h.vertices);
+  putU32(out, h.tets);
+  putU32(out, h.lods);
+  putU8(out, h.coordBits);
+  putU8(out, uint8_t(h.fields.size()));
+  putU16(out, 0);
+  for (int k = 0; k < 3; ++k) putF64(out, h.bboxMin[k]);
+  for (int k = 0; k < 3; ++k) putF64(out, h.bboxMax[k]);
+  out += fields;
+  out += s.baseChunk;
+  out += lods;
+  out += perm;
+  return out;
+}
+
+}  // namespace tetspray::stages

@@ -1,0 +1,231 @@
+// Stage 7: one LOD chunk per batch of collapses, coarsest batch first (the paper's Algorithm 1
+// pops the code stack). The encoder replays every split exactly as the decoder will: in default
+// mode through the very code the decoder runs (decoder/lod_stage.h), given the simplifier's
+// answers; in paper mode with version 1's fixed-length codes and plain positions.
+#include <algorithm>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "decoder/lod_stage.h"
+#include "encoder/bit_writer.h"
+#include "encoder/encoding_coder.h"
+#include "encoder/stages/stages.h"
+#include "encoder/walk_code.h"
+
+namespace tetspray::stages {
+
+namespace {
+
+// The walk for a collapse: the link's cut edges, directed so that the removed vertex's side is on
+// their left (see Walk in decoder/refine.h), chained from start to end.
+Walk walkFor(const Link& link, const Collapse& c, const std::vector<uint32_t>& toInput) {
+  const uint32_t d = link.size();
+  std::vector<uint32_t> orig(d);
+  for (uint32_t i = 0; i < d; ++i) orig[i] = toInput[link.verts[i]];
+  std::vector<uint8_t> removedSide(link.tris.size(), 0);
+  for (size_t t = 0; t < link.tris.size(); ++t) {
+    Tri k{orig[link.tris[t][0]], orig[link.tris[t][1]], orig[link.tris[t][2]]};
+    std::sort(k.begin(), k.end());
+    removedSide[t] = std::binary_search(c.removedSide.begin(), c.removedSide.end(), k);
+  }
+  std::vector<uint32_t> next(d, kNone), prev(d, kNone);
+  size_t found = 0;
+  for (uint32_t a = 0; a < d; ++a)
+    for (uint32_t i = link.nbrStart[a]; i < link.nbrStart[a + 1]; ++i) {
+      const uint32_t b = link.nbrs[i];
+      if (b < a) continue;
+      Edge e{std::min(orig[a], orig[b]), std::max(orig[a], orig[b])};
+      if (!std::binary_search(c.cut.begin(), c.cut.end(), e)) continue;
+      ++found;
+      const uint32_t left = link.triangleWith(a, b), right = link.triangleWith(b, a);
+      bool forward;
+      if (left != kNone && removedSide[left])
+        forward = true;
+      else if (right != kNone && removedSide[right])
+        forward = false;
+      else
+        forward = left == kNone;  // the removed side is empty: leave the outside on the left
+      const uint32_t x = forward ? a : b, y = forward ? b : a;
+      if (next[x] != kNone || prev[y] != kNone)
+        throw std::logic_error("tetspray encoder: the skirt is not a simple walk");
+      next[x] = y;
+      prev[y] = x;
+    }
+  if (found != c.cut.size() || found == 0)
+    throw std::logic_error("tetspray encoder: skirt edges missing from the link");
+  Walk w;
+  w.onWalk.assign(d, 0);
+  uint32_t start = kNone;
+  for (uint32_t i = 0; i < d && start == kNone; ++i)
+    if (next[i] != kNone && prev[i] == kNone) start = i;
+  w.open = start != kNone;
+  if (!w.open)
+    for (uint32_t i = 0; i < d && start == kNone; ++i)
+      if (next[i] != kNone) start = i;
+  for (uint32_t x = start;;) {
+    w.push(x);
+    x = next[x];
+    if (x == kNone || x == start) break;
+    if (w.verts.size() > d) throw std::logic_error("tetspray encoder: skirt walk loops");
+  }
+  if ((w.open ? w.verts.size() - 1 : w.verts.size()) != found)
+    throw std::logic_error("tetspray encoder: the skirt is not one walk");
+  return w;
+}
+
+// The replay's state: the decoder's mesh, positions and fields, growing split by split.
+struct Replay {
+  RefineMesh mesh;
+  std::vector<GridPoint> q;
+  std::vector<std::vector<uint16_t>> fields;
+  std::vector<uint32_t>* toInput = nullptr;
+  std::vector<uint32_t> toDecoder;
+};
+
+GridPoint inputPosition(const EncodeState& s, uint32_t input) {
+  const auto& p = s.qm.q[input];
+  return {uint32_t(p[0]), uint32_t(p[1]), uint32_t(p[2])};
+}
+
+// What the shared LOD model asks the encoder (decoder/lod_stage.h): the simplifier's answers for
+// one batch, in the decoder's numbering.
+struct BatchSource {
+  const EncodeState& s;
+  const std::vector<Collapse>& batch;
+  Replay& r;
+  std::unordered_map<uint32_t, uint32_t> byKeep;  // decoder vertex -> collapse
+  uint32_t current = kNone;                       // the collapse being undone
+  Walk truth;
+
+  uint32_t marked(uint32_t v) {
+    auto it = byKeep.find(v);
+    current = it == byKeep.end() ? kNone : it->second;
+    return current != kNone;
+  }
+  const Walk* walk(uint32_t v, const Link& link) {
+    truth = walkFor(link, batch[current], *r.toInput);
+    (void)v;
+    return &truth;
+  }
+  GridPoint position(uint32_t) const { return inputPosition(s, batch[current].removed); }
+  int64_t field(uint32_t, size_t f, unsigned k) const {
+    return s.qf[f][size_t(batch[current].removed) * s.fieldComponents[f] + k];
+  }
+  void split(uint32_t, uint32_t created) {
+    r.toDecoder[batch[current].removed] = created;
+    r.toInput->push_back(batch[current].removed);
+  }
+};
+
+// Pads a connectivity section to the decoder's minimum (format::kMarksPerByte).
+void padForMarks(std::vector<uint8_t>& conn, uint32_t visited) {
+  const size_t minimum = (uint64_t(visited) + format::kMarksPerByte - 1) / format::kMarksPerByte;
+  if (conn.size() < minimum) conn.resize(minimum, 0);
+}
+
+std::string modelledLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,
+                        LodModels& models, uint32_t step, bool geometryFirst, LodCosts& costs,
+                        Link& link, Walk& walk, lod_detail::Scratch& scratch) {
+  BatchSource src{s, batch, r, {}, kNone, {}};
+  for (uint32_t i = 0; i < batch.size(); ++i) src.byKeep[r.toDecoder[batch[i].keep]] = i;
+  LodTarget t;
+  t.mesh = &r.mesh;
+  t.q = &r.q;
+  t.fields = &r.fields;
+  t.fieldComponents = s.fieldComponents;
+  t.fieldMax = s.fieldMax;
+  for (int k = 0; k < 3; ++k)
+    t.gridMax[k] = s.header.bboxMax[k] > s.header.bboxMin[k] ? (1u << s.header.coordBits) - 1 : 0;
+  t.geometryFirst = geometryFirst;
+  t.step = step;
+  const uint32_t v0 = r.mesh.vertexCount();
+  uint64_t tetsAfter = r.mesh.tets.size();
+  for (const Collapse& c : batch) tetsAfter += c.cut.size();
+  EncodingCoder conn, geom, fld;
+  const LodOutcome o = codeLod(conn, geom, fld, models, t, costs, link, walk, scratch, src,
+                               uint32_t(batch.size()), tetsAfter);
+  if (o.failure != LodFailure::None)
+    throw std::logic_error("tetspray encoder: the shared LOD model refused a split of vertex " +
+                           std::to_string((*r.toInput)[o.vertex]) + " (failure " +
+                           std::to_string(int(o.failure)) + "; please report)");
+  std::vector<uint8_t> connBytes = conn.finish();
+  padForMarks(connBytes, v0);
+  return sectionsPayload(
+      {uint32_t(batch.size()), r.mesh.vertexCount(), uint32_t(r.mesh.tets.size())},
+      {&connBytes, &geom.finish(), &fld.finish()});
+}
+
+std::string paperLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,
+                     Link& link) {
+  std::unordered_map<uint32_t, uint32_t> byKeep;
+  for (uint32_t i = 0; i < batch.size(); ++i) byKeep[r.toDecoder[batch[i].keep]] = i;
+  const WalkCoding coding;  // fixed-length codes, the paper's candidate sets
+  const uint32_t v0 = r.mesh.vertexCount();
+  BitWriter conn, geom, fld;
+  for (uint32_t v = 0; v < v0; ++v) {
+    auto it = byKeep.find(v);
+    conn.bit(it != byKeep.end());
+    if (it == byKeep.end()) continue;
+    const Collapse& c = batch[it->second];
+    if (!buildLink(r.mesh, v, link))
+      throw std::runtime_error("vertex " + std::to_string((*r.toInput)[v]) +
+                               " (0-based): its link is not a 2-manifold after simplifying "
+                               "(tetspray encoder bug, please report)");
+    const Walk walk = walkFor(link, c, *r.toInput);
+    writeWalk(conn, link, coding, walk);
+    if (!applySplit(r.mesh, v, link, walk))
+      throw std::logic_error("tetspray encoder: split failed");
+    r.toDecoder[c.removed] = uint32_t(r.toInput->size());
+    r.toInput->push_back(c.removed);
+    const GridPoint p = inputPosition(s, c.removed);
+    r.q.push_back(p);
+    for (int k = 0; k < 3; ++k) geom.bits(p[k], s.header.coordBits);
+  }
+  // Fields after all positions, in split order (docs/FORMAT.md §4.2).
+  for (uint32_t i = v0; i < r.mesh.vertexCount(); ++i)
+    for (size_t f = 0; f < s.qf.size(); ++f)
+      for (unsigned k = 0; k < s.fieldComponents[f]; ++k)
+        fld.bits(s.qf[f][size_t((*r.toInput)[i]) * s.fieldComponents[f] + k],
+                 s.header.fields[f].bits);
+  if (r.mesh.vertexCount() - v0 != batch.size())
+    throw std::logic_error("tetspray encoder: lost a split");
+  return sectionsPayload(
+      {uint32_t(batch.size()), r.mesh.vertexCount(), uint32_t(r.mesh.tets.size())},
+      {&conn.bytes(), &geom.bytes(), &fld.bytes()});
+}
+
+}  // namespace
+
+LodsWritten writeLods(bool paper, bool geometryFirst, const EncodeState& s,
+                      std::vector<uint32_t>& toInput) {
+  toInput = s.toInput;
+  Replay r;
+  r.mesh = s.base;
+  r.q = s.baseQ;
+  r.fields = s.baseFields;
+  r.toInput = &toInput;
+  r.toDecoder = s.toDecoder;
+  LodModels models;
+  size_t components = 0;
+  for (uint8_t c : s.fieldComponents) components += c;
+  models.fields.assign(components, ValueModel());
+  LodCosts costs;
+  costs.fields.assign(s.qf.size(), 0);
+  Link link;
+  Walk walk;
+  lod_detail::Scratch scratch;
+  LodsWritten out;
+  const auto& batches = s.simplified.batches;
+  for (size_t b = batches.size(), step = 1; b-- > 0; ++step) {
+    const std::string payload = paper ? paperLod(s, batches[b], r, link)
+                                      : modelledLod(s, batches[b], r, models, uint32_t(step),
+                                                    geometryFirst, costs, link, walk, scratch);
+    putChunk(out.chunks, format::kChunkLod, payload);
+    out.splits += batches[b].size();
+  }
+  if (r.mesh.vertexCount() != s.qm.q.size() || r.mesh.tets.size() != s.qm.tets.size())
+    throw std::logic_error("tetspray encoder: the replay does not end at the input mesh");
+  return out;
+}
+
+}  // namespace tetspray::stages
