@@ -39,7 +39,8 @@ BaseFailure codeBase(C& conn, C& geom, C& fld, BaseModels& m, BaseCosts& costs, 
                      const std::vector<uint32_t>& fieldMax, const uint32_t gridMax[3],
                      Source& src) {
   conn.cost.sink = &costs.connectivity;
-  if (!codeBaseTets(conn, m.connectivity, vertices, count, tets)) return BaseFailure::BadTets;
+  if (!codeBaseTets(conn, m.connectivity, vertices, count, tets))
+    return conn.ok() ? BaseFailure::BadTets : BaseFailure::CutShort;
   LowerNeighbours lower;
   lower.build(tets, vertices);
   q.assign(vertices, GridPoint{0, 0, 0});
@@ -50,6 +51,7 @@ BaseFailure codeBase(C& conn, C& geom, C& fld, BaseModels& m, BaseCosts& costs, 
       const Prediction p = predictMean(
           lower.of(i), lower.count(i), [&](uint32_t x) { return int64_t(q[x][k]); }, fallback);
       const int64_t value = codeValue(geom, m.geometry, p, src.position(i)[k]);
+      if (!geom.ok()) return BaseFailure::CutShort;
       if (value < 0 || value > gridMax[k]) return BaseFailure::BadValue;
       q[i][k] = uint32_t(value);
     }
@@ -66,6 +68,7 @@ BaseFailure codeBase(C& conn, C& geom, C& fld, BaseModels& m, BaseCosts& costs, 
         const int64_t fallback = i ? get(i - 1) : int64_t(fieldMax[f] / 2);
         const Prediction p = predictMean(lower.of(i), lower.count(i), get, fallback);
         const int64_t value = codeValue(fld, m.fields[model + k], p, src.field(i, f, k));
+        if (!fld.ok()) return BaseFailure::CutShort;
         if (value < 0 || value > fieldMax[f]) return BaseFailure::BadValue;
         values[size_t(i) * comps + k] = uint16_t(value);
       }

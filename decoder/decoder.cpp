@@ -164,8 +164,6 @@ bool Decoder::parseHeader() {
     return fail(DecodeError::BadHeader, "unknown header flags");
   if ((h.flags & format::kFlagPaperCodes) && (h.flags & format::kFlagGeometryFirst))
     return fail(DecodeError::BadHeader, "paper codes have no geometry-first walks");
-  if (le16(p + 34) != 0)
-    return fail(DecodeError::BadHeader, "reserved header bytes 34..35 are not zero");
   if (h.streamBytes < headerBytes)
     return fail(DecodeError::BadHeader, "stream length shorter than its header");
   if (h.coordBits < format::kMinCoordBits || h.coordBits > format::kMaxCoordBits)
@@ -216,6 +214,10 @@ bool Decoder::parseHeader() {
   }
   if (off != headerBytes)
     return fail(DecodeError::BadHeader, "header length does not match its contents");
+  if (le16(p + 34) != format::headerCheck(p, headerBytes))
+    return fail(DecodeError::BadHeader,
+                "the header check (bytes 34..35) does not match: the "
+                "header is damaged");
 
   // Everything that allocates comes before haveHeader_ is set, so that running out of memory here
   // leaves no half-made header behind.
@@ -275,6 +277,7 @@ bool Decoder::checkBase() {
   mesh_.tets.clear();
   mesh_.vertexTets.clear();
   qpos_.clear();
+  for (auto& f : qfields_) f.clear();
   return fail(DecodeError::BadBaseMesh, "invalid base mesh: " + problem);
 }
 

@@ -32,7 +32,8 @@ enum class DecodeError {
 // Bits and bytes by kind, measured while decoding (the figures of `tetspray info`).
 struct DecodeStats {
   uint64_t baseTetBits = 0;  // connectivity of the base mesh
-  uint64_t markBits = 0;     // one marking bit per vertex per LOD (paper section 4.2)
+  uint64_t markBits = 0;     // marking bits (paper mode: one per vertex per LOD; default mode:
+                             // the models' information content, blocked vertices cost none)
   uint64_t startBits = 0;    // skirt walk starts (with the open/closed bit at the boundary)
   uint64_t loopBits = 0;     // skirt walk steps and stop bits
   uint64_t splits = 0;

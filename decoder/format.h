@@ -61,6 +61,20 @@ struct Header {
   std::vector<FieldInfo> fields;
 };
 
+// The header check (bytes 34..35, docs/FORMAT.md §3): CRC-16/CCITT-FALSE (polynomial 0x1021,
+// initial value 0xFFFF, no reflection) of the header's bytes 0 .. headerBytes - 1 with bytes
+// 34..35 taken as zero. Header bits steer everything after them (the grid, the walk order, the
+// field layout), yet many of their corruptions would still decode to a valid mesh; a CRC-16
+// catches every flip of up to 3 bits and every burst of up to 16.
+inline uint16_t headerCheck(const uint8_t* header, size_t headerBytes) {
+  uint16_t crc = 0xFFFF;
+  for (size_t i = 0; i < headerBytes; ++i) {
+    crc ^= uint16_t((i == 34 || i == 35 ? 0 : header[i]) << 8);
+    for (int b = 0; b < 8; ++b) crc = uint16_t(crc & 0x8000 ? (crc << 1) ^ 0x1021 : crc << 1);
+  }
+  return crc;
+}
+
 // Dequantization shared by both sides: q in [0, 2^bits - 1] over [lo, hi].
 inline double dequantize(uint32_t q, double lo, double hi, unsigned bits) {
   const double steps = double((uint64_t(1) << bits) - 1);

@@ -90,20 +90,29 @@ struct Scratch {
   uint32_t epoch = 0;
 };
 
-// Geometry first: coordinate k of the new vertex predicted by v's, in the context of the mean
-// distance of v's link vertices from v along k.
-inline Prediction predictAt(const std::vector<GridPoint>& q, uint32_t v,
-                            const std::vector<uint32_t>& linkVerts, int k) {
-  Prediction p;
-  p.value = q[v][k];
-  uint64_t deviation = 0;
-  for (uint32_t x : linkVerts) {
-    const int64_t d = int64_t(q[x][k]) - p.value;
-    deviation += uint64_t(d < 0 ? -d : d);
+// Geometry first: the new vertex predicted by v, whose neighbour it was before the collapse (the
+// edge's direction is unknown). The context of coordinate k is the class of the mean distance
+// along k of v's link vertices from v. (Conditioning the later coordinates on the length left
+// of a typical edge, sqrt(L^2 - dx^2 - ...), measured 1 - 3 % worse on the shared meshes.)
+template <class C>
+bool codeSplitPosition(C& c, ValueModel& m, const std::vector<GridPoint>& q, uint32_t v,
+                       const std::vector<uint32_t>& linkVerts, const GridPoint& truth,
+                       const uint32_t gridMax[3], GridPoint& out) {
+  for (int k = 0; k < 3; ++k) {
+    Prediction p;
+    p.value = q[v][k];
+    uint64_t deviation = 0;
+    for (uint32_t x : linkVerts) {
+      const int64_t d = int64_t(q[x][k]) - p.value;
+      deviation += uint64_t(d < 0 ? -d : d);
+    }
+    const unsigned cls = bitLength(deviation / linkVerts.size());
+    p.spreadClass = cls < kSpreadClasses - 1 ? cls : kSpreadClasses - 2;
+    const int64_t value = codeValue(c, m, p, truth[k]);
+    if (value < 0 || value > gridMax[k]) return false;
+    out[k] = uint32_t(value);
   }
-  const unsigned c = bitLength(deviation / linkVerts.size());
-  p.spreadClass = c < kSpreadClasses - 1 ? c : kSpreadClasses - 2;
-  return p;
+  return true;
 }
 
 template <class C>
@@ -141,7 +150,7 @@ bool codeFields(C& c, LodModels& models, LodTarget& t, LodCosts& costs, const ui
 }  // namespace lod_detail
 
 // Codes one step that ends with `splits` splits and `tetsAfter` tets. Source (see
-// decoder/decode_lod.cpp and encoder/write_lods.cpp) answers, when encoding, marked(v),
+// decoder/decode_v2.cpp and encoder/stages/write_lods.cpp) answers, when encoding, marked(v),
 // walk(v, link) (a Walk*), position(created) and field(created, f, k), and hears split(v, created);
 // when decoding it answers 0 / nullptr and ignores split().
 template <class C, class Source>
@@ -174,12 +183,9 @@ LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, Lo
       // Predicted by v alone: the new vertex is one short edge away, in an unknown direction; the
       // link's spread around v sets the context.
       geom.cost.sink = &costs.geometry;
-      for (int k = 0; k < 3; ++k) {
-        const Prediction p = predictAt(q, v, link.verts, k);
-        const int64_t value = codeValue(geom, models.geometry, p, src.position(created)[k]);
-        if (value < 0 || value > t.gridMax[k]) return fail(LodFailure::BadValue, v);
-        g.created[k] = uint32_t(value);
-      }
+      if (!codeSplitPosition(geom, models.geometry, q, v, link.verts, src.position(created),
+                             t.gridMax, g.created))
+        return fail(LodFailure::BadValue, v);
       g.q = &q;
       g.v = v;
     }

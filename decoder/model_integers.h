@@ -28,7 +28,7 @@ namespace tetspray {
 struct IntModel {
   static constexpr unsigned kClassBits = 5;  // classes 0 .. 31
   BitModel classTree[1u << kClassBits];      // nodes 1 .. 31
-  BitModel mantissa[1u << kClassBits][3];    // per class: nodes 1, 2, 3 of the top two bits
+  BitModel mantissa[1u << kClassBits][4];    // per class: nodes 1, 2, 3 of the top two bits
   BitModel sign;
 };
 

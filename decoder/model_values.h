@@ -35,6 +35,17 @@ inline unsigned bitLength(uint64_t x) {
   return k;
 }
 
+// Floor of the square root, in integers (Newton's method from above).
+inline uint64_t isqrt64(uint64_t x) {
+  if (x < 2) return x;
+  uint64_t r = uint64_t(1) << ((bitLength(x) + 1) / 2);  // >= sqrt(x)
+  for (;;) {
+    const uint64_t next = (r + x / r) / 2;
+    if (next >= r) return r;
+    r = next;
+  }
+}
+
 // The mean of get(nbrs[i]) over the n neighbours, rounded half up, and its spread class. With no
 // neighbour the prediction is `fallback`.
 template <class Get>
@@ -59,8 +70,8 @@ Prediction predictMean(const uint32_t* nbrs, size_t n, Get get, int64_t fallback
   return p;
 }
 
-// Codes value (encoding) or decodes it; the result is checked against [0, max] by the caller
-// (returns -1 for a residual that leaves the 32-bit range, which no valid stream has).
+// Codes value (encoding) or decodes it; the caller checks the result against [0, max] (values
+// and predictions lie in [0, 2^24], so every residual fits the 31-bit magnitude of IntModel).
 template <class C>
 int64_t codeValue(C& c, ValueModel& m, const Prediction& p, int64_t value) {
   const int32_t r = codeSigned(c, m.residual[p.spreadClass], int32_t(value - p.value));

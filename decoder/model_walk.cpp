@@ -3,40 +3,70 @@
 
 #include <algorithm>
 
+#include "decoder/model_values.h"
 #include "decoder/orient.h"
 
 namespace tetspray {
 
 namespace {
 
-uint64_t distance2(const GridPoint& a, const GridPoint& b) {
-  uint64_t s = 0;
-  for (int k = 0; k < 3; ++k) {
-    const int64_t d = int64_t(a[k]) - int64_t(b[k]);
-    s += uint64_t(d * d);  // < 2^48 each: coordinates have at most 24 bits
-  }
-  return s;
+unsigned bitsOf(uint64_t x) {
+  unsigned k = 0;
+  for (; x; x >>= 1) ++k;
+  return k;
 }
 
-// Sorts `list` by |d(x, new)^2 - d(x, v)^2|, the distance from the plane that bisects the edge
-// (v, new) (times twice the edge's length), ties by local number. After the collapse that the
-// split undoes, v's link holds the removed vertex's neighbours (the cap beyond it, nearest to it),
-// v's own (beyond v) and, between them, the ring of the edge: the vertices about as near to one
-// end as to the other. Measured on the shared meshes this order puts the true start first 45 % of
-// the time, against 27 % for the distance to the new vertex alone.
-void rankByDistance(const Link& link, const WalkGeometry& g, std::vector<uint32_t>& list,
-                    std::vector<uint64_t>& scratch) {
-  const std::vector<GridPoint>& q = *g.q;
-  scratch.resize(link.size());
-  const GridPoint& pv = q[g.v];
-  for (uint32_t x : list) {
-    const GridPoint& p = q[link.verts[x]];
-    const int64_t diff = int64_t(distance2(p, g.created)) - int64_t(distance2(p, pv));
-    scratch[x] = uint64_t(diff < 0 ? -diff : diff);
+// Geometry first: scores `list` so that the likeliest vertices of the ring of the edge (v, new)
+// come first (ties by local number). After the collapse the split undoes, v's link holds the
+// removed vertex's neighbours (the cap beyond it), v's own (beyond v) and, between them, the ring:
+// vertices near the plane that bisects the edge and near its axis. A vertex y at height h above
+// that plane and distance r from the axis, on an edge of length L, scores
+//     h / r  +  (3/4) r / L,
+// the tangent of its elevation seen from the edge's middle plus a penalty for lying far out.
+// Measured on a Delaunay mesh of 10,000 points, this order costs 1.76 refinement bits per tet,
+// against 1.92 for |h| alone and 2.40 for local order. It is computed in integers: the vectors
+// are shifted down to 14 bits (the same shift for all candidates of the call, so that their
+// scores compare), square roots are integer square roots, and the two terms are 16-bit fixed
+// point.
+void rankByRing(const Link& link, const WalkGeometry& g, std::vector<uint32_t>& list,
+                std::vector<uint64_t>& scratch) {
+  if (scratch.size() < link.size()) scratch.resize(link.size());
+  if (list.size() <= 1) {  // nothing to rank (often so once the orientation tests have run)
+    for (uint32_t x : list) scratch[x] = 0;
+    return;
   }
-  std::sort(list.begin(), list.end(), [&](uint32_t a, uint32_t b) {
-    return scratch[a] != scratch[b] ? scratch[a] < scratch[b] : a < b;
-  });
+  const std::vector<GridPoint>& q = *g.q;
+  const GridPoint& pv = q[g.v];
+  // Twice the offsets from the edge's middle, so that they stay integers.
+  auto offset = [&](const GridPoint& p, int k) {
+    return 2 * int64_t(p[k]) - int64_t(pv[k]) - int64_t(g.created[k]);
+  };
+  int64_t d[3], maxAbs = 0;
+  for (int k = 0; k < 3; ++k) {
+    d[k] = 2 * (int64_t(g.created[k]) - int64_t(pv[k]));
+    maxAbs = std::max(maxAbs, d[k] < 0 ? -d[k] : d[k]);
+  }
+  for (uint32_t x : list)
+    for (int k = 0; k < 3; ++k) {
+      const int64_t o = offset(q[link.verts[x]], k);
+      maxAbs = std::max(maxAbs, o < 0 ? -o : o);
+    }
+  const unsigned bits = bitsOf(uint64_t(maxAbs));
+  const int64_t scale = int64_t(1) << (bits > 14 ? bits - 14 : 0);
+  for (int k = 0; k < 3; ++k) d[k] /= scale;
+  const int64_t dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  for (uint32_t x : list) {
+    int64_t y[3];
+    for (int k = 0; k < 3; ++k) y[k] = offset(q[link.verts[x]], k) / scale;
+    const int64_t dot = y[0] * d[0] + y[1] * d[1] + y[2] * d[2];  // h L
+    const int64_t yy = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+    const int64_t rl2 = yy * dd - dot * dot;  // (r L)^2, < 2^60 with 15-bit components
+    const uint64_t rl = isqrt64(uint64_t(rl2 > 0 ? rl2 : 0));
+    const uint64_t h = uint64_t(dot < 0 ? -dot : dot);
+    const uint64_t elevation = (h << 16) / (rl ? rl : 1);
+    const uint64_t spread = dd ? (rl << 16) / uint64_t(dd) : 0;
+    scratch[x] = elevation + (3 * spread >> 2);
+  }
 }
 
 // The vertex of triangle t that is neither a nor b.
@@ -44,6 +74,12 @@ uint32_t third(const Link& link, uint32_t t, uint32_t a, uint32_t b) {
   for (uint32_t x : link.tris[t])
     if (x != a && x != b) return x;
   return kNone;
+}
+
+// Scores the list in its present order (walk first, where the order is the ranking).
+void scoreInOrder(const std::vector<uint32_t>& list, std::vector<uint64_t>& scores, uint32_t d) {
+  if (scores.size() < d) scores.resize(d);
+  for (uint32_t i = 0; i < list.size(); ++i) scores[list[i]] = i;
 }
 
 // Walk first: the neighbours of x in the order met turning left from the edge prev -> x (the
@@ -77,7 +113,10 @@ void rankStart(const Link& link, bool open, const WalkGeometry* g, std::vector<u
   WalkCoding coding;
   coding.openStartOnBorder = true;
   startChoices(link, open, coding, out);
-  if (g) rankByDistance(link, *g, out, link.scores);
+  if (g)
+    rankByRing(link, *g, out, link.scores);
+  else
+    scoreInOrder(out, link.scores, link.size());
 }
 
 void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
@@ -91,15 +130,47 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
     const std::vector<GridPoint>& q = *g->q;
     const GridPoint& px = q[link.verts[x]];
     const GridPoint& pv = q[g->v];
-    out.erase(std::remove_if(out.begin(), out.end(),
-                             [&](uint32_t y) {
-                               return orient3dExact(g->created, q[link.verts[y]], px, pv) <= 0;
-                             }),
-              out.end());
-    rankByDistance(link, *g, out, scratch);
+    // And every triangle left of the walk goes to the new vertex: its tet, with v replaced by the
+    // new vertex, must stay positive (the new vertex on v's side of the triangle). Past the first
+    // step, the triangles left of x are the fan met turning left from the edge the walk came in
+    // by, up to the edge it leaves by; so once that fan meets a triangle that could not be
+    // relabelled, every vertex after it in the fan is impossible.
+    auto relabels = [&](uint32_t t) {
+      const auto& tri = link.tris[t];
+      return orient3dExact(q[link.verts[tri[0]]], q[link.verts[tri[1]]], q[link.verts[tri[2]]],
+                           g->created) < 0;
+    };
+    std::vector<uint32_t>& beyond = link.stack;  // fan vertices past a bad triangle
+    beyond.clear();
+    if (walk.verts.size() >= 2) {
+      const uint32_t prev = walk.verts[walk.verts.size() - 2];
+      bool bad = false;
+      uint32_t y = prev;
+      for (uint32_t guard = 0; guard <= link.size(); ++guard) {
+        const uint32_t t = link.triangleWith(y, x);
+        if (t == kNone) break;
+        bad = bad || !relabels(t);
+        y = third(link, t, x, y);
+        if (y == prev || y == kNone) break;
+        if (bad) beyond.push_back(y);
+      }
+    }
+    std::vector<uint32_t>& excluded = link.turnPos;  // all kNone between uses
+    if (excluded.size() != link.size()) excluded.assign(link.size(), kNone);
+    for (uint32_t y : beyond) excluded[y] = 0;
+    auto impossible = [&](uint32_t y) {
+      if (excluded[y] != kNone) return true;
+      if (orient3dExact(g->created, q[link.verts[y]], px, pv) <= 0) return true;
+      const uint32_t t = link.triangleWith(x, y);
+      return t != kNone && !relabels(t);
+    };
+    out.erase(std::remove_if(out.begin(), out.end(), impossible), out.end());
+    for (uint32_t y : beyond) excluded[y] = kNone;
+    rankByRing(link, *g, out, scratch);
     return;
   }
   if (walk.verts.size() >= 2) rankByTurn(link, walk.verts[walk.verts.size() - 2], x, out);
+  scoreInOrder(out, scratch, link.size());
 }
 
 }  // namespace tetspray

@@ -18,10 +18,11 @@
 // A closed walk may start anywhere on its cycle; the encoder starts it at the vertex of best rank.
 //
 // Contexts: the open bit 1 model; the start rank 2 (open or closed walk); a step rank 6 (first
-// step, later step, later step with the closing start among the candidates; open or closed);
+// step, later step of a closed walk of 3 or more vertices, which may close; open or closed);
 // the stop bit 2 (walk of 2 vertices or longer).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -44,7 +45,7 @@ struct WalkGeometry {
 struct WalkModel {
   BitModel open;
   RankModel start[2];
-  RankModel step[6];
+  RankModel step[18];
   BitModel stop[2];
 };
 
@@ -53,16 +54,40 @@ struct WalkSinks {
   uint64_t *open = nullptr, *start = nullptr, *step = nullptr, *stop = nullptr;
 };
 
-// The ordered candidate lists (decoder/model_walk.cpp).
+// The candidate lists (decoder/model_walk.cpp), each candidate x scored in scores[x] (link.scores):
+// the candidates ranked by (score, local number) ascending are the list in rank order. The list
+// itself is left unsorted: the decoder needs only the candidate of the rank it reads, the encoder
+// only the rank of the candidate it writes, and a sort at every step would cost more than both.
 void rankStart(const Link& link, bool open, const WalkGeometry* g, std::vector<uint32_t>& out);
 void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
                std::vector<uint32_t>& out, std::vector<uint64_t>& scratch);
 
 namespace walk_detail {
-inline uint32_t indexOf(const std::vector<uint32_t>& list, uint32_t x) {
-  for (uint32_t i = 0; i < list.size(); ++i)
-    if (list[i] == x) return i;
-  return uint32_t(list.size());
+struct ByScore {
+  const std::vector<uint64_t>& scores;
+  bool operator()(uint32_t a, uint32_t b) const {
+    return scores[a] != scores[b] ? scores[a] < scores[b] : a < b;
+  }
+};
+// The rank of x among the candidates, or list.size() if it is not one.
+inline uint32_t rankOf(const std::vector<uint32_t>& list, const std::vector<uint64_t>& scores,
+                       uint32_t x) {
+  const ByScore less{scores};
+  uint32_t before = 0;
+  bool found = false;
+  for (uint32_t y : list) {
+    found = found || y == x;
+    before += less(y, x);
+  }
+  return found ? before : uint32_t(list.size());
+}
+// The candidate of rank r < list.size() (reorders the list).
+inline uint32_t ofRank(std::vector<uint32_t>& list, const std::vector<uint64_t>& scores,
+                       uint32_t r) {
+  const ByScore less{scores};
+  if (r == 0) return *std::min_element(list.begin(), list.end(), less);
+  std::nth_element(list.begin(), list.begin() + r, list.end(), less);
+  return list[r];
 }
 }  // namespace walk_detail
 
@@ -72,7 +97,8 @@ inline uint32_t indexOf(const std::vector<uint32_t>& list, uint32_t x) {
 template <class C>
 bool codeWalk(C& c, WalkModel& m, const Link& link, const WalkGeometry* g, Walk& walk,
               const Walk* truth, const WalkSinks& sinks) {
-  using walk_detail::indexOf;
+  using walk_detail::ofRank;
+  using walk_detail::rankOf;
   std::vector<uint32_t>& list = link.choices;
   std::vector<uint64_t>& scratch = link.scores;
   uint32_t open = 0;
@@ -89,7 +115,7 @@ bool codeWalk(C& c, WalkModel& m, const Link& link, const WalkGeometry* g, Walk&
   if (truth) {
     target = uint32_t(list.size());
     for (size_t i = 0; i < n; ++i) {
-      const uint32_t r = indexOf(list, truth->verts[i]);
+      const uint32_t r = rankOf(list, scratch, truth->verts[i]);
       if (r < target && (i == 0 || !truth->open)) target = r, rot = uint32_t(i);
     }
     if (target == list.size()) return false;
@@ -97,22 +123,23 @@ bool codeWalk(C& c, WalkModel& m, const Link& link, const WalkGeometry* g, Walk&
   c.cost.sink = sinks.start;
   const uint32_t s = codeRank(c, m.start[open], uint32_t(list.size()), target);
   if (!c.ok() || s >= list.size()) return false;
-  walk.push(list[s]);
+  walk.push(ofRank(list, scratch, s));
   for (size_t i = 1;; ++i) {
     rankSteps(link, walk, g, list, scratch);
     const size_t len = walk.verts.size();
     if (list.empty()) return false;
     const bool closing = !walk.open && len >= 3;
-    const unsigned ctx = (len == 1 ? 0u : closing ? 2u : 1u) + 3u * open;
+    const unsigned many = list.size() <= 2 ? 0u : list.size() == 3 ? 1u : 2u;
+    const unsigned ctx = (len == 1 ? 0u : closing ? 2u : 1u) + 3u * open + 6u * many;
     if (truth) {
       const uint32_t next = i < n ? truth->verts[(rot + i) % n] : truth->verts[rot];
-      target = indexOf(list, next);
+      target = rankOf(list, scratch, next);
       if (target == list.size()) return false;
     }
     c.cost.sink = sinks.step;
     const uint32_t r = codeRank(c, m.step[ctx], uint32_t(list.size()), target);
     if (!c.ok() || r >= list.size()) return false;
-    const uint32_t next = list[r];
+    const uint32_t next = ofRank(list, scratch, r);
     if (!walk.open && next == walk.verts[0]) break;  // the cycle closed (only offered at len >= 3)
     if (walk.contains(next)) return false;
     walk.push(next);

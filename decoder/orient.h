@@ -30,17 +30,28 @@ inline void split25(int64_t x, int64_t& high, int64_t& low) {
 // difference has at most 51 bits and the determinant is 2^25 * H + L with H and L sums of three
 // such products. Carrying L's excess into H leaves 0 <= L < 2^25, and then the sign of H, or of L
 // when H is 0, is the determinant's.
+//
+// Fast path: when every difference is below 2^19 in magnitude (all of a 16-bit grid, and nearly
+// every tet of a finer one), a minor has at most 39 bits and each product 58, so the determinant
+// is computed directly.
 template <class P>
 int orient3dExact(const P& a, const P& b, const P& c, const P& d) {
   using orient_detail::split25;
   int64_t u[3], v[3], w[3];
+  uint64_t spread = 0;
   for (int k = 0; k < 3; ++k) {
     u[k] = int64_t(b[k]) - int64_t(a[k]);
     v[k] = int64_t(c[k]) - int64_t(a[k]);
     w[k] = int64_t(d[k]) - int64_t(a[k]);
+    spread |= uint64_t(u[k] + (int64_t(1) << 19)) | uint64_t(v[k] + (int64_t(1) << 19)) |
+              uint64_t(w[k] + (int64_t(1) << 19));
   }
   const int64_t minor[3] = {v[1] * w[2] - v[2] * w[1], v[2] * w[0] - v[0] * w[2],
                             v[0] * w[1] - v[1] * w[0]};
+  if (spread < (uint64_t(1) << 20)) {  // every difference in [-2^19, 2^19)
+    const int64_t det = u[0] * minor[0] + u[1] * minor[1] + u[2] * minor[2];
+    return det > 0 ? 1 : det < 0 ? -1 : 0;
+  }
   int64_t high = 0, low = 0;
   for (int k = 0; k < 3; ++k) {
     int64_t mh, ml;

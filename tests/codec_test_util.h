@@ -59,6 +59,16 @@ inline void putU64At(std::string& s, size_t off, uint64_t v) {
   for (int i = 0; i < 8; ++i) s[off + i] = char((v >> (8 * i)) & 0xFF);
 }
 
+// Recomputes the header check (bytes 34..35) after a test changed other header bytes on purpose,
+// so that the change reaches the check it is aimed at.
+inline void resealHeader(std::string& s) {
+  const uint32_t h = uint32_t(uint8_t(s[8])) | uint32_t(uint8_t(s[9])) << 8 |
+                     uint32_t(uint8_t(s[10])) << 16 | uint32_t(uint8_t(s[11])) << 24;
+  const uint16_t c = format::headerCheck(reinterpret_cast<const uint8_t*>(s.data()), h);
+  s[34] = char(c & 0xFF);
+  s[35] = char(c >> 8);
+}
+
 // The framing of a well-formed stream: the header's length, then each chunk's offset, type and
 // payload length ([u32 length][u8 type][payload]).
 struct ChunkInfo {

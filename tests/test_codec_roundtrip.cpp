@@ -383,8 +383,8 @@ TEST(CodecRoundTrip, MeshWithFields) {
 constexpr double kFigureTolerance = 0.02;
 constexpr double kPaperRefinementBitsPerTet = 5.15117;
 constexpr double kPaperConnectivityBitsPerTet = 8.24486;
-constexpr double kDefaultRefinementBitsPerTet = 4.67321;
-constexpr double kDefaultConnectivityBitsPerTet = 7.80933;
+constexpr double kDefaultRefinementBitsPerTet = 1.69467;  // stream version 2
+constexpr double kDefaultConnectivityBitsPerTet = 2.96071;
 
 void expectWithinTolerance(double measured, double pinned, const char* what) {
   EXPECT_NEAR(measured, pinned, pinned * kFigureTolerance)
@@ -393,8 +393,8 @@ void expectWithinTolerance(double measured, double pinned, const char* what) {
 }
 
 // The paper's random case (Table 1): 10,000 random points, simplified to 928 vertices. Paper mode
-// lands within 15% of the paper's 5.78 refinement bits per tet, default mode (truncated codes,
-// pruned walk choices) below it; both reach the requested base and stay within 2 % of the figures
+// lands within 15% of the paper's 5.78 refinement bits per tet, default mode (stream version 2:
+// context-modelled arithmetic coding, geometry-first walks) far below it; both reach the requested base and stay within 2 % of the figures
 // measured above.
 TEST(CodecRoundTrip, Delaunay10000Figures) {
   TempDir dir;

@@ -49,14 +49,18 @@ struct TestStream {
   Framing framing;
   std::vector<Snapshot> levels;  // reference: levels[k] is level k
   std::vector<uint32_t> permutation;
+  bool geometryFirst = false;  // header flag 4: positions order the walks
 };
 
-TestStream makeStream(const TetMesh& m, bool paper, bool keepOrder) {
+TestStream makeStream(const TetMesh& m, bool paper, bool keepOrder,
+                      WalkOrder order = WalkOrder::GeometryFirst) {
   EncodeOptions o;
   o.paper = paper;
   o.keepOrder = keepOrder;
+  o.walkOrder = order;
   TestStream t;
   t.bytes = encodeMesh(m, o);
+  t.geometryFirst = (uint8_t(t.bytes[6]) & format::kFlagGeometryFirst) != 0;
   t.framing = parseFraming(t.bytes);
   DecodeStatus st;
   t.levels = levelSnapshots(t.bytes, &st, &t.permutation);
@@ -76,6 +80,17 @@ const TestStream& defaultStream() {  // default mode, keepOrder, fields
 const TestStream& paperStream() {  // paper mode, no permutation, fields
   static const TestStream s = makeStream(mesh(), true, false);
   return s;
+}
+const char* streamName(const TestStream& t);
+const TestStream& walkFirstStream() {  // default mode, walks before positions, no permutation
+  static const TestStream s = makeStream(mesh(), false, false, WalkOrder::WalkFirst);
+  return s;
+}
+
+const char* streamName(const TestStream& t) {
+  return &t == &paperStream()       ? "paper stream"
+         : &t == &walkFirstStream() ? "walk-first stream"
+                                    : "default stream";
 }
 
 // The decoder's state is internally consistent: tets name existing, distinct vertices, and every
@@ -105,7 +120,7 @@ void expectConsistent(Decoder& d, const std::string& what) {
 
 enum class Region {
   HeaderFixed,  // magic, version, flags, lengths, counts, bits: any change must be refused
-  Reserved,     // the u16 after the field count: zero in version 1, so later versions can use it
+  Reserved,     // the u16 after the field count: the header check (CRC-16) in version 2
   HeaderBBox,   // any finite box is a legal value
   FieldName,    // any name is legal
   FieldLayout,  // components, bits: must be refused
@@ -324,8 +339,11 @@ void checkFlip(const TestStream& t, const std::vector<Region>& reg, size_t bit, 
       EXPECT_TRUE(o.last == ref) << what;
       break;
     case Region::Geometry:
-      // Geometry never steers connectivity; moved vertices must still leave every tet positive.
-      EXPECT_TRUE(o.last.tets == ref.tets) << what << ": a geometry bit changed the connectivity";
+      // In walk-first and paper streams geometry never steers connectivity; in geometry-first
+      // streams the positions order the walk candidates, so a damaged position may decode to
+      // another walk. Either way moved vertices must still leave every tet positive.
+      if (!t.geometryFirst)
+        EXPECT_TRUE(o.last.tets == ref.tets) << what << ": a geometry bit changed the connectivity";
       tallyIfInvalid(o.last, r, what, tally);
       break;
     case Region::Fields:
@@ -357,7 +375,7 @@ void checkFlip(const TestStream& t, const std::vector<Region>& reg, size_t bit, 
 // ---- Good streams in pieces -------------------------------------------------------------------
 
 TEST(DecoderStream, StopAfterLevelMatchesChunkByChunk) {
-  for (const TestStream* t : {&defaultStream(), &paperStream()}) {
+  for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
     ASSERT_GE(t->levels.size(), 5u);
     for (uint32_t k = 0; k < t->levels.size(); ++k) {
       Decoder d(k);
@@ -379,7 +397,7 @@ TEST(DecoderStream, StopAfterLevelMatchesChunkByChunk) {
 
 TEST(DecoderStream, PiecesOfAnySizeGiveTheSameLevels) {
   std::mt19937_64 rng(2024);
-  for (const TestStream* t : {&defaultStream(), &paperStream()}) {
+  for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
     const std::string& s = t->bytes;
     for (int mode = 0; mode < 3; ++mode) {
       SCOPED_TRACE(mode == 0 ? "1-byte pieces" : mode == 1 ? "7-byte pieces" : "random pieces");
@@ -443,7 +461,7 @@ TEST(DecoderStream, EmptyAppendsChangeNothing) {
 // for more, shows the last complete level, and finishes when given the rest.
 TEST(DecoderStream, CutAnywhere) {
   std::mt19937_64 rng(77);
-  for (const TestStream* t : {&defaultStream(), &paperStream()}) {
+  for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
     const std::string& s = t->bytes;
     std::vector<size_t> cuts{
         0, 1, 4, 7, 8, 11, 12, t->framing.headerBytes - 1, t->framing.headerBytes};
@@ -483,17 +501,16 @@ TEST(DecoderStream, CutAnywhere) {
 // ---- Hostile streams --------------------------------------------------------------------------
 
 TEST(DecoderHostile, EveryBitOfTheHeader) {
-  for (const TestStream* t : {&defaultStream(), &paperStream()}) {
+  for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
     const std::vector<Region> reg = regions(*t);
     FlipTally tally;
     for (size_t bit = 0; bit < t->framing.headerBytes * 8; ++bit) checkFlip(*t, reg, bit, tally);
-    tally.report(t == &paperStream() ? "header flips, paper stream"
-                                     : "header flips, default stream");
+    tally.report(std::string("header flips, ") + streamName(*t));
   }
 }
 
 TEST(DecoderHostile, EveryBitOfEachChunkStart) {
-  for (const TestStream* t : {&defaultStream(), &paperStream()}) {
+  for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
     const std::vector<Region> reg = regions(*t);
     FlipTally tally;
     // Under the sanitizers every third bit (a different third in each chunk) keeps the time sane.
@@ -504,21 +521,19 @@ TEST(DecoderHostile, EveryBitOfEachChunkStart) {
       for (size_t bit = c.offset * 8 + i % stride; bit < end; bit += stride)
         checkFlip(*t, reg, bit, tally);
     }
-    tally.report(t == &paperStream() ? "chunk-start flips, paper stream"
-                                     : "chunk-start flips, default stream");
+    tally.report(std::string("chunk-start flips, ") + streamName(*t));
   }
 }
 
 TEST(DecoderHostile, RandomBitFlips) {
   std::mt19937_64 rng(99);
-  for (const TestStream* t : {&defaultStream(), &paperStream()}) {
+  for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
     const std::vector<Region> reg = regions(*t);
     FlipTally tally;
     std::uniform_int_distribution<size_t> at(0, t->bytes.size() * 8 - 1);
     const int flips = kSanitized ? 400 : 1000;  // 2,000 natively over the two streams
     for (int i = 0; i < flips; ++i) checkFlip(*t, reg, at(rng), tally);
-    tally.report(t == &paperStream() ? "random flips, paper stream"
-                                     : "random flips, default stream");
+    tally.report(std::string("random flips, ") + streamName(*t));
   }
 }
 
@@ -586,7 +601,7 @@ TEST(DecoderHostile, WrongMagic) {
 
 TEST(DecoderHostile, UnsupportedVersions) {
   const TestStream& t = defaultStream();
-  for (uint16_t v : {uint16_t(0), uint16_t(2), uint16_t(3), uint16_t(0x0100), uint16_t(0xFFFF)}) {
+  for (uint16_t v : {uint16_t(0), uint16_t(1), uint16_t(3), uint16_t(0x0100), uint16_t(0xFFFF)}) {
     std::string bad = t.bytes;
     putU16At(bad, 4, v);
     Decoder d;
@@ -681,6 +696,7 @@ TEST(DecoderHostile, ChunkEndPastFourGigabytes) {
       std::string bad = t.bytes;
       putU32At(bad, c.offset, length);
       putU64At(bad, 12, uint64_t(1) << 40);
+      resealHeader(bad);
       Decoder d;
       EXPECT_EQ(appendAll(d, bad), DecodeStatus::NeedMoreData) << what << ": " << d.errorMessage();
       EXPECT_EQ(d.levelCount(), levelsWithin(t.framing, c.offset)) << what;
@@ -688,6 +704,7 @@ TEST(DecoderHostile, ChunkEndPastFourGigabytes) {
       EXPECT_EQ(appendAll(d, more), DecodeStatus::NeedMoreData) << what << ": " << d.errorMessage();
 
       putU64At(bad, 12, (uint64_t(1) << 32) + 100);
+      resealHeader(bad);
       Decoder e;
       EXPECT_EQ(appendAll(e, bad), DecodeStatus::Error) << what;
       EXPECT_EQ(e.error(), DecodeError::BadChunk) << what << ": " << e.errorMessage();
@@ -713,7 +730,7 @@ TEST(DecoderHostile, UnknownChunkType) {
 
 // A LOD chunk whose split count is one more or one less than the splits it codes.
 TEST(DecoderHostile, SplitCountPatched) {
-  for (const TestStream* t : {&defaultStream(), &paperStream()}) {
+  for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
     const std::vector<ChunkInfo>& ch = t->framing.chunks;
     for (size_t i : {size_t(1), ch.size() / 2, size_t(t->levels.size() - 1)}) {
       ASSERT_EQ(ch[i].type, format::kChunkLod);
@@ -737,7 +754,7 @@ TEST(DecoderHostile, SplitCountPatched) {
 }
 
 TEST(DecoderHostile, TrailingBytes) {
-  for (const TestStream* t : {&defaultStream(), &paperStream()}) {
+  for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
     // In the same piece as the end of the stream.
     {
       Decoder d;
@@ -792,7 +809,7 @@ TEST(DecoderCApi, ErrorCodesMatch) {
 }
 
 TEST(DecoderCApi, GoodStream) {
-  for (const TestStream* t : {&defaultStream(), &paperStream()}) {
+  for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
     const bool keepOrder = !t->permutation.empty();
     SCOPED_TRACE(keepOrder ? "keepOrder stream" : "plain stream");
     tetspray_decoder* d = tetspray_decoder_create(UINT32_MAX);
@@ -934,11 +951,11 @@ TEST(DecoderCApi, BadStreams) {
   }
   {
     std::string bad = t.bytes;
-    putU16At(bad, 4, 2);
+    putU16At(bad, 4, 3);
     tetspray_decoder* d = tetspray_decoder_create(UINT32_MAX);
     EXPECT_EQ(tetspray_decoder_append(d, bytesOf(bad), bad.size()), TETSPRAY_ERROR);
     EXPECT_EQ(tetspray_decoder_error(d), TETSPRAY_E_UNSUPPORTED_VERSION);
-    EXPECT_NE(std::string(tetspray_decoder_error_message(d)).find("version 2"), std::string::npos);
+    EXPECT_NE(std::string(tetspray_decoder_error_message(d)).find("version 3"), std::string::npos);
     tetspray_decoder_destroy(d);
   }
   {

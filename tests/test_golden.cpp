@@ -1,7 +1,9 @@
-// The golden stream of format version 1: tests/golden/v1_small.spray, checked in and never
-// regenerated (tests/golden/README.md says how it was made). Every later decoder must decode it
-// to exactly the figures and hashes of tests/golden/v1_small.json, so a change that breaks
-// version 1 streams fails here, not in the field. A copy claiming version 2 must be refused.
+// The golden streams of format version 2: tests/golden/v2_small.spray (default mode) and
+// v2_small_paper.spray (paper mode), checked in and never regenerated (tests/golden/README.md says
+// how they were made). Every later decoder that reads version 2 must decode them to exactly the
+// figures and hashes of the .json beside each, so a change that breaks version 2 streams fails
+// here, not in the field. The version 1 golden stream stays too: this decoder must refuse it with
+// a message that says why, and a copy claiming version 3 must be refused as well.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -26,12 +28,17 @@ struct Golden {
   Json expect;
 };
 
-Golden load() {
+Golden load(const std::string& stem) {
   Golden g;
-  g.stream = readText(kGoldenDir + "v1_small.spray");
-  g.expect = parseJson(readText(kGoldenDir + "v1_small.json"));
+  g.stream = readText(kGoldenDir + stem + ".spray");
+  g.expect = parseJson(readText(kGoldenDir + stem + ".json"));
   return g;
 }
+
+class GoldenV2 : public ::testing::TestWithParam<const char*> {
+ protected:
+  Golden load() const { return ::load(GetParam()); }
+};
 
 uint64_t jsonU64(const Json& j, const std::string& key) {
   return uint64_t(j[key].num);
@@ -51,17 +58,17 @@ std::vector<std::string> jsonStrings(const Json& j, const std::string& key) {
 
 }  // namespace
 
-TEST(GoldenV1, FileIsSmallAndVersion1) {
+TEST_P(GoldenV2, FileIsSmallAndVersion2) {
   const Golden g = load();
-  ASSERT_FALSE(g.stream.empty()) << "missing " << kGoldenDir << "v1_small.spray";
+  ASSERT_FALSE(g.stream.empty()) << "missing " << kGoldenDir << GetParam() << ".spray";
   EXPECT_LT(g.stream.size(), 8192u);
   EXPECT_EQ(g.stream.size(), jsonU64(g.expect, "total_bytes"));
   EXPECT_EQ(g.stream.substr(0, 4), "TSPR");
-  EXPECT_EQ(uint8_t(g.stream[4]) | (uint8_t(g.stream[5]) << 8), 1);
-  EXPECT_EQ(jsonU64(g.expect, "format_version"), 1u);
+  EXPECT_EQ(uint8_t(g.stream[4]) | (uint8_t(g.stream[5]) << 8), 2);
+  EXPECT_EQ(jsonU64(g.expect, "format_version"), 2u);
 }
 
-TEST(GoldenV1, DecodesToTheRecordedMesh) {
+TEST_P(GoldenV2, DecodesToTheRecordedMesh) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty());
   const Json& e = g.expect;
@@ -69,8 +76,9 @@ TEST(GoldenV1, DecodesToTheRecordedMesh) {
   Decoder d;
   ASSERT_EQ(appendAll(d, g.stream), DecodeStatus::Complete) << d.errorMessage();
   const format::Header& h = d.header();
-  EXPECT_EQ(h.version, 1);
+  EXPECT_EQ(h.version, 2);
   EXPECT_EQ((h.flags & format::kFlagPaperCodes) != 0, e["mode"].str == "paper");
+  EXPECT_EQ((h.flags & format::kFlagGeometryFirst) != 0, e["walk_order"].str == "geometry-first");
   EXPECT_EQ((h.flags & format::kFlagPermutation) != 0, e["keep_order"].b);
   EXPECT_EQ(h.coordBits, jsonU64(e, "coordinate_bits"));
   EXPECT_EQ(h.vertices, jsonU64(e, "vertices"));
@@ -106,7 +114,7 @@ TEST(GoldenV1, DecodesToTheRecordedMesh) {
   EXPECT_EQ(connectedComponents(m), 1u);
 }
 
-TEST(GoldenV1, EveryLevelAsRecorded) {
+TEST_P(GoldenV2, EveryLevelAsRecorded) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty());
   DecodeStatus st;
@@ -128,12 +136,13 @@ TEST(GoldenV1, EveryLevelAsRecorded) {
   EXPECT_EQ(levels.front().tets.size(), jsonU64(g.expect, "base_tets"));
 }
 
-TEST(GoldenV1, StreamFigures) {
+TEST_P(GoldenV2, StreamFigures) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty());
   const StreamFigures f = analyzeStream(g.stream);
   const Json& e = g.expect;
   EXPECT_EQ(f.mode, e["mode"].str);
+  EXPECT_EQ(f.walkOrder, e["walk_order"].str);
   EXPECT_EQ(f.vertices, jsonU64(e, "vertices"));
   EXPECT_EQ(f.tets, jsonU64(e, "tets"));
   EXPECT_EQ(f.lods, jsonU64(e, "lods"));
@@ -148,7 +157,7 @@ TEST(GoldenV1, StreamFigures) {
 }
 
 // Pieces of any size give the same result as the whole file.
-TEST(GoldenV1, DecodesByteByByte) {
+TEST_P(GoldenV2, DecodesByteByByte) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty());
   Decoder whole, bytes;
@@ -160,19 +169,38 @@ TEST(GoldenV1, DecodesByteByByte) {
   EXPECT_EQ(whole.permutation(), bytes.permutation());
 }
 
-// A version 2 stream (here: the golden file with its version field changed) is refused with a
+// A version 3 stream (here: the golden file with its version field changed) is refused with a
 // message naming the version, before anything else is read.
-TEST(GoldenV1, Version2IsRefused) {
+TEST_P(GoldenV2, Version3IsRefused) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty());
-  std::string v2 = g.stream;
-  putU16At(v2, 4, 2);
+  std::string v3 = g.stream;
+  putU16At(v3, 4, 3);
   Decoder d;
-  EXPECT_EQ(appendAll(d, v2), DecodeStatus::Error);
+  EXPECT_EQ(appendAll(d, v3), DecodeStatus::Error);
   EXPECT_EQ(d.error(), DecodeError::UnsupportedVersion);
-  EXPECT_NE(d.errorMessage().find("version 2"), std::string::npos) << d.errorMessage();
+  EXPECT_NE(d.errorMessage().find("version 3"), std::string::npos) << d.errorMessage();
   EXPECT_NE(d.errorMessage().find("not supported"), std::string::npos) << d.errorMessage();
   EXPECT_EQ(d.levelCount(), 0u);
   EXPECT_FALSE(d.hasHeader());
-  EXPECT_THROW(analyzeStream(v2), std::runtime_error);
+  EXPECT_THROW(analyzeStream(v3), std::runtime_error);
+}
+
+INSTANTIATE_TEST_SUITE_P(Streams, GoldenV2, ::testing::Values("v2_small", "v2_small_paper"));
+
+// The version 1 golden stream is refused as soon as its version arrives, with a message that says
+// which version this decoder reads and what to do.
+TEST(GoldenV1, IsRefusedWithAClearMessage) {
+  const Golden g = load("v1_small");
+  ASSERT_FALSE(g.stream.empty());
+  EXPECT_EQ(uint8_t(g.stream[4]) | (uint8_t(g.stream[5]) << 8), 1);
+  Decoder d;
+  EXPECT_EQ(d.append(bytesOf(g.stream), 8), DecodeStatus::Error);
+  EXPECT_EQ(d.error(), DecodeError::UnsupportedVersion);
+  EXPECT_NE(d.errorMessage().find("stream format version 1 is not supported by this decoder (it "
+                                  "reads version 2; encode the mesh again with this tetspray)"),
+            std::string::npos)
+      << d.errorMessage();
+  EXPECT_EQ(d.levelCount(), 0u);
+  EXPECT_THROW(analyzeStream(g.stream), std::runtime_error);
 }

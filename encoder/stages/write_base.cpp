@@ -74,8 +74,16 @@ std::string modelledBase(EncodeState& s) {
       codeBase(conn, geom, fld, models, costs, bv, uint32_t(s.base.tets.size()), s.base.tets,
                s.baseQ, s.baseFields, s.fieldComponents, s.fieldMax, grid, src);
   if (f != BaseFailure::None) throw std::logic_error("tetspray encoder: the base mesh is invalid");
-  return sectionsPayload({bv, uint32_t(s.base.tets.size())},
-                         {&conn.finish(), &geom.finish(), &fld.finish()});
+  // A base of very regular tets may code in less than a byte per kMaxNewTetsPerChunkByte tets,
+  // the decoder's bound: pad its connectivity with zero bytes, which the decoder never reads.
+  std::vector<uint8_t> connBytes = conn.finish();
+  const std::vector<uint8_t>& geomBytes = geom.finish();
+  const std::vector<uint8_t>& fieldBytes = fld.finish();
+  const size_t payload =
+      (s.base.tets.size() + format::kMaxNewTetsPerChunkByte - 1) / format::kMaxNewTetsPerChunkByte;
+  const size_t other = format::kBaseFixedBytes + geomBytes.size() + fieldBytes.size();
+  if (payload > other + connBytes.size()) connBytes.resize(payload - other, 0);
+  return sectionsPayload({bv, uint32_t(s.base.tets.size())}, {&connBytes, &geomBytes, &fieldBytes});
 }
 
 }  // namespace

@@ -72,6 +72,10 @@ std::string writeStream(const EncodeState& s, const std::string& lods,
   for (int k = 0; k < 3; ++k) putF64(out, h.bboxMin[k]);
   for (int k = 0; k < 3; ++k) putF64(out, h.bboxMax[k]);
   out += fields;
+  const uint16_t check =
+      format::headerCheck(reinterpret_cast<const uint8_t*>(out.data()), out.size());
+  out[34] = char(check & 0xFF);
+  out[35] = char(check >> 8);
   out += s.baseChunk;
   out += lods;
   out += perm;

@@ -117,9 +117,16 @@ struct BatchSource {
   }
 };
 
-// Pads a connectivity section to the decoder's minimum (format::kMarksPerByte).
-void padForMarks(std::vector<uint8_t>& conn, uint32_t visited) {
-  const size_t minimum = (uint64_t(visited) + format::kMarksPerByte - 1) / format::kMarksPerByte;
+// Pads a connectivity section with zero bytes (the decoder never reads them) to the decoder's
+// minimums: a byte per kMarksPerByte vertices visited, and a payload byte per
+// kMaxNewTetsPerChunkByte new tets. Real meshes need neither; a step of few splits on a large
+// level, or of very long walks, may.
+void padToLimits(std::vector<uint8_t>& conn, uint32_t visited, uint64_t newTets,
+                 size_t otherPayloadBytes) {
+  size_t minimum = (uint64_t(visited) + format::kMarksPerByte - 1) / format::kMarksPerByte;
+  const uint64_t payload =
+      (newTets + format::kMaxNewTetsPerChunkByte - 1) / format::kMaxNewTetsPerChunkByte;
+  if (payload > otherPayloadBytes) minimum = std::max<size_t>(minimum, payload - otherPayloadBytes);
   if (conn.size() < minimum) conn.resize(minimum, 0);
 }
 
@@ -139,6 +146,7 @@ std::string modelledLod(const EncodeState& s, const std::vector<Collapse>& batch
   t.geometryFirst = geometryFirst;
   t.step = step;
   const uint32_t v0 = r.mesh.vertexCount();
+  const size_t tetsBefore = r.mesh.tets.size();
   uint64_t tetsAfter = r.mesh.tets.size();
   for (const Collapse& c : batch) tetsAfter += c.cut.size();
   EncodingCoder conn, geom, fld;
@@ -149,10 +157,13 @@ std::string modelledLod(const EncodeState& s, const std::vector<Collapse>& batch
                            std::to_string((*r.toInput)[o.vertex]) + " (failure " +
                            std::to_string(int(o.failure)) + "; please report)");
   std::vector<uint8_t> connBytes = conn.finish();
-  padForMarks(connBytes, v0);
+  const std::vector<uint8_t>& geomBytes = geom.finish();
+  const std::vector<uint8_t>& fieldBytes = fld.finish();
+  padToLimits(connBytes, v0, r.mesh.tets.size() - tetsBefore,
+              format::kLodFixedBytes + geomBytes.size() + fieldBytes.size());
   return sectionsPayload(
       {uint32_t(batch.size()), r.mesh.vertexCount(), uint32_t(r.mesh.tets.size())},
-      {&connBytes, &geom.finish(), &fld.finish()});
+      {&connBytes, &geomBytes, &fieldBytes});
 }
 
 std::string paperLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,

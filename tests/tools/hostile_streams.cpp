@@ -8,11 +8,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "decoder/base_stage.h"
 #include "decoder/format.h"
+#include "decoder/lod_stage.h"
 #include "decoder/orient.h"
 #include "decoder/refine.h"
 #include "encoder/bit_writer.h"
-#include "encoder/walk_code.h"
+#include "encoder/encoding_coder.h"
 
 namespace tetspray::hostile {
 
@@ -21,8 +23,12 @@ namespace {
 using Q = std::array<uint32_t, 3>;
 constexpr unsigned kBits = 16;
 
-uint32_t zigzag(int32_t v) {
-  return (uint32_t(v) << 1) ^ uint32_t(v >> 31);
+// Bytes 34..35 of a header (docs/FORMAT.md §3), after any change to its other bytes.
+void setHeaderCheck(std::string& s) {
+  const uint16_t c =
+      format::headerCheck(reinterpret_cast<const uint8_t*>(s.data()), format::kFixedHeaderBytes);
+  s[34] = char(c & 0xFF);
+  s[35] = char(c >> 8);
 }
 
 void putChunk(std::string& out, uint8_t type, const std::string& payload) {
@@ -31,37 +37,76 @@ void putChunk(std::string& out, uint8_t type, const std::string& payload) {
   out += payload;
 }
 
-std::string sections(std::initializer_list<uint32_t> counts, const BitWriter& conn,
-                     const BitWriter& geom) {
+std::string sections(std::initializer_list<uint32_t> counts, const std::vector<uint8_t>& conn,
+                     const std::vector<uint8_t>& geom) {
   std::string p;
   for (uint32_t c : counts) putU32(p, c);
-  putU32(p, uint32_t(conn.bytes().size()));
-  putU32(p, uint32_t(geom.bytes().size()));
+  putU32(p, uint32_t(conn.size()));
+  putU32(p, uint32_t(geom.size()));
   putU32(p, 0);  // no fields
-  putBytes(p, conn.bytes());
-  putBytes(p, geom.bytes());
+  putBytes(p, conn);
+  putBytes(p, geom);
   return p;
 }
 
-// A stream being built: the decoder's mesh replayed alongside, as the encoder does.
+// The one split of a hand-made LOD, for the shared model (decoder/lod_stage.h) to code.
+struct OneSplit {
+  uint32_t v;
+  const Walk* walkToCode;
+  Q at;
+  uint32_t marked(uint32_t u) const { return u == v; }
+  const Walk* walk(uint32_t, const Link&) const { return walkToCode; }
+  Q position(uint32_t) const { return at; }
+  int64_t field(uint32_t, size_t, unsigned) const { return 0; }
+  void split(uint32_t, uint32_t) {}
+};
+
+// A stream being built: the decoder's mesh replayed alongside, as the encoder does. Splits are
+// coded walk first (no geometric filter on the walk), so that a split may make inverted tets
+// for the decoder's check to find. `plainBase` writes the base in paper mode's plain layout, the
+// only one that can state a tet's orientation or repeat a tet (the default base is canonical).
 struct Builder {
   std::vector<Q> q;
   RefineMesh mesh;
   std::string body;
   uint32_t lods = 0;
+  bool plainBase = false;
+  LodModels models;
+  LodCosts costs;
 
   void base(const std::vector<Q>& positions, const std::vector<Tet>& tets) {
     q = positions;
     mesh.tets = tets;
+    if (plainBase) {
+      BitWriter conn, geom;
+      const unsigned ib = bitsFor(q.size());
+      for (const Tet& t : tets)
+        for (uint32_t x : t) conn.bits(x, ib);
+      for (const Q& p : q)
+        for (uint32_t c : p) geom.bits(c, kBits);
+      putChunk(body, format::kChunkBase,
+               sections({uint32_t(q.size()), uint32_t(tets.size())}, conn.bytes(), geom.bytes()));
+      mesh.rebuildIncidence(uint32_t(q.size()));
+      return;
+    }
+    canonicalBaseTets(mesh.tets);
+    EncodingCoder conn, geom, fld;
+    BaseModels m;
+    BaseCosts c;
+    struct Positions {
+      const std::vector<Q>& q;
+      Q position(uint32_t i) const { return q[i]; }
+      int64_t field(uint32_t, size_t, unsigned) const { return 0; }
+    } src{positions};
+    std::vector<std::vector<uint16_t>> noFields;
+    const uint32_t grid[3] = {65535, 65535, 65535};
+    if (codeBase(conn, geom, fld, m, c, uint32_t(q.size()), uint32_t(mesh.tets.size()), mesh.tets,
+                 q, noFields, {}, {}, grid, src) != BaseFailure::None)
+      throw std::logic_error("hostile: the base cannot be coded");
+    putChunk(
+        body, format::kChunkBase,
+        sections({uint32_t(q.size()), uint32_t(mesh.tets.size())}, conn.finish(), geom.finish()));
     mesh.rebuildIncidence(uint32_t(q.size()));
-    BitWriter conn, geom;
-    const unsigned ib = bitsFor(q.size());
-    for (const Tet& t : tets)
-      for (uint32_t x : t) conn.bits(x, ib);
-    for (const Q& p : q)
-      for (uint32_t c : p) geom.bits(c, kBits);
-    putChunk(body, format::kChunkBase,
-             sections({uint32_t(q.size()), uint32_t(tets.size())}, conn, geom));
   }
 
   // One LOD with a single split of v along `walk` (global vertices), the new vertex at `at`.
@@ -74,32 +119,41 @@ struct Builder {
       const auto it = std::lower_bound(link.verts.begin(), link.verts.end(), g);
       walk.push(uint32_t(it - link.verts.begin()));
     }
-    BitWriter conn, geom;
     const uint32_t v0 = mesh.vertexCount();
-    for (uint32_t u = 0; u < v0; ++u) {
-      conn.bit(u == v);
-      if (u != v) continue;
-      WalkCoding coding;
-      coding.truncated = coding.pruneVisited = coding.openStartOnBorder = true;
-      writeWalk(conn, link, coding, walk);
-    }
-    if (!applySplit(mesh, v, link, walk)) throw std::logic_error("hostile: split failed");
-    q.push_back(at);
-    unsigned width[3];
-    for (int k = 0; k < 3; ++k) {
-      width[k] = bitsFor(uint64_t(zigzag(int32_t(at[k]) - int32_t(q[v][k]))) + 1);
-      geom.bits(width[k], 5);
-    }
-    for (int k = 0; k < 3; ++k) geom.bits(zigzag(int32_t(at[k]) - int32_t(q[v][k])), width[k]);
-    putChunk(body, format::kChunkLod,
-             sections({1, mesh.vertexCount(), uint32_t(mesh.tets.size())}, conn, geom));
+    const size_t edges = open ? walk.verts.size() - 1 : walk.verts.size();
+    OneSplit src{v, &walk, at};
+    LodTarget t;
+    t.mesh = &mesh;
+    t.q = &q;
+    std::vector<std::vector<uint16_t>> noFields;
+    t.fields = &noFields;
+    t.gridMax[0] = t.gridMax[1] = t.gridMax[2] = 65535;
+    t.step = lods + 1;
+    EncodingCoder conn, geom, fld;
+    Walk coded;
+    lod_detail::Scratch scratch;
+    costs.fields.clear();
+    const LodOutcome o = codeLod(conn, geom, fld, models, t, costs, link, coded, scratch, src, 1,
+                                 mesh.tets.size() + edges);
+    if (o.failure != LodFailure::None) throw std::logic_error("hostile: the split cannot be coded");
+    std::vector<uint8_t> connBytes = conn.finish();
+    // Padded to the decoder's minimums: a byte per kMarksPerByte vertices visited, and a payload
+    // byte per kMaxNewTetsPerChunkByte new tets (a long ring walk codes in very few bytes).
+    size_t minimum = (v0 + format::kMarksPerByte - 1) / format::kMarksPerByte;
+    const size_t tetBytes =
+        (edges + format::kMaxNewTetsPerChunkByte - 1) / format::kMaxNewTetsPerChunkByte;
+    if (tetBytes > format::kLodFixedBytes + 1) minimum = std::max(minimum, tetBytes - 24);
+    if (connBytes.size() < minimum) connBytes.resize(minimum, 0);
+    putChunk(
+        body, format::kChunkLod,
+        sections({1, mesh.vertexCount(), uint32_t(mesh.tets.size())}, connBytes, geom.finish()));
     ++lods;
   }
 
   std::string finish() const {
     std::string out(reinterpret_cast<const char*>(format::kMagic), 4);
     putU16(out, format::kVersion);
-    putU16(out, 0);
+    putU16(out, plainBase ? format::kFlagPaperCodes : 0);
     putU32(out, uint32_t(format::kFixedHeaderBytes));
     putU64(out, format::kFixedHeaderBytes + body.size());
     putU32(out, mesh.vertexCount());
@@ -110,6 +164,7 @@ struct Builder {
     putU16(out, 0);
     for (int k = 0; k < 3; ++k) putF64(out, 0.0);
     for (int k = 0; k < 3; ++k) putF64(out, 65535.0);
+    setHeaderCheck(out);
     return out + body;
   }
 };
@@ -179,6 +234,7 @@ uint32_t getU32(const std::string& s, size_t at) {
 std::string wrappedLength(uint32_t len) {
   std::string s = bipyramidWith(6, 2, 1000);
   setU64(s, 12, ~uint64_t(0));
+  setHeaderCheck(s);
   const size_t base = format::kFixedHeaderBytes;
   const size_t lod = base + format::kChunkPrefixBytes + getU32(s, base);
   const uint32_t geom = getU32(s, lod + format::kChunkPrefixBytes + 16);
@@ -187,8 +243,10 @@ std::string wrappedLength(uint32_t len) {
   return s;
 }
 
+// Bases only the plain (paper-mode) layout can state: repeated or inverted tets.
 std::string tetraBase(const std::vector<Q>& q, const std::vector<Tet>& tets) {
   Builder b;
+  b.plainBase = true;
   b.base(q, tets);
   return b.finish();
 }
@@ -202,6 +260,7 @@ std::string tooManyTetsPerByte() {
   const uint32_t t0 = 6, tets = t0 + payload * 40;
   setU32(s, lod + format::kChunkPrefixBytes + 8, tets);
   setU32(s, 24, tets);  // the header's final count, so that only the chunk's rule is broken
+  setHeaderCheck(s);
   return s;
 }
 
