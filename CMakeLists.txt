@@ -107,8 +107,16 @@ endif()
 
 option(TETSPRAY_BENCH "Build the codec benchmark (bench/run runs it)" ON)
 if(TETSPRAY_BENCH)
+  # bench/decode_time: the decoding speed of one stream; bench/build-v1 builds the same file
+  # against the version-1 decoder, so that both versions are timed by the same code.
+  add_executable(decode_time ${PROJECT_SOURCE_DIR}/bench/decode_time.cpp)
+  target_link_libraries(decode_time PRIVATE tetspray_decoder)
   add_executable(bench_codec ${PROJECT_SOURCE_DIR}/bench/bench_codec.cpp)
   target_link_libraries(bench_codec PRIVATE tetspray_encoder)
+  target_compile_definitions(bench_codec PRIVATE
+    TETSPRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TETSPRAY_DECODE_TIME="$<TARGET_FILE:decode_time>")
+  add_dependencies(bench_codec decode_time)
 endif()
 
 # tests/tools/lod_hashes: the native reference of the WebAssembly decoder's tests (tests/js) and

@@ -1,8 +1,10 @@
-// tetspray codec benchmark: the paper's "random" row of Table 1 beside ours, and the speed and
-// memory figures of the default mode against their targets. It reports; it never fails on a
-// missed target (only on a real error: tetgen missing, a stream that does not decode).
+// tetspray codec benchmark: the paper's "random" row of Table 1 beside ours, the speed and
+// memory figures of the default mode against their targets, and issue 8's compression figures
+// (every shared mesh and the random meshes, beside VTU+zlib, xz, zstd and version 1) with its
+// targets. It reports; it never fails on a missed target (only on a real error: tetgen, xz or
+// zstd missing, a stream that does not decode).
 //
-//   bench_codec [--json] [--quick] [--quiet] [--help]
+//   bench_codec [--json] [--quick] [--quiet] [--v1 DIR] [--data DIR] [--help]
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -165,8 +167,52 @@ constexpr double kEncodeTarget = 100000;   // input tets per second, at least
 constexpr double kDecodeTarget = 2000000;  // final tets per second, at least
 constexpr double kMemoryTarget = 120;      // decoder peak heap bytes per final tet, at most
 
+// ---- Issue 8 (stream version 2): compression against v1 and other formats, and its targets ----
+
+// The version-1 figures of the v1 -> v2 ratios when no v1 build is given (--v1 DIR; bench/run
+// builds one with bench/build-v1 and then measures v1 in the same run instead).
+// v1, measured 2026-12-15 with commit 0809ad5 (the last version-1 build): `tetspray encode IN
+// OUT.spray --json`, default mode, 16-bit coordinates, fields as read: total bytes and
+// connectivity bits per tet (base included).
+struct V1Figures {
+  const char* file;
+  uint64_t totalBytes;
+  double connectivityBitsPerTet;
+};
+constexpr V1Figures kV1Recorded[] = {
+    {"sfepy_elbow.mesh", 17547, 6.31},
+    {"ipc_monkey8K.msh", 123395, 8.79},
+    {"vtkdata_CylinderLinear.vtk", 10289, 16.86},
+    {"vtkdata_kiefer_dataset.vtu", 145534, 8.39},
+    {"sfepy_octahedron.ele", 3622, 6.62},
+};
+// v1, measured 2026-12-15 with commit 0809ad5: decoding speed in final tets per second of the
+// random 10k-point mesh and of the random 76k-point one (about 510,000 tets), each with its field.
+constexpr double kV1DecodeRate10k = 2.5e6, kV1DecodeRateLarge = 2.2e6;
+constexpr const char* kV1RecordedLabel = "v1, measured 2026-12-15 with commit 0809ad5";
+constexpr const char* kV1Commit = "0809ad5";
+
+// The targets of issue 8 (and its aims, printed beside them).
+constexpr double kConnMedianTarget = 3.0, kConnMaxTarget = 6.0, kConnAim = 2.0;
+constexpr double kRandomRefineTarget = 2.0, kRandomRefineAim = 1.2;
+constexpr double kGeom16MedianTarget = 33, kGeom16MaxTarget = 37, kGeom16Aim = 31;
+constexpr double kGeom12MedianTarget = 21;
+constexpr double kSmoothFieldTarget = 10;
+constexpr double kStreamMedianTarget = 45, kStreamMaxTarget = 52, kStreamAim = 40;
+constexpr double kVtuRatioTarget = 6, kVtuRatioAim = 8;
+constexpr double kDecodeVsV1Target = 0.7;
+constexpr double kV2MemoryTarget = 90;
+// Geometry, whole-stream and VTU targets are over the shared meshes of at least this many vertices.
+constexpr uint32_t kMinTargetVertices = 1000;
+// The smooth 16-bit scalar fields of the shared meshes (the field target): CylinderLinear's.
+const char* const kSmoothFields[] = {"vel_norm"};
+// bench/decode_time: runs per call, and alternating v2/v1 rounds of calls (best of all kept).
+constexpr int kDecodeTimeRuns = 3, kDecodeTimeRunsLarge = 2, kDecodeTimeRounds = 3;
+
 struct Options {
   bool json = false, quick = false, quiet = false;
+  std::string v1Dir;    // a v1 build (tetspray, decode_time): v1 measured in the same run
+  std::string dataDir;  // the shared meshes
 };
 Options gOpt;
 
@@ -253,20 +299,26 @@ struct Encoded {
   std::string stream;
   double seconds = 0;
   tetspray::StreamFigures figures;
+  tetspray::EncodeReport report;  // the encoder's (the LOD bytes in each walk order)
 };
+
+Encoded encodeWith(const tetspray::TetMesh& mesh, const tetspray::EncodeOptions& o) {
+  note("encoding %zu tets in %s mode, %u-bit coordinates, %zu field(s)", mesh.tetCount(),
+       o.paper ? "paper" : "default", o.coordBits, mesh.fields.size());
+  Encoded e;
+  const auto t = Clock::now();
+  e.stream = tetspray::encodeMesh(mesh, o, &e.report);
+  e.seconds = since(t);
+  e.figures = tetspray::analyzeStream(e.stream);
+  note("encoded in %.2f s: %zu bytes, %u LODs", e.seconds, e.stream.size(), e.figures.lods);
+  return e;
+}
 
 Encoded encode(const tetspray::TetMesh& mesh, bool paper, uint32_t baseVertices) {
   tetspray::EncodeOptions o;
   o.paper = paper;
   o.baseVertices = baseVertices;
-  note("encoding %zu tets in %s mode", mesh.tetCount(), paper ? "paper" : "default");
-  Encoded e;
-  const auto t = Clock::now();
-  e.stream = tetspray::encodeMesh(mesh, o);
-  e.seconds = since(t);
-  e.figures = tetspray::analyzeStream(e.stream);
-  note("encoded in %.2f s: %zu bytes, %u LODs", e.seconds, e.stream.size(), e.figures.lods);
-  return e;
+  return encodeWith(mesh, o);
 }
 
 struct Perf {
@@ -286,6 +338,20 @@ struct Perf {
   double viewerPeakPerTet = 0;
   // The targets are stated for 500,000 tets: a verdict only for a mesh at least that large.
   bool atTargetSize() const { return finalTets >= kLargeMinTets; }
+  // The v2 stream (for bench/decode_time) and its field's bits per vertex.
+  std::string stream;
+  double fieldBitsPerVertex = 0;
+  // v1 -> v2 decoding speed (issue 8), both timed by bench/decode_time, best of decodeTimeRuns:
+  // "refinement": the LOD chunks alone, appended in one piece once the base level is decoded.
+  int decodeTimeRuns = 0;
+  double v2FullSeconds = 0, v2RefineSeconds = 0, v2RefineRate = 0;
+  bool v1Measured = false;
+  uint64_t v1StreamBytes = 0;
+  double v1FullSeconds = 0, v1RefineSeconds = 0, v1RefineRate = 0;
+  double v1RecordedRate = 0;  // the recorded v1 figure of this mesh's size
+  // v2 refinement speed over v1's (measured, else the recorded figure).
+  double v1Rate() const { return v1Measured ? v1RefineRate : v1RecordedRate; }
+  double speedVsV1() const { return v1Rate() > 0 ? v2RefineRate / v1Rate() : 0; }
 };
 
 // The ends of the header and of each chunk ([u32 payload length][u8 type][payload]) of a
@@ -385,11 +451,284 @@ Perf measure(const std::string& name, uint32_t points, const tetspray::TetMesh& 
   if (!alreadyEncoded) fresh = encode(mesh, false, 0);
   const Encoded& e = alreadyEncoded ? *alreadyEncoded : fresh;
   p.streamBytes = e.stream.size();
+  p.stream = e.stream;
+  for (double bits : e.figures.fieldBits)
+    p.fieldBitsPerVertex += e.figures.vertices ? bits / e.figures.vertices : 0;
   p.encodeSeconds = e.seconds;
   p.encodeRate = e.seconds > 0 ? double(p.inputTets) / e.seconds : 0;
   measureDecode(e.stream, p);
   measureViewerDecode(e.stream, p);
   return p;
+}
+
+// ---- External programs --------------------------------------------------------------------------
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs `cmd` through the shell and returns its standard output; throws, naming `what`, when it
+// cannot be started or does not exit with 0.
+std::string runCapture(const std::string& cmd, const std::string& what) {
+  FILE* f = popen(cmd.c_str(), "r");
+  if (!f) throw std::runtime_error("cannot run " + what);
+  std::string out;
+  char buf[1 << 16];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
+  const int rc = pclose(f);
+  if (rc == -1 || !WIFEXITED(rc) || WEXITSTATUS(rc) != 0)
+    throw std::runtime_error(what + " failed (" + cmd + ")");
+  return out;
+}
+
+// The number after "key": in a flat JSON text (the outputs of tetspray --json and decode_time).
+double jsonNumber(const std::string& text, const std::string& key) {
+  const std::string k = "\"" + key + "\":";
+  const size_t at = text.find(k);
+  if (at == std::string::npos) throw std::runtime_error("no \"" + key + "\" in " + text);
+  return std::strtod(text.c_str() + at + k.size(), nullptr);
+}
+
+void writeFile(const std::string& path, const std::string& data) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f || std::fwrite(data.data(), 1, data.size(), f) != data.size() || std::fclose(f) != 0)
+    throw std::runtime_error("cannot write " + path);
+}
+
+std::string v1Tool(const char* name) {
+  return gOpt.v1Dir + "/" + name;
+}
+
+// v1's `tetspray encode IN OUT --json` (default mode, 16-bit): its JSON figures.
+std::string v1Encode(const std::string& in, const std::string& out) {
+  note("v1 (%s): tetspray encode %s", kV1Commit, in.c_str());
+  return runCapture(shellQuote(v1Tool("tetspray")) + " encode " + shellQuote(in) + " " +
+                        shellQuote(out) + " --json --quiet",
+                    "the v1 encoder");
+}
+
+// ---- Compression against v1 and other formats (issue 8) ----------------------------------------
+
+// A plain 16-bit binary mesh, little-endian: u32 V, u32 T, V x 3 u16 coordinates (each axis
+// quantized over the bounding box to 65535 steps), T x 4 u32 vertex indices.
+std::string plainBinary16(const tetspray::TetMesh& mesh) {
+  std::string out;
+  out.reserve(8 + mesh.vertexCount() * 6 + mesh.tetCount() * 16);
+  auto put = [&](uint64_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i) out += char((v >> (8 * i)) & 0xff);
+  };
+  put(mesh.vertexCount(), 4);
+  put(mesh.tetCount(), 4);
+  tetspray::Vec3 lo{}, hi{};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = mesh.positions.empty() ? 0 : mesh.positions[0][a];
+    hi[a] = lo[a];
+  }
+  for (const tetspray::Vec3& p : mesh.positions)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+  for (const tetspray::Vec3& p : mesh.positions)
+    for (int a = 0; a < 3; ++a) {
+      const double extent = hi[a] - lo[a];
+      const double q = extent > 0 ? std::round((p[a] - lo[a]) / extent * 65535.0) : 0.0;
+      put(uint64_t(std::clamp(q, 0.0, 65535.0)), 2);
+    }
+  for (const tetspray::Tet& t : mesh.tets)
+    for (uint32_t v : t) put(v, 4);
+  return out;
+}
+
+// One mesh's compression figures: v2 in default mode with the fields as read (16-bit), without
+// fields at 16 and 12 bits, the other formats' sizes of the mesh without fields, and v1's.
+struct CompressionRow {
+  std::string name;   // the file name, or the random mesh's name
+  std::string label;  // the column's heading
+  bool shared = false;
+  uint32_t vertices = 0;
+  uint64_t tets = 0;
+  std::vector<std::string> fields;
+  Encoded asRead, plain16, plain12;  // streams dropped once measured
+  uint64_t vtuBytes = 0, binaryBytes = 0, xzBytes = 0, zstdBytes = 0;
+  std::string v1Source;  // "measured", "recorded", or empty: no v1 figures
+  uint64_t v1TotalBytes = 0;
+  double v1ConnBitsPerTet = 0;
+
+  bool atTargetVertices() const { return vertices >= kMinTargetVertices; }
+  double streamBitsPerVertex() const {
+    return vertices ? 8.0 * double(plain16.figures.totalBytes) / vertices : 0;
+  }
+  double sprayOver(uint64_t other) const {
+    return other ? double(plain16.figures.totalBytes) / double(other) : 0;
+  }
+  // fieldBits / vertices of the field called `name`; negative when the mesh has none.
+  double fieldBitsPerVertex(const std::string& name) const {
+    const tetspray::StreamFigures& f = asRead.figures;
+    for (size_t i = 0; i < f.fields.size() && i < f.fieldBits.size(); ++i)
+      if (f.fields[i] == name) return vertices ? f.fieldBits[i] / vertices : 0;
+    return -1;
+  }
+};
+
+// The column heading of a shared mesh: its file name without the source prefix and extension.
+std::string shortLabel(const std::string& file) {
+  std::string s = file.substr(0, file.rfind('.'));
+  const size_t us = s.find('_');
+  if (us != std::string::npos && us + 1 < s.size()) s = s.substr(us + 1);
+  return s.size() > 14 ? s.substr(0, 14) : s;
+}
+
+// `v1Input`: the file v1's encoder reads for this mesh; `def16`: the mesh's default 16-bit
+// stream when already encoded.
+CompressionRow compressionRow(const TempDir& dir, const std::string& name, const std::string& label,
+                              bool shared, const tetspray::TetMesh& mesh,
+                              const std::string& v1Input, const Encoded* def16) {
+  CompressionRow r;
+  r.name = name;
+  r.label = label;
+  r.shared = shared;
+  r.vertices = uint32_t(mesh.vertexCount());
+  r.tets = mesh.tetCount();
+  for (const tetspray::Field& f : mesh.fields) r.fields.push_back(f.name);
+  note("== %s: %u vertices, %llu tets, %zu field(s)", name.c_str(), r.vertices,
+       (unsigned long long)r.tets, r.fields.size());
+  tetspray::EncodeOptions o;
+  r.asRead = def16 ? *def16 : encodeWith(mesh, o);
+  r.asRead.stream.clear();
+  tetspray::TetMesh stripped;
+  const tetspray::TetMesh* plain = &mesh;
+  if (!mesh.fields.empty()) {
+    stripped.positions = mesh.positions;
+    stripped.tets = mesh.tets;
+    plain = &stripped;
+    r.plain16 = encodeWith(*plain, o);
+    r.plain16.stream.clear();
+  } else {
+    r.plain16 = r.asRead;
+  }
+  o.coordBits = 12;
+  r.plain12 = encodeWith(*plain, o);
+  r.plain12.stream.clear();
+
+  r.vtuBytes = tetspray::io::writeVtu(*plain).size();
+  const std::string bin = dir.file("plain16.bin");
+  {
+    const std::string data = plainBinary16(*plain);
+    r.binaryBytes = data.size();
+    writeFile(bin, data);
+  }
+  note("xz -9e and zstd -19 of the %llu-byte 16-bit binary mesh",
+       (unsigned long long)r.binaryBytes);
+  r.xzBytes = runCapture("xz -9e -T1 -c " + shellQuote(bin),
+                         "xz (is xz-utils installed? scripts/setup installs it)")
+                  .size();
+  r.zstdBytes = runCapture("zstd -19 -q -c " + shellQuote(bin),
+                           "zstd (is zstd installed? scripts/setup installs it)")
+                    .size();
+  std::remove(bin.c_str());
+
+  if (!gOpt.v1Dir.empty()) {
+    const std::string out = dir.file("v1.spray");
+    const std::string json = v1Encode(v1Input, out);
+    std::remove(out.c_str());
+    r.v1Source = "measured";
+    r.v1TotalBytes = uint64_t(jsonNumber(json, "total_bytes"));
+    r.v1ConnBitsPerTet = jsonNumber(json, "connectivity_bits_per_tet");
+  } else {
+    for (const V1Figures& v : kV1Recorded)
+      if (shared && name == v.file) {
+        r.v1Source = "recorded";
+        r.v1TotalBytes = v.totalBytes;
+        r.v1ConnBitsPerTet = v.connectivityBitsPerTet;
+      }
+  }
+  return r;
+}
+
+// Every mesh file in `dir` (a TetGen pair once, by its .ele), sorted by vertex count.
+std::vector<CompressionRow> sharedRows(const TempDir& tmp, const std::string& dir) {
+  std::vector<CompressionRow> rows;
+  std::error_code ec;
+  if (dir.empty() || !std::filesystem::is_directory(dir, ec)) {
+    std::fprintf(stderr,
+                 "bench: warning: no shared meshes (%s is not a folder): the targets over the "
+                 "shared meshes are not measured\n",
+                 dir.empty() ? "(none given)" : dir.c_str());
+    return rows;
+  }
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    const std::filesystem::path path = entry.path();
+    try {
+      tetspray::io::formatFromPath(path.string());
+    } catch (const std::exception&) {
+      continue;  // not a mesh (SOURCES.md)
+    }
+    if (path.extension() == ".node") {
+      std::filesystem::path ele = path;
+      ele.replace_extension(".ele");
+      if (std::filesystem::exists(ele)) continue;
+    }
+    files.push_back(path.string());
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& file : files) {
+    const std::string name = std::filesystem::path(file).filename().string();
+    note("reading %s", file.c_str());
+    const tetspray::TetMesh mesh = tetspray::io::readMesh(file).mesh;
+    rows.push_back(compressionRow(tmp, name, shortLabel(name), true, mesh, file, nullptr));
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const CompressionRow& a, const CompressionRow& b) {
+    return a.vertices < b.vertices;
+  });
+  return rows;
+}
+
+// v1 -> v2 decoding speed of a perf mesh: v2's stream and v1's (encoded by the v1 build from
+// the same mesh, with its field), each timed by its own build of bench/decode_time. The machine
+// may be shared: the two are timed in alternating rounds and the best of all rounds is kept.
+void compareDecode(const TempDir& dir, const std::string& stem, const tetspray::TetMesh& mesh,
+                   Perf& p) {
+  p.decodeTimeRuns = p.atTargetSize() ? kDecodeTimeRunsLarge : kDecodeTimeRuns;
+  p.v1RecordedRate = p.finalTets >= kLargeMinTets ? kV1DecodeRateLarge : kV1DecodeRate10k;
+  const std::string runs = std::to_string(p.decodeTimeRuns);
+  const std::string v2 = dir.file(stem + ".v2.spray"), v1 = dir.file(stem + ".v1.spray");
+  writeFile(v2, p.stream);
+  const bool withV1 = !gOpt.v1Dir.empty();
+  if (withV1) {
+    const std::string vtu = dir.file(stem + "-field.vtu");
+    tetspray::io::writeMesh(vtu, mesh);
+    v1Encode(vtu, v1);
+    std::remove(vtu.c_str());
+    std::error_code ec;
+    p.v1StreamBytes = std::filesystem::file_size(v1, ec);
+  }
+  p.v2FullSeconds = p.v2RefineSeconds = p.v1FullSeconds = p.v1RefineSeconds = 1e300;
+  for (int round = 0; round < kDecodeTimeRounds; ++round) {
+    note("decode_time %s, round %d: v2 stream of %s", runs.c_str(), round + 1, p.name.c_str());
+    const std::string t2 = runCapture(
+        shellQuote(TETSPRAY_DECODE_TIME) + " " + runs + " " + shellQuote(v2), "decode_time (v2)");
+    p.v2FullSeconds = std::min(p.v2FullSeconds, jsonNumber(t2, "full_best_s"));
+    p.v2RefineSeconds = std::min(p.v2RefineSeconds, jsonNumber(t2, "refinement_best_s"));
+    if (!withV1) continue;
+    note("decode_time %s, round %d: v1 stream of %s", runs.c_str(), round + 1, p.name.c_str());
+    const std::string t1 = runCapture(
+        shellQuote(v1Tool("decode_time")) + " " + runs + " " + shellQuote(v1), "decode_time (v1)");
+    if (uint64_t(jsonNumber(t1, "final_tets")) != p.finalTets)
+      throw std::runtime_error("the v1 stream of " + p.name + " has another tet count");
+    p.v1FullSeconds = std::min(p.v1FullSeconds, jsonNumber(t1, "full_best_s"));
+    p.v1RefineSeconds = std::min(p.v1RefineSeconds, jsonNumber(t1, "refinement_best_s"));
+  }
+  p.v2RefineRate = p.v2RefineSeconds > 0 ? double(p.finalTets) / p.v2RefineSeconds : 0;
+  p.v1Measured = withV1;
+  if (withV1)
+    p.v1RefineRate = p.v1RefineSeconds > 0 ? double(p.finalTets) / p.v1RefineSeconds : 0;
+  else
+    p.v1FullSeconds = p.v1RefineSeconds = 0;
+  std::remove(v2.c_str());
+  std::remove(v1.c_str());
 }
 
 bool encodePass(const Perf& p) {
@@ -533,6 +872,272 @@ void printPerf(const std::vector<Perf>& perf) {
                 grouped(kLargeMinTets).c_str(), gOpt.quick ? " (--quick)" : "");
 }
 
+// ---- Issue 8: targets and the compression table -------------------------------------------------
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+struct TargetLine {
+  std::string what;     // the figure and the meshes it is over
+  std::string value;    // as printed
+  std::string target;   // e.g. "<= 3.0, aim <= 2.0"
+  std::string verdict;  // "PASS", "MISS" or "not measured"
+  double number = 0;    // the value as a number (0 when not measured)
+};
+
+struct Figure {
+  std::string mesh;
+  double value;
+};
+
+// Adds the lines "median <= medianTarget" and, when maxTarget > 0, "none above maxTarget"
+// (or, with atLeast, "median >= medianTarget").
+void addMedianTargets(std::vector<TargetLine>& out, const std::string& what,
+                      const std::string& over, const std::vector<Figure>& figs, double medianTarget,
+                      double maxTarget, const std::string& aim, int decimals,
+                      bool atLeast = false) {
+  std::vector<double> values;
+  for (const Figure& f : figs) values.push_back(f.value);
+  const std::string cmp = atLeast ? ">= " : "<= ";
+  TargetLine m{what + ", median over " + std::to_string(figs.size()) + " " + over, "-",
+               cmp + fixed(medianTarget, decimals) + aim, "not measured"};
+  if (!figs.empty()) {
+    m.number = median(values);
+    m.value = fixed(m.number, decimals);
+    m.verdict = verdict(atLeast ? m.number >= medianTarget : m.number <= medianTarget);
+  }
+  out.push_back(m);
+  if (maxTarget <= 0) return;
+  TargetLine x{what + ", largest over " + over, "-", "<= " + fixed(maxTarget, decimals),
+               "not measured"};
+  if (!figs.empty()) {
+    const Figure& worst =
+        *std::max_element(figs.begin(), figs.end(),
+                          [](const Figure& a, const Figure& b) { return a.value < b.value; });
+    x.number = worst.value;
+    x.value = fixed(worst.value, decimals) + " (" + worst.mesh + ")";
+    x.verdict = verdict(worst.value <= maxTarget);
+  }
+  out.push_back(x);
+}
+
+std::vector<TargetLine> issue8Targets(const std::vector<CompressionRow>& rows,
+                                      const tetspray::StreamFigures& random10k,
+                                      const std::vector<Perf>& perf) {
+  std::vector<TargetLine> out;
+  std::vector<Figure> conn, geom16, geom12, stream, vtu;
+  for (const CompressionRow& r : rows) {
+    if (!r.shared) continue;
+    conn.push_back({r.label, r.asRead.figures.connectivityBitsPerTet});
+    if (!r.atTargetVertices()) continue;
+    geom16.push_back({r.label, r.asRead.figures.geometryBitsPerVertex});
+    geom12.push_back({r.label, r.plain12.figures.geometryBitsPerVertex});
+    stream.push_back({r.label, r.streamBitsPerVertex()});
+    vtu.push_back({r.label, r.plain16.figures.totalBytes
+                                ? double(r.vtuBytes) / double(r.plain16.figures.totalBytes)
+                                : 0});
+  }
+  const std::string big = "shared meshes of >= " + grouped(kMinTargetVertices) + " vertices";
+  addMedianTargets(out, "connectivity bits/tet incl. base", "shared meshes", conn,
+                   kConnMedianTarget, kConnMaxTarget, ", aim <= " + fixed(kConnAim, 1), 2);
+  out.push_back({"Delaunay 10k refinement bits/tet", fixed(random10k.refinementBitsPerTet, 2),
+                 "<= " + fixed(kRandomRefineTarget, 1) + ", aim <= " + fixed(kRandomRefineAim, 1),
+                 verdict(random10k.refinementBitsPerTet <= kRandomRefineTarget),
+                 random10k.refinementBitsPerTet});
+  addMedianTargets(out, "geometry bits/vertex, 16-bit", big, geom16, kGeom16MedianTarget,
+                   kGeom16MaxTarget, ", aim <= " + fixed(kGeom16Aim, 0), 1);
+  addMedianTargets(out, "geometry bits/vertex, 12-bit", big, geom12, kGeom12MedianTarget, 0, "", 1);
+  bool smooth = false;
+  for (const CompressionRow& r : rows)
+    for (const char* name : kSmoothFields) {
+      const double bpv = r.fieldBitsPerVertex(name);
+      if (bpv < 0) continue;
+      smooth = true;
+      out.push_back({std::string("smooth 16-bit field ") + name + " (" + r.label + ") bits/vertex",
+                     fixed(bpv, 2), "<= " + fixed(kSmoothFieldTarget, 0),
+                     verdict(bpv <= kSmoothFieldTarget), bpv});
+    }
+  if (!smooth)
+    out.push_back({"smooth 16-bit field bits/vertex (no shared mesh has one)", "-",
+                   "<= " + fixed(kSmoothFieldTarget, 0), "not measured"});
+  addMedianTargets(out, "whole stream bits/vertex (16-bit, no fields)", big, stream,
+                   kStreamMedianTarget, kStreamMaxTarget, ", aim <= " + fixed(kStreamAim, 0), 1);
+  addMedianTargets(out, "VTU+zlib / spray (no fields)", big, vtu, kVtuRatioTarget, 0,
+                   ", aim >= " + fixed(kVtuRatioAim, 0), 2, true);
+  for (const Perf& p : perf) {
+    const std::string against =
+        p.v1Measured ? "v1 in this run"
+                     : std::string("recorded v1 ") + fixed(p.v1Rate() / 1e6, 1) + " M/s";
+    out.push_back(
+        {"decode speed, refinement only, v2/v1 (" + p.name + ", against " + against + ")",
+         fixed(p.speedVsV1(), 2) + " (" + fixed(p.v2RefineRate / 1e6, 2) + " M tets/s)",
+         ">= " + fixed(kDecodeVsV1Target, 2),
+         p.v2RefineRate > 0 ? verdict(p.speedVsV1() >= kDecodeVsV1Target) : "not measured",
+         p.speedVsV1()});
+  }
+  bool memory = false;
+  for (const Perf& p : perf)
+    if (p.atTargetSize()) {
+      memory = true;
+      out.push_back({"decoder peak heap bytes/final tet (" + p.name + ")", fixed(p.peakPerTet, 1),
+                     "<= " + fixed(kV2MemoryTarget, 0), verdict(p.peakPerTet <= kV2MemoryTarget),
+                     p.peakPerTet});
+    }
+  if (!memory)
+    out.push_back({"decoder peak heap bytes/final tet (no mesh of " + grouped(kLargeMinTets) +
+                       " tets" + (gOpt.quick ? ", --quick)" : ")"),
+                   "-", "<= " + fixed(kV2MemoryTarget, 0), "not measured"});
+  return out;
+}
+
+std::string ratioText(double r) {
+  return r > 0 ? fixed(r, 3) + " (1/" + fixed(1 / r, 1) + ")" : "-";
+}
+
+void printCompression(const std::vector<CompressionRow>& rows) {
+  std::printf(
+      "Compression, default mode (issue 8): the shared meshes (%s) and the random meshes;\n"
+      "bits per tet are per final tet, bits per vertex per final vertex; fields at 16 field bits.\n"
+      "Whole stream, VTU+zlib, xz and zstd: the mesh without its fields, 16-bit. v1: %s.\n\n",
+      gOpt.dataDir.c_str(),
+      (gOpt.v1Dir.empty()
+           ? std::string("the recorded figures (") + kV1RecordedLabel + ")"
+           : std::string("measured in this run with commit ") + kV1Commit + " (" + gOpt.v1Dir + ")")
+          .c_str());
+  std::printf("  %-40s", "");
+  for (const CompressionRow& r : rows) std::printf(" %14s", r.label.c_str());
+  std::printf("\n");
+  auto line = [&](const char* label, auto cell) {
+    std::printf("  %-40s", label);
+    for (const CompressionRow& r : rows) std::printf(" %14s", cell(r).c_str());
+    std::printf("\n");
+  };
+  using R = const CompressionRow&;
+  auto perTet = [](R r, double bits) { return fixed(r.tets ? bits / double(r.tets) : 0, 3); };
+  auto perVertex = [](R r, double bits) { return fixed(r.vertices ? bits / r.vertices : 0, 2); };
+  line("vertices", [](R r) { return grouped(r.vertices); });
+  line("tets", [](R r) { return grouped(r.tets); });
+  line("base vertices", [](R r) { return grouped(r.asRead.figures.baseVertices); });
+  line("base tets", [](R r) { return grouped(r.asRead.figures.baseTets); });
+  line("LODs", [](R r) { return grouped(r.asRead.figures.lods); });
+  line("connectivity bits/tet, incl. base",
+       [](R r) { return fixed(r.asRead.figures.connectivityBitsPerTet, 3); });
+  line("refinement bits/tet (of T - T0)",
+       [](R r) { return fixed(r.asRead.figures.refinementBitsPerTet, 3); });
+  line("  marks bits/tet", [&](R r) { return perTet(r, r.asRead.figures.markBits); });
+  line("  open bits/tet", [&](R r) { return perTet(r, r.asRead.figures.openBits); });
+  line("  start bits/tet", [&](R r) { return perTet(r, r.asRead.figures.startBits); });
+  line("  step bits/tet", [&](R r) { return perTet(r, r.asRead.figures.stepBits); });
+  line("  stop bits/tet", [&](R r) { return perTet(r, r.asRead.figures.stopBits); });
+  line("  base connectivity bits/tet",
+       [&](R r) { return perTet(r, r.asRead.figures.baseConnectivityBits); });
+  line("walk order kept", [](R r) { return r.asRead.figures.walkOrder; });
+  line("LOD bytes, geometry first",
+       [](R r) { return grouped(r.asRead.report.geometryFirstLodBytes); });
+  line("LOD bytes, walk first", [](R r) { return grouped(r.asRead.report.walkFirstLodBytes); });
+  line("geometry bits/vertex, 16-bit",
+       [](R r) { return fixed(r.asRead.figures.geometryBitsPerVertex, 2); });
+  line("  base geometry bits/vertex",
+       [&](R r) { return perVertex(r, r.asRead.figures.baseGeometryBits); });
+  line("  refinement geometry bits/vertex",
+       [&](R r) { return perVertex(r, r.asRead.figures.refinementGeometryBits); });
+  line("geometry bits/vertex, 12-bit",
+       [](R r) { return fixed(r.plain12.figures.geometryBitsPerVertex, 2); });
+  std::vector<std::string> fieldNames;
+  for (const CompressionRow& r : rows)
+    for (const std::string& n : r.asRead.figures.fields)
+      if (std::find(fieldNames.begin(), fieldNames.end(), n) == fieldNames.end())
+        fieldNames.push_back(n);
+  for (const std::string& n : fieldNames) {
+    const std::string label = "field " + n + " bits/vertex";
+    line(label.c_str(), [&](R r) {
+      const double b = r.fieldBitsPerVertex(n);
+      return b < 0 ? std::string("-") : fixed(b, 2);
+    });
+  }
+  line("total bytes, fields as read", [](R r) { return grouped(r.asRead.figures.totalBytes); });
+  line("whole stream bytes, no fields", [](R r) { return grouped(r.plain16.figures.totalBytes); });
+  line("whole stream bits/vertex, no fields",
+       [](R r) { return fixed(r.streamBitsPerVertex(), 2); });
+  line("VTU+zlib bytes (encoder/io/write_vtu)", [](R r) { return grouped(r.vtuBytes); });
+  line("16-bit binary mesh bytes", [](R r) { return grouped(r.binaryBytes); });
+  line("  xz -9e bytes", [](R r) { return grouped(r.xzBytes); });
+  line("  zstd -19 bytes", [](R r) { return grouped(r.zstdBytes); });
+  line("spray / VTU+zlib", [](R r) { return ratioText(r.sprayOver(r.vtuBytes)); });
+  line("spray / xz -9e", [](R r) { return ratioText(r.sprayOver(r.xzBytes)); });
+  line("spray / zstd -19", [](R r) { return ratioText(r.sprayOver(r.zstdBytes)); });
+  line("v1 total bytes, fields as read",
+       [](R r) { return r.v1Source.empty() ? std::string("-") : grouped(r.v1TotalBytes); });
+  line("v1 connectivity bits/tet, incl. base",
+       [](R r) { return r.v1Source.empty() ? std::string("-") : fixed(r.v1ConnBitsPerTet, 2); });
+  line("total bytes v1 / v2", [](R r) {
+    return r.v1Source.empty() || !r.asRead.figures.totalBytes
+               ? std::string("-")
+               : fixed(double(r.v1TotalBytes) / double(r.asRead.figures.totalBytes), 2);
+  });
+  line("connectivity v1 / v2", [](R r) {
+    return r.v1Source.empty() || r.asRead.figures.connectivityBitsPerTet <= 0
+               ? std::string("-")
+               : fixed(r.v1ConnBitsPerTet / r.asRead.figures.connectivityBitsPerTet, 2);
+  });
+  std::printf("\n");
+}
+
+void printDecodeVsV1(const std::vector<Perf>& perf) {
+  std::printf(
+      "Decoding speed v1 -> v2, refinement only (bench/decode_time: the LOD chunks appended in "
+      "one\n"
+      "piece once the base level is decoded; best of %d rounds of %d runs, %d on the large mesh,\n"
+      "v2 and v1 alternating; the meshes with their field)\n\n",
+      kDecodeTimeRounds, kDecodeTimeRuns, kDecodeTimeRunsLarge);
+  std::printf("  %-40s", "");
+  for (const Perf& p : perf) std::printf(" %20s", p.name.c_str());
+  std::printf("\n");
+  auto line = [&](const char* label, auto cell) {
+    std::printf("  %-40s", label);
+    for (const Perf& p : perf) std::printf(" %20s", cell(p).c_str());
+    std::printf("\n");
+  };
+  line("final tets", [](const Perf& p) { return grouped(p.finalTets); });
+  line("field bits/vertex (temperature)",
+       [](const Perf& p) { return fixed(p.fieldBitsPerVertex, 2); });
+  line("v2 stream bytes", [](const Perf& p) { return grouped(p.streamBytes); });
+  line("v2 full decode seconds", [](const Perf& p) { return fixed(p.v2FullSeconds, 4); });
+  line("v2 refinement seconds", [](const Perf& p) { return fixed(p.v2RefineSeconds, 4); });
+  line("v2 refinement, final tets/s",
+       [](const Perf& p) { return grouped(uint64_t(p.v2RefineRate)); });
+  line("v1 stream bytes",
+       [](const Perf& p) { return p.v1Measured ? grouped(p.v1StreamBytes) : std::string("-"); });
+  line("v1 full decode seconds",
+       [](const Perf& p) { return p.v1Measured ? fixed(p.v1FullSeconds, 4) : std::string("-"); });
+  line("v1 refinement seconds",
+       [](const Perf& p) { return p.v1Measured ? fixed(p.v1RefineSeconds, 4) : std::string("-"); });
+  line("v1 final tets/s", [](const Perf& p) {
+    return grouped(uint64_t(p.v1Rate())) + (p.v1Measured ? "" : " (rec.)");
+  });
+  line("v1 recorded final tets/s (full decode)",
+       [](const Perf& p) { return grouped(uint64_t(p.v1RecordedRate)); });
+  line("v2 / v1", [](const Perf& p) { return fixed(p.speedVsV1(), 2); });
+  if (gOpt.v1Dir.empty())
+    std::printf("\n  (rec.: %s, full decode; no v1 build was given: --v1 DIR)\n", kV1RecordedLabel);
+  else
+    std::printf("\n  (recorded: %s, full decode, for scale; v2 / v1 is against v1 in this run)\n",
+                kV1RecordedLabel);
+  std::printf("\n");
+}
+
+void printTargets(const std::vector<TargetLine>& targets) {
+  std::printf("Targets of issue 8 (a miss is reported, not an error)\n\n");
+  for (const TargetLine& t : targets)
+    std::printf("  %-12s %s: %s (target %s)\n", t.verdict.c_str(), t.what.c_str(), t.value.c_str(),
+                t.target.c_str());
+  std::printf("\n");
+}
+
 // ---- JSON output --------------------------------------------------------------------------------
 
 class Json {
@@ -590,8 +1195,11 @@ class Json {
   bool first_ = true;
 };
 
-void figuresJson(Json& j, const char* key, const tetspray::StreamFigures& f, double seconds) {
+// Every figure of a stream (the keys of `tetspray encode --json`), and the encode time.
+void figuresJson(Json& j, const char* key, const Encoded& e) {
+  const tetspray::StreamFigures& f = e.figures;
   j.open(key, '{')
+      .str("mode", f.mode)
       .num("lods", uint64_t(f.lods))
       .num("vertices", uint64_t(f.vertices))
       .num("tets", uint64_t(f.tets))
@@ -608,12 +1216,126 @@ void figuresJson(Json& j, const char* key, const tetspray::StreamFigures& f, dou
       .num("coordinate_bits", uint64_t(f.coordBits))
       .num("connectivity_bytes", f.connectivityBytes)
       .num("geometry_bytes", f.geometryBytes)
+      .num("field_bytes", f.fieldBytes)
+      .num("permutation_bytes", f.permutationBytes)
+      .num("framing_bytes", f.framingBytes)
       .num("total_bytes", f.totalBytes)
-      .num("encode_seconds", seconds)
-      .close('}');
+      .boolean("permutation", f.permutation)
+      .str("walk_order", f.walkOrder)
+      .num("mark_bits", f.markBits)
+      .num("open_bits", f.openBits)
+      .num("start_bits", f.startBits)
+      .num("step_bits", f.stepBits)
+      .num("stop_bits", f.stopBits)
+      .num("base_connectivity_bits", f.baseConnectivityBits)
+      .num("base_geometry_bits", f.baseGeometryBits)
+      .num("refinement_geometry_bits", f.refinementGeometryBits)
+      .num("geometry_bits_per_vertex", f.geometryBitsPerVertex)
+      .num("geometry_first_lod_bytes", e.report.geometryFirstLodBytes)
+      .num("walk_first_lod_bytes", e.report.walkFirstLodBytes);
+  j.open("field_bits", '{');
+  for (size_t i = 0; i < f.fields.size() && i < f.fieldBits.size(); ++i)
+    j.num(f.fields[i].c_str(), f.fieldBits[i]);
+  j.close('}');
+  j.open("lod_vertices", '[');
+  for (uint32_t v : f.lodVertices) j.num(nullptr, uint64_t(v));
+  j.close(']');
+  j.open("lod_tets", '[');
+  for (uint32_t v : f.lodTets) j.num(nullptr, uint64_t(v));
+  j.close(']').num("encode_seconds", e.seconds).close('}');
 }
 
-void printJson(const Encoded& paper, const Encoded& def, const std::vector<Perf>& perf) {
+void compressionJson(Json& j, const std::vector<CompressionRow>& rows) {
+  j.open("compression", '{')
+      .str("data_dir", gOpt.dataDir)
+      .str("v1", gOpt.v1Dir.empty() ? std::string(kV1RecordedLabel)
+                                    : std::string("measured with commit ") + kV1Commit)
+      .str("v1_dir", gOpt.v1Dir);
+  j.open("meshes", '[');
+  for (const CompressionRow& r : rows) {
+    const tetspray::StreamFigures& a = r.asRead.figures;
+    auto perTet = [&](double bits) { return r.tets ? bits / double(r.tets) : 0.0; };
+    auto perVertex = [&](double bits) { return r.vertices ? bits / r.vertices : 0.0; };
+    j.open(nullptr, '{')
+        .str("mesh", r.name)
+        .str("label", r.label)
+        .boolean("shared", r.shared)
+        .num("vertices", uint64_t(r.vertices))
+        .num("tets", r.tets)
+        .boolean("at_target_vertices", r.atTargetVertices());
+    j.open("fields", '[');
+    for (const std::string& n : r.fields) j.str(nullptr, n);
+    j.close(']')
+        .num("connectivity_bits_per_tet", a.connectivityBitsPerTet)
+        .num("refinement_bits_per_tet", a.refinementBitsPerTet)
+        .num("mark_bits_per_tet", perTet(a.markBits))
+        .num("open_bits_per_tet", perTet(a.openBits))
+        .num("start_bits_per_tet", perTet(a.startBits))
+        .num("step_bits_per_tet", perTet(a.stepBits))
+        .num("stop_bits_per_tet", perTet(a.stopBits))
+        .num("base_connectivity_bits_per_tet", perTet(a.baseConnectivityBits))
+        .num("geometry_bits_per_vertex_16", a.geometryBitsPerVertex)
+        .num("base_geometry_bits_per_vertex", perVertex(a.baseGeometryBits))
+        .num("refinement_geometry_bits_per_vertex", perVertex(a.refinementGeometryBits))
+        .num("base_geometry_bits_per_base_vertex",
+             a.baseVertices ? a.baseGeometryBits / a.baseVertices : 0.0)
+        .num("refinement_geometry_bits_per_refined_vertex",
+             a.vertices > a.baseVertices ? a.refinementGeometryBits / (a.vertices - a.baseVertices)
+                                         : 0.0)
+        .num("geometry_bits_per_vertex_12", r.plain12.figures.geometryBitsPerVertex)
+        .str("walk_order", a.walkOrder)
+        .num("geometry_first_lod_bytes", r.asRead.report.geometryFirstLodBytes)
+        .num("walk_first_lod_bytes", r.asRead.report.walkFirstLodBytes);
+    j.open("field_bits_per_vertex", '{');
+    for (const std::string& n : a.fields) j.num(n.c_str(), r.fieldBitsPerVertex(n));
+    j.close('}')
+        .num("total_bytes", a.totalBytes)
+        .num("stream_bytes_no_fields", r.plain16.figures.totalBytes)
+        .num("stream_bits_per_vertex_no_fields", r.streamBitsPerVertex())
+        .num("vtu_zlib_bytes", r.vtuBytes)
+        .num("binary16_bytes", r.binaryBytes)
+        .num("xz_9e_bytes", r.xzBytes)
+        .num("zstd_19_bytes", r.zstdBytes)
+        .num("spray_over_vtu_zlib", r.sprayOver(r.vtuBytes))
+        .num("spray_over_xz", r.sprayOver(r.xzBytes))
+        .num("spray_over_zstd", r.sprayOver(r.zstdBytes))
+        .str("v1_source", r.v1Source);
+    if (r.v1Source.empty()) {
+      j.num("v1_total_bytes", std::nan(""))
+          .num("v1_connectivity_bits_per_tet", std::nan(""))
+          .num("v1_over_v2_total_bytes", std::nan(""))
+          .num("v1_over_v2_connectivity", std::nan(""));
+    } else {
+      j.num("v1_total_bytes", r.v1TotalBytes)
+          .num("v1_connectivity_bits_per_tet", r.v1ConnBitsPerTet)
+          .num("v1_over_v2_total_bytes",
+               a.totalBytes ? double(r.v1TotalBytes) / double(a.totalBytes) : 0.0)
+          .num("v1_over_v2_connectivity",
+               a.connectivityBitsPerTet > 0 ? r.v1ConnBitsPerTet / a.connectivityBitsPerTet : 0.0);
+    }
+    figuresJson(j, "v2_16bit_fields_as_read", r.asRead);
+    figuresJson(j, "v2_16bit_no_fields", r.plain16);
+    figuresJson(j, "v2_12bit_no_fields", r.plain12);
+    j.close('}');
+  }
+  j.close(']').close('}');
+}
+
+void targetsJson(Json& j, const std::vector<TargetLine>& targets) {
+  j.open("issue8_targets", '[');
+  for (const TargetLine& t : targets)
+    j.open(nullptr, '{')
+        .str("what", t.what)
+        .str("value_text", t.value)
+        .num("value", t.verdict == "not measured" ? std::nan("") : t.number)
+        .str("target", t.target)
+        .str("verdict", t.verdict)
+        .close('}');
+  j.close(']');
+}
+
+void printJson(const Encoded& paper, const Encoded& def, const std::vector<Perf>& perf,
+               const std::vector<CompressionRow>& rows, const std::vector<TargetLine>& targets) {
   Json j;
   j.open(nullptr, '{').boolean("quick", gOpt.quick);
   j.open("random", '{')
@@ -634,8 +1356,8 @@ void printJson(const Encoded& paper, const Encoded& def, const std::vector<Perf>
       .num("refinement_bits", kPaper.totalBits)
       .num("refinement_bits_per_tet", kPaper.bitsPerTet)
       .close('}');
-  figuresJson(j, "paper", paper.figures, paper.seconds);
-  figuresJson(j, "default", def.figures, def.seconds);
+  figuresJson(j, "paper", paper);
+  figuresJson(j, "default", def);
   j.close('}');
   j.open("paper_check", '{')
       .num("bits_per_tet", paper.figures.refinementBitsPerTet)
@@ -679,14 +1401,31 @@ void printJson(const Encoded& paper, const Encoded& def, const std::vector<Perf>
         .num("viewer_peak_bytes", p.viewerPeakBytes)
         .num("viewer_peak_bytes_per_tet", p.viewerPeakPerTet)
         .str("viewer_memory_verdict", verdictAtSize(p, viewerMemoryPass(p)))
+        .num("field_bits_per_vertex", p.fieldBitsPerVertex)
+        .num("decode_time_runs", uint64_t(p.decodeTimeRuns))
+        .num("decode_time_rounds", uint64_t(kDecodeTimeRounds))
+        .num("v2_full_decode_best_seconds", p.v2FullSeconds)
+        .num("v2_refinement_decode_best_seconds", p.v2RefineSeconds)
+        .num("v2_refinement_tets_per_second", p.v2RefineRate)
+        .boolean("v1_measured", p.v1Measured)
+        .num("v1_stream_bytes", p.v1StreamBytes)
+        .num("v1_full_decode_best_seconds", p.v1Measured ? p.v1FullSeconds : std::nan(""))
+        .num("v1_refinement_decode_best_seconds", p.v1Measured ? p.v1RefineSeconds : std::nan(""))
+        .num("v1_refinement_tets_per_second", p.v1Measured ? p.v1RefineRate : std::nan(""))
+        .num("v1_recorded_tets_per_second", p.v1RecordedRate)
+        .num("v2_over_v1_decode_speed", p.speedVsV1())
+        .num("v2_over_v1_target", kDecodeVsV1Target)
         .close('}');
   }
-  j.close(']').close('}');
+  j.close(']');
+  compressionJson(j, rows);
+  targetsJson(j, targets);
+  j.close('}');
   std::printf("%s\n", j.text().c_str());
 }
 
 const char* kHelp =
-    "usage: bench_codec [--json] [--quick] [--quiet] [--help]\n"
+    "usage: bench_codec [--json] [--quick] [--quiet] [--v1 DIR] [--data DIR] [--help]\n"
     "\n"
     "The paper's Table 1 row \"random\" (Delaunay of 10,000 uniform random points by tetgen -Q)\n"
     "beside tetspray's paper mode (928 base vertices) and default mode, the 15% check of the\n"
@@ -698,16 +1437,34 @@ const char* kHelp =
     "both meshes carry a scalar field there).\n"
     "Verdicts (PASS/MISS) only for a mesh of at least 500,000 tets, the size the targets name;\n"
     "smaller meshes report their figures with no verdict. Misses are reported, not fatal.\n"
-    "Needs tetgen on PATH.\n"
     "\n"
-    "  --json    one JSON object with all figures on stdout instead of the table\n"
-    "  --quick   skip the 500,000-tet mesh (so no target gets a verdict)\n"
-    "  --quiet   no progress lines on stderr\n"
-    "  --help    this text\n";
+    "Then issue 8's figures: for every mesh in the shared data folder and both random meshes,\n"
+    "connectivity (with the bits of each symbol kind), refinement, geometry at 16 and 12 bits,\n"
+    "each field, both walk orders' LOD bytes, the whole stream without fields beside VTU+zlib\n"
+    "(encoder/io/write_vtu), xz -9e and zstd -19 of a plain 16-bit binary mesh, and v1 -> v2\n"
+    "ratios of size and of refinement decoding speed (bench/decode_time); then issue 8's targets\n"
+    "as PASS/MISS lines.\n"
+    "Needs tetgen, xz and zstd on PATH (scripts/setup installs them).\n"
+    "\n"
+    "  --json      one JSON object with all figures on stdout instead of the tables\n"
+    "  --quick     skip the 500,000-tet mesh (so no speed or memory target gets a verdict)\n"
+    "  --quiet     no progress lines on stderr\n"
+    "  --v1 DIR    a version-1 build (DIR/tetspray and DIR/decode_time, as bench/build-v1\n"
+    "              makes): v1 is measured in the same run; without it (or with $TETSPRAY_V1_DIR\n"
+    "              empty) the v1 figures recorded in the benchmark are used\n"
+    "  --data DIR  the shared meshes (default $TETSPRAY_SHARED_DATA, else ../shared/data beside\n"
+    "              the source tree)\n"
+    "  --help      this text\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const char* v1 = std::getenv("TETSPRAY_V1_DIR")) gOpt.v1Dir = v1;
+  if (const char* data = std::getenv("TETSPRAY_SHARED_DATA"))
+    gOpt.dataDir = data;
+  else
+    gOpt.dataDir =
+        std::filesystem::path(TETSPRAY_SOURCE_DIR).parent_path().string() + "/shared/data";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--json") {
@@ -716,6 +1473,8 @@ int main(int argc, char** argv) {
       gOpt.quick = true;
     } else if (a == "--quiet") {
       gOpt.quiet = true;
+    } else if ((a == "--v1" || a == "--data") && i + 1 < argc) {
+      (a == "--v1" ? gOpt.v1Dir : gOpt.dataDir) = argv[++i];
     } else if (a == "--help" || a == "-h") {
       std::fputs(kHelp, stdout);
       return 0;
@@ -725,28 +1484,49 @@ int main(int argc, char** argv) {
     }
   }
   try {
+    if (!gOpt.v1Dir.empty())
+      for (const char* tool : {"tetspray", "decode_time"})
+        if (access(v1Tool(tool).c_str(), X_OK) != 0)
+          throw std::runtime_error("no v1 " + std::string(tool) + " in " + gOpt.v1Dir +
+                                   " (bench/build-v1 builds one)");
     TempDir dir;
     std::vector<Perf> perf;
     Encoded paper, def;
+    std::vector<CompressionRow> rows = sharedRows(dir, gOpt.dataDir);
     {
       const tetspray::TetMesh mesh = randomDelaunay(dir, "random", kRandomPoints, kRandomSeed);
       paper = encode(mesh, true, kPaper.vertices0);
       def = encode(mesh, false, 0);
-      perf.push_back(measure("random 10k points", kRandomPoints, withField(mesh), nullptr));
+      rows.push_back(compressionRow(dir, "random 10k points", "random 10k", false, mesh,
+                                    dir.file("random.1.node"), &def));
+      const tetspray::TetMesh field = withField(mesh);
+      perf.push_back(measure("random 10k points", kRandomPoints, field, nullptr));
+      compareDecode(dir, "random", field, perf.back());
+      perf.back().stream.clear();
     }
     if (!gOpt.quick) {
       const tetspray::TetMesh mesh = randomDelaunay(dir, "large", kLargePoints, kLargeSeed);
       // Not a note (--quiet hides those): the table and the JSON say it through atTargetSize().
       if (mesh.tetCount() < kLargeMinTets)
         std::fprintf(stderr, "bench: warning: the large mesh has only %zu tets\n", mesh.tetCount());
-      perf.push_back(measure("random 76k points", kLargePoints, withField(mesh), nullptr));
+      rows.push_back(compressionRow(dir, "random 76k points", "random 76k", false, mesh,
+                                    dir.file("large.1.node"), nullptr));
+      const tetspray::TetMesh field = withField(mesh);
+      perf.push_back(measure("random 76k points", kLargePoints, field, nullptr));
+      compareDecode(dir, "large", field, perf.back());
+      perf.back().stream.clear();
     }
+    const std::vector<TargetLine> targets = issue8Targets(rows, def.figures, perf);
     if (gOpt.json) {
-      printJson(paper, def, perf);
+      printJson(paper, def, perf, rows, targets);
     } else {
       std::printf("tetspray codec benchmark\n\n");
       printTable1(paper.figures, def.figures);
       printPerf(perf);
+      std::printf("\n");
+      printCompression(rows);
+      printDecodeVsV1(perf);
+      printTargets(targets);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_codec: %s\n", e.what());
