@@ -550,6 +550,7 @@ struct CompressionRow {
   uint64_t tets = 0;
   std::vector<std::string> fields;
   Encoded asRead, plain16, plain12;  // streams dropped once measured
+  std::string plain12Error;          // why the encoder refused 12 bits (then no plain12)
   uint64_t vtuBytes = 0, binaryBytes = 0, xzBytes = 0, zstdBytes = 0;
   std::string v1Source;  // "measured", "recorded", or empty: no v1 figures
   uint64_t v1TotalBytes = 0;
@@ -608,8 +609,14 @@ CompressionRow compressionRow(const TempDir& dir, const std::string& name, const
     r.plain16 = r.asRead;
   }
   o.coordBits = 12;
-  r.plain12 = encodeWith(*plain, o);
-  r.plain12.stream.clear();
+  // A mesh may hold tets too flat for a 12-bit grid: the encoder refuses it, and says so.
+  try {
+    r.plain12 = encodeWith(*plain, o);
+    r.plain12.stream.clear();
+  } catch (const std::runtime_error& e) {
+    r.plain12Error = e.what();
+    std::fprintf(stderr, "bench: %s at 12 bits: not encoded: %s\n", name.c_str(), e.what());
+  }
 
   r.vtuBytes = tetspray::io::writeVtu(*plain).size();
   const std::string bin = dir.file("plain16.bin");
@@ -935,7 +942,8 @@ std::vector<TargetLine> issue8Targets(const std::vector<CompressionRow>& rows,
     conn.push_back({r.label, r.asRead.figures.connectivityBitsPerTet});
     if (!r.atTargetVertices()) continue;
     geom16.push_back({r.label, r.asRead.figures.geometryBitsPerVertex});
-    geom12.push_back({r.label, r.plain12.figures.geometryBitsPerVertex});
+    if (r.plain12Error.empty())
+      geom12.push_back({r.label, r.plain12.figures.geometryBitsPerVertex});
     stream.push_back({r.label, r.streamBitsPerVertex()});
     vtu.push_back({r.label, r.plain16.figures.totalBytes
                                 ? double(r.vtuBytes) / double(r.plain16.figures.totalBytes)
@@ -1045,8 +1053,10 @@ void printCompression(const std::vector<CompressionRow>& rows) {
        [&](R r) { return perVertex(r, r.asRead.figures.baseGeometryBits); });
   line("  refinement geometry bits/vertex",
        [&](R r) { return perVertex(r, r.asRead.figures.refinementGeometryBits); });
-  line("geometry bits/vertex, 12-bit",
-       [](R r) { return fixed(r.plain12.figures.geometryBitsPerVertex, 2); });
+  line("geometry bits/vertex, 12-bit", [](R r) {
+    return r.plain12Error.empty() ? fixed(r.plain12.figures.geometryBitsPerVertex, 2)
+                                  : std::string("refused");
+  });
   std::vector<std::string> fieldNames;
   for (const CompressionRow& r : rows)
     for (const std::string& n : r.asRead.figures.fields)
@@ -1282,7 +1292,9 @@ void compressionJson(Json& j, const std::vector<CompressionRow>& rows) {
         .num("refinement_geometry_bits_per_refined_vertex",
              a.vertices > a.baseVertices ? a.refinementGeometryBits / (a.vertices - a.baseVertices)
                                          : 0.0)
-        .num("geometry_bits_per_vertex_12", r.plain12.figures.geometryBitsPerVertex)
+        .num("geometry_bits_per_vertex_12",
+             r.plain12Error.empty() ? r.plain12.figures.geometryBitsPerVertex : std::nan(""))
+        .str("geometry_12bit_error", r.plain12Error)
         .str("walk_order", a.walkOrder)
         .num("geometry_first_lod_bytes", r.asRead.report.geometryFirstLodBytes)
         .num("walk_first_lod_bytes", r.asRead.report.walkFirstLodBytes);
@@ -1315,7 +1327,7 @@ void compressionJson(Json& j, const std::vector<CompressionRow>& rows) {
     }
     figuresJson(j, "v2_16bit_fields_as_read", r.asRead);
     figuresJson(j, "v2_16bit_no_fields", r.plain16);
-    figuresJson(j, "v2_12bit_no_fields", r.plain12);
+    if (r.plain12Error.empty()) figuresJson(j, "v2_12bit_no_fields", r.plain12);
     j.close('}');
   }
   j.close(']').close('}');
