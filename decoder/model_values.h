@@ -11,6 +11,7 @@
 // coded by an IntModel (decoder/model_integers.h) of that class. Integers only.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -35,15 +36,15 @@ inline unsigned bitLength(uint64_t x) {
   return k;
 }
 
-// Floor of the square root, in integers (Newton's method from above).
+// Floor of the square root of x < 2^62. The double square root only proposes a value (IEEE
+// sqrt is correctly rounded everywhere, but x itself may round on conversion); the integer
+// corrections make the result exactly floor(sqrt(x)) on every platform, so both coder sides
+// compute the same number whatever the floating-point unit does.
 inline uint64_t isqrt64(uint64_t x) {
-  if (x < 2) return x;
-  uint64_t r = uint64_t(1) << ((bitLength(x) + 1) / 2);  // >= sqrt(x)
-  for (;;) {
-    const uint64_t next = (r + x / r) / 2;
-    if (next >= r) return r;
-    r = next;
-  }
+  uint64_t r = uint64_t(std::sqrt(double(x)));
+  while (r * r > x) --r;
+  while ((r + 1) * (r + 1) <= x) ++r;
+  return r;
 }
 
 // The mean of get(nbrs[i]) over the n neighbours, rounded half up, and its spread class. With no
