@@ -71,7 +71,8 @@ endif()
 find_package(ZLIB REQUIRED)
 find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
 file(GLOB TETSPRAY_ENCODER_SOURCES CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/encoder/*.cpp ${PROJECT_SOURCE_DIR}/encoder/io/*.cpp)
+     ${PROJECT_SOURCE_DIR}/encoder/*.cpp ${PROJECT_SOURCE_DIR}/encoder/io/*.cpp
+     ${PROJECT_SOURCE_DIR}/encoder/quality/*.cpp)
 add_library(tetspray_encoder STATIC ${TETSPRAY_ENCODER_SOURCES})
 target_include_directories(tetspray_encoder PUBLIC ${PROJECT_SOURCE_DIR} ${GLM_INCLUDE_DIR})
 target_link_libraries(tetspray_encoder PUBLIC tetspray_decoder ZLIB::ZLIB)

@@ -167,4 +167,9 @@ Json& Json::value(const char* key, bool v) {
   return *this;
 }
 
+Json& Json::newline() {
+  out_ += "\n";
+  return *this;
+}
+
 }  // namespace tetspray::cli

@@ -59,6 +59,7 @@ class Json {
   Json& value(const char* key, int v) { return value(key, static_cast<uint64_t>(v)); }
   Json& value(const char* key, double v);
   Json& value(const char* key, bool v);
+  Json& newline();  // a line break between values (JSON allows whitespace there)
   const std::string& str() const { return out_; }
 
  private:
@@ -73,5 +74,6 @@ int runInfo(Args& args);
 int runConvert(Args& args);
 int runEncode(Args& args);
 int runDecode(Args& args);
+int runQuality(Args& args);
 
 }  // namespace tetspray::cli

@@ -17,6 +17,7 @@ const char* kUsage =
     "  encode IN OUT.spray  write a progressive stream (implant sprays)\n"
     "  decode IN.spray OUT  write one level of detail of a stream as a mesh\n"
     "  info IN.spray      the figures of a stream (--json)\n"
+    "  quality IN STREAM.spray  rate-distortion: each level's bytes and boundary distance\n"
     "\n"
     "Readable: TetGen .node/.ele, medit .mesh, MFEM .mesh, Gmsh .msh (2.2, 4.1; ASCII and "
     "binary),\n"
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
     if (command == "convert") return tetspray::cli::runConvert(args);
     if (command == "encode") return tetspray::cli::runEncode(args);
     if (command == "decode") return tetspray::cli::runDecode(args);
+    if (command == "quality") return tetspray::cli::runQuality(args);
     std::fprintf(stderr, "tetspray: unknown command '%s'\n\n%s", command.c_str(), kUsage);
     return 2;
   } catch (const tetspray::cli::UsageError& e) {

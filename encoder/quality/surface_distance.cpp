@@ -1,0 +1,80 @@
+#include "encoder/quality/surface_distance.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "encoder/quality/surface_samples.h"
+
+namespace tetspray::quality {
+
+namespace {
+
+// Vertices and centroids; each triangle's worst so far.
+void sampleVerticesAndCentroids(const Surface& from, const TriangleBvh& to, SampledDistances& d) {
+  d.vertex.assign(from.points.size(), -1);
+  d.centroid.resize(from.tris.size());
+  d.worstOnTriangle.resize(from.tris.size());
+  for (size_t t = 0; t < from.tris.size(); ++t) {
+    double worst = d.centroid[t] = measureDistance(to, from.centroid(t), d);
+    for (uint32_t v : from.tris[t]) {
+      if (d.vertex[v] < 0) d.vertex[v] = measureDistance(to, from.points[v], d);
+      worst = std::max(worst, d.vertex[v]);
+    }
+    d.worstOnTriangle[t] = worst;
+  }
+}
+
+// The area-weighted random samples; returns their mean squared distance.
+double sampleRandom(const Surface& from, const TriangleBvh& to, const DistanceOptions& o,
+                    SampledDistances& d) {
+  double sum2 = 0;
+  const std::vector<SurfaceSample> samples = randomSamples(from, o.randomSamples, o.seed);
+  for (const SurfaceSample& s : samples) {
+    const double dist = measureDistance(to, s.p, d);
+    sum2 += dist * dist;
+    d.worstOnTriangle[s.tri] = std::max(d.worstOnTriangle[s.tri], dist);
+  }
+  return samples.empty() ? -1 : sum2 / double(samples.size());
+}
+
+// Without random samples: the centroids, weighted by their triangles' areas.
+double centroidMeanSquare(const Surface& from, const SampledDistances& d) {
+  double sum2 = 0, area = 0;
+  for (size_t t = 0; t < from.tris.size(); ++t) {
+    const double a = from.area(t);
+    sum2 += a * d.centroid[t] * d.centroid[t];
+    area += a;
+  }
+  return area > 0 ? sum2 / area : 0;
+}
+
+}  // namespace
+
+OneSidedDistance oneSidedDistance(const Surface& from, const TriangleBvh& to,
+                                  const DistanceOptions& options) {
+  OneSidedDistance out;
+  if (from.tris.empty()) return out;
+  SampledDistances d;
+  sampleVerticesAndCentroids(from, to, d);
+  double meanSquare = sampleRandom(from, to, options, d);
+  if (meanSquare < 0) meanSquare = centroidMeanSquare(from, d);
+  refineWorst(from, to, options.refine, d);
+  out.hausdorff = d.max;
+  out.rms = std::sqrt(meanSquare);
+  out.where = d.where;
+  out.queries = d.queries;
+  out.rounds = d.rounds;
+  return out;
+}
+
+SurfaceDistance surfaceDistance(const Surface& a, const TriangleBvh& aBvh, const Surface& b,
+                                const TriangleBvh& bBvh, const DistanceOptions& options) {
+  SurfaceDistance s;
+  s.ab = oneSidedDistance(a, bBvh, options);
+  DistanceOptions other = options;
+  other.seed = options.seed + 1;  // a different stream of points on the other surface
+  s.ba = oneSidedDistance(b, aBvh, other);
+  return s;
+}
+
+}  // namespace tetspray::quality

@@ -1,0 +1,44 @@
+// Distances between two triangle surfaces: one-sided and symmetric Hausdorff distance and RMS
+// distance, from exact point-triangle distances (a TriangleBvh over the other surface) at
+// samples of each surface: every vertex, every triangle's centroid, `randomSamples`
+// area-weighted random points (seeded), then more points on the triangles with the largest
+// distances until the maximum stops growing (refine_worst.h).
+#pragma once
+
+#include <cstdint>
+#include <glm/glm.hpp>
+
+#include "encoder/quality/refine_worst.h"
+#include "encoder/quality/surface.h"
+#include "encoder/quality/triangle_bvh.h"
+
+namespace tetspray::quality {
+
+struct DistanceOptions {
+  uint64_t randomSamples = 100000;  // per surface and direction
+  uint64_t seed = 1;
+  RefineOptions refine;
+};
+
+struct OneSidedDistance {
+  double hausdorff = 0;   // the largest distance found from a point of `from` to `to`
+  double rms = 0;         // root mean square over the area-weighted samples
+  glm::dvec3 where{0.0};  // the point of `from` where the largest distance was found
+  uint64_t queries = 0;   // distance queries, all kinds of sample
+  int rounds = 0;         // refinement rounds
+};
+
+OneSidedDistance oneSidedDistance(const Surface& from, const TriangleBvh& to,
+                                  const DistanceOptions& options);
+
+struct SurfaceDistance {
+  OneSidedDistance ab, ba;  // a to b and b to a
+  double hausdorff() const { return ab.hausdorff > ba.hausdorff ? ab.hausdorff : ba.hausdorff; }
+  // The larger of the two directions' RMS distances (as Metro reports the symmetric figure).
+  double rms() const { return ab.rms > ba.rms ? ab.rms : ba.rms; }
+};
+
+SurfaceDistance surfaceDistance(const Surface& a, const TriangleBvh& aBvh, const Surface& b,
+                                const TriangleBvh& bBvh, const DistanceOptions& options);
+
+}  // namespace tetspray::quality
