@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include "encoder/cli/cli.h"
@@ -65,6 +66,7 @@ void levelJson(Json& j, const quality::LevelQuality& q) {
       .value("rms_percent", q.rms)
       .value("hausdorff_to_input_percent", q.toInput)
       .value("hausdorff_from_input_percent", q.fromInput)
+      .value("hausdorff_bound_percent", q.hausdorffBound)
       .value("volume_difference_percent", q.volumeDifference)
       .value("distance_queries", q.queries)
       .endObject();
@@ -92,6 +94,7 @@ void printJson(const std::string& input, const std::string& stream, uint64_t sam
       .value("first_level_percent", s.firstLevelPercent);
   thresholdJson(j, "level_within_1_percent", "bytes_percent_within_1_percent", s.within1);
   thresholdJson(j, "level_within_0_5_percent", "bytes_percent_within_0_5_percent", s.within05);
+  j.value("hausdorff_worst_gap", s.worstGap);
   j.beginArray("hausdorff_rises");
   for (uint32_t level : s.rises) j.value(nullptr, uint64_t(level));
   j.endArray().beginArray("levels");
@@ -118,6 +121,10 @@ void warnIfOtherMesh(const quality::RateDistortion& rd) {
                  "input %llu and %llu: is it the stream of this mesh?\n",
                  (unsigned long long)last.vertices, (unsigned long long)last.tets,
                  (unsigned long long)rd.inputVertices, (unsigned long long)rd.inputTets);
+}
+
+std::string baseName(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
 }
 
 }  // namespace
@@ -156,7 +163,7 @@ int runQuality(Args& args) {
   if (!quiet) warnIfOtherMesh(rd);
   const quality::RdSummary s = quality::summarize(rd);
   if (hasPlot) {
-    quality::writeRdPlot(rd, files[0] + " -> " + files[1], plot);
+    quality::writeRdPlot(rd, baseName(files[1]) + " against " + baseName(files[0]), plot);
     if (!quiet) std::fprintf(stderr, "tetspray: wrote %s\n", plot.c_str());
   }
   if (json) {

@@ -1,5 +1,6 @@
 #include "encoder/quality/rate_distortion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -46,8 +47,9 @@ LevelQuality measureLevel(const Reference& ref, const TetMesh& level,
   q.rms = d.rms() * toPercent;
   q.toInput = d.ab.hausdorff * toPercent;
   q.fromInput = d.ba.hausdorff * toPercent;
+  q.hausdorffBound = std::max(d.ab.bound, d.ba.bound) * toPercent;
   q.queries = d.ab.queries + d.ba.queries;
-  q.rounds = d.ab.rounds + d.ba.rounds;
+  q.splits = d.ab.splits + d.ba.splits;
   return q;
 }
 

@@ -23,9 +23,10 @@ struct LevelQuality {
   // Distances between the level's boundary and the input's, % of the input's bbox diagonal.
   double hausdorff = 0, rms = 0;
   double toInput = 0, fromInput = 0;  // one-sided Hausdorff: level -> input, input -> level
+  double hausdorffBound = 0;          // the true Hausdorff distance is at most this
   double volumeDifference = 0;        // |V_level - V_input| / V_input, in %
   uint64_t queries = 0;               // distance queries of both directions
-  int rounds = 0;                     // refinement rounds of both directions
+  uint64_t splits = 0;                // patches split by the refinement, both directions
 };
 
 struct RateDistortion {

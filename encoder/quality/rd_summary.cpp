@@ -1,5 +1,7 @@
 #include "encoder/quality/rd_summary.h"
 
+#include <algorithm>
+
 namespace tetspray::quality {
 
 namespace {
@@ -17,11 +19,6 @@ Threshold firstWithin(const RateDistortion& rd, double percent) {
   return t;
 }
 
-bool risesBeyondNoise(double previous, double current) {
-  return current - previous > kRiseNoiseRelative * previous &&
-         current - previous > kRiseNoiseAbsolute;
-}
-
 }  // namespace
 
 RdSummary summarize(const RateDistortion& rd) {
@@ -30,9 +27,12 @@ RdSummary summarize(const RateDistortion& rd) {
   s.firstLevelPercent = rd.levels.front().streamPercent;
   s.within1 = firstWithin(rd, 1.0);
   s.within05 = firstWithin(rd, 0.5);
-  for (size_t i = 1; i < rd.levels.size(); ++i)
-    if (risesBeyondNoise(rd.levels[i - 1].hausdorff, rd.levels[i].hausdorff))
-      s.rises.push_back(rd.levels[i].level);
+  for (size_t i = 0; i < rd.levels.size(); ++i) {
+    const LevelQuality& q = rd.levels[i];
+    if (q.hausdorff > 0)
+      s.worstGap = std::max(s.worstGap, (q.hausdorffBound - q.hausdorff) / q.hausdorff);
+    if (i > 0 && q.hausdorff > rd.levels[i - 1].hausdorffBound) s.rises.push_back(q.level);
+  }
   return s;
 }
 

@@ -40,6 +40,10 @@ std::string rdSummaryText(const RdSummary& s) {
   std::string out = line;
   out += thresholdLine(s.within1);
   out += thresholdLine(s.within05);
+  std::snprintf(line, sizeof line,
+                "Hausdorff upper bounds: at every level at most %.2g %% above the value shown\n",
+                100 * s.worstGap);
+  out += line;
   if (s.rises.empty()) {
     out += "Hausdorff rises beyond sampling noise: at no level\n";
   } else {

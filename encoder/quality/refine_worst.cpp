@@ -4,112 +4,165 @@
 #include <cmath>
 #include <queue>
 
+#include "encoder/quality/point_triangle.h"
+
 namespace tetspray::quality {
 
 namespace {
 
 struct Patch {
-  glm::dvec3 c[3];
-  double d[3];
-  double dc;  // at the centroid
-  double score;
+  glm::dvec3 c[4];   // corners, then the centroid
+  double d[4];       // their distances
+  uint32_t near[4];  // the triangles of the other surface nearest to them
+  double bound;      // no point of the patch is farther than this (boundOf)
 };
-struct ByScore {
-  bool operator()(const Patch& a, const Patch& b) const { return a.score < b.score; }
+struct ByBound {
+  bool operator()(const Patch& a, const Patch& b) const { return a.bound < b.bound; }
 };
-using PatchHeap = std::priority_queue<Patch, std::vector<Patch>, ByScore>;
+using PatchHeap = std::priority_queue<Patch, std::vector<Patch>, ByBound>;
+
+// Two bounds on the distance d(x) of a point x of the patch to the other surface S:
+// - d is 1-Lipschitz: d(x) <= d(centroid) + |x - centroid| <= d(centroid) + the farthest corner;
+// - for any triangle T of S, d(x) <= dist(x, T), which is convex in x, so at most its largest
+//   value at the patch's corners; T ranges over the triangles nearest to the patch's samples.
+double boundOf(const Patch& p, const Surface& other) {
+  double r2 = 0;
+  for (int k = 0; k < 3; ++k) r2 = std::max(r2, glm::dot(p.c[k] - p.c[3], p.c[k] - p.c[3]));
+  double bound = p.d[3] + std::sqrt(r2);
+  for (int j = 0; j < 4; ++j) {
+    if (j > 0 && std::find(p.near, p.near + j, p.near[j]) != p.near + j) continue;
+    const uint32_t t = p.near[j];
+    double worst2 = 0;
+    for (int k = 0; k < 3 && worst2 < bound * bound; ++k)
+      worst2 = std::max(worst2, pointTriangleDistance2(p.c[k], other.corner(t, 0),
+                                                       other.corner(t, 1), other.corner(t, 2)));
+    bound = std::min(bound, std::sqrt(worst2));
+  }
+  return std::max(bound, *std::max_element(p.d, p.d + 4));
+}
 
 class Refiner {
  public:
-  Refiner(const TriangleBvh& to, SampledDistances& d, double minEdge2)
-      : to_(to), d_(d), minEdge2_(minEdge2) {}
+  Refiner(const TriangleBvh& to, SampledDistances& d, double minEdge)
+      : to_(to), d_(d), minEdge2_(minEdge * minEdge) {}
 
-  double measure(const glm::dvec3& p) { return measureDistance(to_, p, d_); }
-
-  // Splits `p` in four (the middle child keeps p's centroid) and pushes the children.
+  // Splits `p` in four at its edge midpoints and pushes the children (the middle child has p's
+  // centroid); patches too small to matter are dropped, their bound kept.
   void split(const Patch& p, PatchHeap& heap) {
-    const glm::dvec3 m[3] = {(p.c[0] + p.c[1]) * 0.5, (p.c[1] + p.c[2]) * 0.5,
-                             (p.c[2] + p.c[0]) * 0.5};
-    if (glm::dot(p.c[1] - p.c[0], p.c[1] - p.c[0]) < minEdge2_ &&
-        glm::dot(p.c[2] - p.c[1], p.c[2] - p.c[1]) < minEdge2_ &&
-        glm::dot(p.c[0] - p.c[2], p.c[0] - p.c[2]) < minEdge2_)
-      return;  // too small to tell apart from its corners: dropped
-    const double dm[3] = {measure(m[0]), measure(m[1]), measure(m[2])};
-    push(heap, p.c[0], m[0], m[2], p.d[0], dm[0], dm[2], -1);
-    push(heap, m[0], p.c[1], m[1], dm[0], p.d[1], dm[1], -1);
-    push(heap, m[2], m[1], p.c[2], dm[2], dm[1], p.d[2], -1);
-    push(heap, m[0], m[1], m[2], dm[0], dm[1], dm[2], p.dc);
+    if (tooSmall(p)) {
+      dropped_ = std::max(dropped_, p.bound);
+      return;
+    }
+    ++d_.splits;
+    Patch m;  // the midpoints, measured
+    for (int k = 0; k < 3; ++k) {
+      m.c[k] = (p.c[k] + p.c[(k + 1) % 3]) * 0.5;
+      const Measured r = measureDistance(to_, m.c[k], d_);
+      m.d[k] = r.distance;
+      m.near[k] = r.tri;
+    }
+    push(heap, p, 0, m, 0, m, 2);
+    push(heap, m, 0, p, 1, m, 1);
+    push(heap, m, 2, m, 1, p, 2);
+    Patch mid = m;
+    mid.c[3] = p.c[3];
+    mid.d[3] = p.d[3];
+    mid.near[3] = p.near[3];
+    mid.bound = boundOf(mid, to_.surface());
+    heap.push(mid);
   }
 
-  void push(PatchHeap& heap, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c,
-            double da, double db, double dc, double dCentroid) {
-    Patch q{{a, b, c}, {da, db, dc}, dCentroid, 0};
-    if (q.dc < 0) q.dc = measure((a + b + c) / 3.0);
-    q.score = std::max({da, db, dc, q.dc});
+  double droppedBound() const { return dropped_; }
+
+ private:
+  bool tooSmall(const Patch& p) const {
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 e = p.c[(k + 1) % 3] - p.c[k];
+      if (glm::dot(e, e) >= minEdge2_) return false;
+    }
+    return true;
+  }
+
+  // A child patch with corner a of patch pa, corner b of pb, corner c of pc; its centroid measured.
+  void push(PatchHeap& heap, const Patch& pa, int a, const Patch& pb, int b, const Patch& pc,
+            int c) {
+    Patch q{{pa.c[a], pb.c[b], pc.c[c], {}},
+            {pa.d[a], pb.d[b], pc.d[c], 0},
+            {pa.near[a], pb.near[b], pc.near[c], 0},
+            0};
+    q.c[3] = (q.c[0] + q.c[1] + q.c[2]) / 3.0;
+    const Measured r = measureDistance(to_, q.c[3], d_);
+    q.d[3] = r.distance;
+    q.near[3] = r.tri;
+    q.bound = boundOf(q, to_.surface());
     heap.push(q);
   }
 
- private:
   const TriangleBvh& to_;
   SampledDistances& d_;
   double minEdge2_;
+  double dropped_ = 0;
 };
 
-PatchHeap initialPatches(const Surface& from, const SampledDistances& d) {
+PatchHeap initialPatches(const Surface& from, const Surface& other, const SampledDistances& d) {
   std::vector<Patch> patches(from.tris.size());
   for (size_t t = 0; t < from.tris.size(); ++t) {
     Patch& p = patches[t];
     for (int k = 0; k < 3; ++k) {
-      p.c[k] = from.corner(t, k);
-      p.d[k] = d.vertex[from.tris[t][k]];
+      const uint32_t v = from.tris[t][k];
+      p.c[k] = from.points[v];
+      p.d[k] = d.vertex[v];
+      p.near[k] = d.vertexNearest[v];
     }
-    p.dc = d.centroid[t];
-    p.score = d.worstOnTriangle[t];
+    p.c[3] = from.centroid(t);
+    p.d[3] = d.centroid[t];
+    p.near[3] = d.centroidNearest[t];
+    p.bound = boundOf(p, other);
   }
-  return PatchHeap(ByScore(), std::move(patches));
+  return PatchHeap(ByBound(), std::move(patches));
 }
 
-// The scale below which patches are not split: a millionth of the surface's extent.
-double minEdge2Of(const Surface& s) {
+// The extent of the surface's bounding box.
+double extentOf(const Surface& s) {
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
   for (const Tri& t : s.tris)
     for (uint32_t v : t) {
       lo = glm::min(lo, s.points[v]);
       hi = glm::max(hi, s.points[v]);
     }
-  const double e = 1e-6 * glm::length(hi - lo);
-  return e * e;
+  return glm::length(hi - lo);
 }
 
 }  // namespace
 
-double measureDistance(const TriangleBvh& to, const glm::dvec3& p, SampledDistances& d) {
+Measured measureDistance(const TriangleBvh& to, const glm::dvec3& p, SampledDistances& d) {
   ++d.queries;
-  const double dist = std::sqrt(to.nearest(p).distance2);
+  const Nearest n = to.nearest(p);
+  const double dist = std::sqrt(n.distance2);
   if (dist > d.max) {
     d.max = dist;
     d.where = p;
   }
-  return dist;
+  return {dist, n.tri};
 }
 
 void refineWorst(const Surface& from, const TriangleBvh& to, const RefineOptions& options,
                  SampledDistances& d) {
   if (from.tris.empty()) return;
-  PatchHeap heap = initialPatches(from, d);
-  Refiner r(to, d, minEdge2Of(from));
-  const size_t perRound = std::clamp<size_t>(from.tris.size() / 64, 16, 1024);
-  int stable = 0;
-  while (d.rounds < options.maxRounds && stable < options.stableRounds && !heap.empty()) {
-    const double before = d.max;
-    for (size_t i = 0; i < perRound && !heap.empty(); ++i) {
-      const Patch p = heap.top();
-      heap.pop();
-      r.split(p, heap);
-    }
-    ++d.rounds;
-    stable = d.max - before > options.tolerance * d.max ? 0 : stable + 1;
+  PatchHeap heap = initialPatches(from, to.surface(), d);
+  const double extent = extentOf(from);
+  // Patches below a millionth of the extent are not split; bounds below a billionth of it are
+  // as good as 0 (identical surfaces).
+  Refiner r(to, d, 1e-6 * extent);
+  const uint64_t budget =
+      d.queries + std::max(options.minBudget, uint64_t(options.budget * double(d.queries)));
+  while (!heap.empty() && heap.top().bound > d.max * (1 + options.tolerance) + 1e-9 * extent &&
+         d.queries < budget) {
+    const Patch p = heap.top();
+    heap.pop();
+    r.split(p, heap);
   }
+  d.bound = std::max({d.max, r.droppedBound(), heap.empty() ? 0.0 : heap.top().bound});
 }
 
 }  // namespace tetspray::quality

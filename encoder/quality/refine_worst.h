@@ -1,9 +1,12 @@
-// Refinement of a sampled one-sided distance where it is largest. Each triangle of the sampled
-// surface starts as a patch scored by the largest distance sampled on it; every round splits the
-// worst patches in four at their edge midpoints and measures the new corners and centroids, until
-// several rounds in a row raise the maximum by less than a small fraction of it. Sampling only
-// ever finds a lower bound of the true maximum; this drives it up where it is being attained,
-// including inside triangles and on their edges, where vertex and centroid samples miss it.
+// Refinement of a sampled one-sided distance where it may be largest: branch and bound over
+// patches of the sampled surface. Every triangle starts as a patch; a patch knows the distances of
+// its corners and centroid and which triangles of the other surface are nearest to them, which
+// bounds the distance of every point of the patch (see boundOf in refine_worst.cpp). The patch
+// with the largest bound is split in four at its edge midpoints and the new points measured, until
+// no patch's bound exceeds the largest distance found by more than `tolerance` of it (the maximum
+// can no longer grow: it is then the true one-sided Hausdorff distance within the tolerance), or
+// the query budget is spent. Sampling alone only ever finds a lower bound; this finds the maxima
+// inside triangles and on their edges that vertex, centroid and random samples miss.
 #pragma once
 
 #include <cstdint>
@@ -16,23 +19,30 @@
 namespace tetspray::quality {
 
 struct RefineOptions {
-  double tolerance = 1e-3;  // a round "raises" the max if it adds more than this fraction of it
-  int stableRounds = 3;     // stop after this many rounds in a row that do not
-  int maxRounds = 200;
+  double tolerance = 1e-3;  // relative: stop when no patch can hold a distance above max * (1 + it)
+  // Refinement queries: at most this many per query made before it, and at least minBudget.
+  double budget = 1.0;
+  uint64_t minBudget = 200000;
 };
 
-// What has been measured so far on `from`: the distance of every vertex that a triangle uses
-// (others ignored), of every centroid, and each triangle's worst sample (any kind).
+// What has been measured on `from`: the distance of every vertex that a triangle uses (others
+// ignored) and of every centroid, with the triangle of `to` nearest to each.
 struct SampledDistances {
-  std::vector<double> vertex, centroid, worstOnTriangle;
+  std::vector<double> vertex, centroid;
+  std::vector<uint32_t> vertexNearest, centroidNearest;
   double max = 0;
   glm::dvec3 where{0.0};
+  double bound = 0;  // after refineWorst(): no point of `from` is farther from `to` than this
   uint64_t queries = 0;
-  int rounds = 0;
+  uint64_t splits = 0;  // patches split by refineWorst()
 };
 
+struct Measured {
+  double distance;
+  uint32_t tri;  // the triangle of `to` nearest to the point
+};
 // The distance from p to `to`, counted in d and kept in d.max / d.where if it is the largest.
-double measureDistance(const TriangleBvh& to, const glm::dvec3& p, SampledDistances& d);
+Measured measureDistance(const TriangleBvh& to, const glm::dvec3& p, SampledDistances& d);
 
 void refineWorst(const Surface& from, const TriangleBvh& to, const RefineOptions& options,
                  SampledDistances& d);

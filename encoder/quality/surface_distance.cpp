@@ -9,30 +9,33 @@ namespace tetspray::quality {
 
 namespace {
 
-// Vertices and centroids; each triangle's worst so far.
+// Vertices and centroids, with the triangles nearest to them.
 void sampleVerticesAndCentroids(const Surface& from, const TriangleBvh& to, SampledDistances& d) {
   d.vertex.assign(from.points.size(), -1);
+  d.vertexNearest.assign(from.points.size(), 0);
   d.centroid.resize(from.tris.size());
-  d.worstOnTriangle.resize(from.tris.size());
+  d.centroidNearest.resize(from.tris.size());
   for (size_t t = 0; t < from.tris.size(); ++t) {
-    double worst = d.centroid[t] = measureDistance(to, from.centroid(t), d);
+    const Measured c = measureDistance(to, from.centroid(t), d);
+    d.centroid[t] = c.distance;
+    d.centroidNearest[t] = c.tri;
     for (uint32_t v : from.tris[t]) {
-      if (d.vertex[v] < 0) d.vertex[v] = measureDistance(to, from.points[v], d);
-      worst = std::max(worst, d.vertex[v]);
+      if (d.vertex[v] >= 0) continue;
+      const Measured m = measureDistance(to, from.points[v], d);
+      d.vertex[v] = m.distance;
+      d.vertexNearest[v] = m.tri;
     }
-    d.worstOnTriangle[t] = worst;
   }
 }
 
-// The area-weighted random samples; returns their mean squared distance.
+// The area-weighted random samples; returns their mean squared distance (-1 without samples).
 double sampleRandom(const Surface& from, const TriangleBvh& to, const DistanceOptions& o,
                     SampledDistances& d) {
   double sum2 = 0;
   const std::vector<SurfaceSample> samples = randomSamples(from, o.randomSamples, o.seed);
   for (const SurfaceSample& s : samples) {
-    const double dist = measureDistance(to, s.p, d);
+    const double dist = measureDistance(to, s.p, d).distance;
     sum2 += dist * dist;
-    d.worstOnTriangle[s.tri] = std::max(d.worstOnTriangle[s.tri], dist);
   }
   return samples.empty() ? -1 : sum2 / double(samples.size());
 }
@@ -62,8 +65,9 @@ OneSidedDistance oneSidedDistance(const Surface& from, const TriangleBvh& to,
   out.hausdorff = d.max;
   out.rms = std::sqrt(meanSquare);
   out.where = d.where;
+  out.bound = d.bound;
   out.queries = d.queries;
-  out.rounds = d.rounds;
+  out.splits = d.splits;
   return out;
 }
 

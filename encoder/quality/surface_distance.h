@@ -1,8 +1,8 @@
 // Distances between two triangle surfaces: one-sided and symmetric Hausdorff distance and RMS
 // distance, from exact point-triangle distances (a TriangleBvh over the other surface) at
 // samples of each surface: every vertex, every triangle's centroid, `randomSamples`
-// area-weighted random points (seeded), then more points on the triangles with the largest
-// distances until the maximum stops growing (refine_worst.h).
+// area-weighted random points (seeded), then more points where the distance may be largest,
+// until the maximum can no longer grow by more than a small tolerance (refine_worst.h).
 #pragma once
 
 #include <cstdint>
@@ -24,8 +24,9 @@ struct OneSidedDistance {
   double hausdorff = 0;   // the largest distance found from a point of `from` to `to`
   double rms = 0;         // root mean square over the area-weighted samples
   glm::dvec3 where{0.0};  // the point of `from` where the largest distance was found
+  double bound = 0;       // an upper bound of the true one-sided Hausdorff distance
   uint64_t queries = 0;   // distance queries, all kinds of sample
-  int rounds = 0;         // refinement rounds
+  uint64_t splits = 0;    // patches split by the refinement
 };
 
 OneSidedDistance oneSidedDistance(const Surface& from, const TriangleBvh& to,

@@ -23,6 +23,7 @@ class TriangleBvh {
   // Keeps a reference to `surface`, which must outlive the hierarchy; it must have a triangle.
   explicit TriangleBvh(const Surface& surface);
   Nearest nearest(const glm::dvec3& p) const;
+  const Surface& surface() const { return surface_; }
 
  private:
   struct Node {
