@@ -112,9 +112,10 @@ std::string jsonEscape(const std::string& s) {
 
 void Json::prefix(const char* key) {
   if (!first_.empty()) {
-    if (!first_.back()) out_ += ", ";
+    if (!first_.back()) out_ += newline_ ? "," : ", ";
     first_.back() = false;
   }
+  lineBreak();
   if (key) out_ += "\"" + jsonEscape(key) + "\": ";
 }
 
@@ -125,6 +126,7 @@ Json& Json::beginObject(const char* key) {
   return *this;
 }
 Json& Json::endObject() {
+  lineBreak();
   out_ += "}";
   first_.pop_back();
   return *this;
@@ -136,6 +138,7 @@ Json& Json::beginArray(const char* key) {
   return *this;
 }
 Json& Json::endArray() {
+  lineBreak();
   out_ += "]";
   first_.pop_back();
   return *this;
@@ -168,8 +171,13 @@ Json& Json::value(const char* key, bool v) {
 }
 
 Json& Json::newline() {
-  out_ += "\n";
+  newline_ = true;
   return *this;
+}
+
+void Json::lineBreak() {
+  if (newline_) out_ += "\n";
+  newline_ = false;
 }
 
 }  // namespace tetspray::cli

@@ -59,13 +59,15 @@ class Json {
   Json& value(const char* key, int v) { return value(key, static_cast<uint64_t>(v)); }
   Json& value(const char* key, double v);
   Json& value(const char* key, bool v);
-  Json& newline();  // a line break between values (JSON allows whitespace there)
+  Json& newline();  // a line break before the next value or closing bracket
   const std::string& str() const { return out_; }
 
  private:
   void prefix(const char* key);
+  void lineBreak();
   std::string out_;
   std::vector<bool> first_;
+  bool newline_ = false;
 };
 std::string jsonEscape(const std::string& s);
 

@@ -4,9 +4,33 @@
 
 namespace tetspray::quality {
 
+namespace {
+
+glm::dvec3 onSegment(const glm::dvec3& p, const glm::dvec3& s, const glm::dvec3& e) {
+  const glm::dvec3 se = e - s;
+  const double l2 = glm::dot(se, se);
+  const double t = l2 > 0 ? glm::clamp(glm::dot(p - s, se) / l2, 0.0, 1.0) : 0.0;
+  return s + se * t;
+}
+
+// A triangle with (nearly) collinear corners: the nearest point of its three edges.
+glm::dvec3 onDegenerate(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                        const glm::dvec3& c) {
+  glm::dvec3 best = onSegment(p, a, b);
+  for (const glm::dvec3& q : {onSegment(p, b, c), onSegment(p, c, a)})
+    if (glm::dot(p - q, p - q) < glm::dot(p - best, p - best)) best = q;
+  return best;
+}
+
+}  // namespace
+
 glm::dvec3 closestPointOnTriangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
                                   const glm::dvec3& c) {
   const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
+  const glm::dvec3 n = glm::cross(ab, ac);
+  // Collinear within rounding: the barycentric tests below would divide by (nearly) zero.
+  if (glm::dot(n, n) <= 1e-24 * glm::dot(ab, ab) * glm::dot(ac, ac))
+    return onDegenerate(p, a, b, c);
   const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
   if (d1 <= 0 && d2 <= 0) return a;  // vertex region a
   const glm::dvec3 bp = p - b;
@@ -23,21 +47,7 @@ glm::dvec3 closestPointOnTriangle(const glm::dvec3& p, const glm::dvec3& a, cons
   if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
     return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));  // edge bc
   const double sum = va + vb + vc;
-  if (!(sum > 0)) {
-    // Degenerate (collinear corners) and not caught above: the nearest of the three edges.
-    auto onSegment = [&](const glm::dvec3& s, const glm::dvec3& e) {
-      const glm::dvec3 se = e - s;
-      const double l2 = glm::dot(se, se);
-      const double t = l2 > 0 ? glm::clamp(glm::dot(p - s, se) / l2, 0.0, 1.0) : 0.0;
-      return s + se * t;
-    };
-    glm::dvec3 best = onSegment(a, b);
-    for (const glm::dvec3& q : {onSegment(b, c), onSegment(c, a)})
-      if (glm::dot(p - q, p - q) < glm::dot(p - best, p - best)) best = q;
-    return best;
-  }
-  const double v = vb / sum, w = vc / sum;
-  return a + ab * v + ac * w;  // inside the face
+  return a + ab * (vb / sum) + ac * (vc / sum);  // inside the face
 }
 
 }  // namespace tetspray::quality

@@ -31,14 +31,19 @@ Reference reference(const TetMesh& input) {
   return r;
 }
 
-LevelQuality measureLevel(const Reference& ref, const TetMesh& level,
-                          const DistanceOptions& options) {
+// Counts and volume of a level.
+LevelQuality levelCounts(const Reference& ref, const TetMesh& level, const Surface& boundary) {
   LevelQuality q;
   q.vertices = level.vertexCount();
   q.tets = level.tetCount();
-  const Surface s = boundarySurface(level);
-  q.boundaryTriangles = s.tris.size();
+  q.boundaryTriangles = boundary.tris.size();
   q.volumeDifference = 100 * std::fabs(meshVolume(level) - ref.volume) / ref.volume;
+  return q;
+}
+
+// The distances between the level's boundary and the input's.
+void measureDistances(const Reference& ref, const Surface& s, const DistanceOptions& options,
+                      LevelQuality& q) {
   if (s.tris.empty()) throw std::runtime_error("a level of the stream has no boundary");
   const TriangleBvh bvh(s);
   const SurfaceDistance d = surfaceDistance(s, bvh, ref.surface, *ref.bvh, options);
@@ -50,18 +55,65 @@ LevelQuality measureLevel(const Reference& ref, const TetMesh& level,
   q.hausdorffBound = std::max(d.ab.bound, d.ba.bound) * toPercent;
   q.queries = d.ab.queries + d.ba.queries;
   q.splits = d.ab.splits + d.ba.splits;
-  return q;
 }
+
+// Levels whose splits are all inside keep the previous level's boundary: its distances are reused.
+class Measurer {
+ public:
+  Measurer(const Reference& ref, const DistanceOptions& options) : ref_(ref), options_(options) {}
+
+  LevelQuality measure(const TetMesh& level) {
+    const Surface s = boundarySurface(level);
+    LevelQuality q = levelCounts(ref_, level, s);
+    std::vector<std::array<double, 9>> key = canonicalTriangles(s);
+    if (havePrevious_ && key == previousKey_) {
+      copyDistances(previous_, q);
+    } else {
+      measureDistances(ref_, s, options_, q);
+      previousKey_ = std::move(key);
+    }
+    previous_ = q;
+    havePrevious_ = true;
+    return q;
+  }
+
+ private:
+  static void copyDistances(const LevelQuality& from, LevelQuality& to) {
+    to.hausdorff = from.hausdorff;
+    to.rms = from.rms;
+    to.toInput = from.toInput;
+    to.fromInput = from.fromInput;
+    to.hausdorffBound = from.hausdorffBound;
+    to.queries = to.splits = 0;
+  }
+
+  const Reference& ref_;
+  const DistanceOptions& options_;
+  bool havePrevious_ = false;
+  std::vector<std::array<double, 9>> previousKey_;
+  LevelQuality previous_;
+};
 
 void checkDecoder(const Decoder& d) {
   if (d.status() == DecodeStatus::Error)
     throw std::runtime_error("the stream does not decode: " + d.errorMessage());
 }
 
+// Decodes the whole stream first (it is fast), so that a bad one fails before any measuring.
+void checkWholeStream(const std::string& stream) {
+  Decoder d;
+  d.append(reinterpret_cast<const uint8_t*>(stream.data()), stream.size());
+  checkDecoder(d);
+  if (d.status() != DecodeStatus::Complete)
+    throw std::runtime_error("the stream is cut short (" + std::to_string(d.levelCount()) +
+                             " complete levels)");
+}
+
 }  // namespace
 
 RateDistortion rateDistortion(const TetMesh& input, const std::string& stream,
                               const QualityOptions& options) {
+  checkWholeStream(stream);
   const Reference ref = reference(input);
   RateDistortion rd;
   rd.streamBytes = stream.size();
@@ -70,6 +122,7 @@ RateDistortion rateDistortion(const TetMesh& input, const std::string& stream,
   rd.inputVertices = input.vertexCount();
   rd.inputTets = input.tetCount();
   rd.inputBoundaryTriangles = ref.surface.tris.size();
+  Measurer measurer(ref, options.distance);
   Decoder d;
   const uint8_t* bytes = reinterpret_cast<const uint8_t*>(stream.data());
   for (size_t fed = 0; fed < stream.size(); ++fed) {
@@ -77,7 +130,7 @@ RateDistortion rateDistortion(const TetMesh& input, const std::string& stream,
     d.append(bytes + fed, 1);
     checkDecoder(d);
     if (d.levelCount() == before) continue;
-    LevelQuality q = measureLevel(ref, d.toMesh(), options.distance);
+    LevelQuality q = measurer.measure(d.toMesh());
     q.level = d.levelCount() - 1;
     q.bytes = fed + 1;
     q.streamPercent = 100.0 * double(q.bytes) / double(stream.size());

@@ -25,8 +25,8 @@ struct LevelQuality {
   double toInput = 0, fromInput = 0;  // one-sided Hausdorff: level -> input, input -> level
   double hausdorffBound = 0;          // the true Hausdorff distance is at most this
   double volumeDifference = 0;        // |V_level - V_input| / V_input, in %
-  uint64_t queries = 0;               // distance queries of both directions
-  uint64_t splits = 0;                // patches split by the refinement, both directions
+  uint64_t queries = 0;  // distance queries of both directions (0: the previous level's boundary)
+  uint64_t splits = 0;   // patches split by the refinement, both directions
 };
 
 struct RateDistortion {

@@ -151,12 +151,13 @@ void refineWorst(const Surface& from, const TriangleBvh& to, const RefineOptions
   if (from.tris.empty()) return;
   PatchHeap heap = initialPatches(from, to.surface(), d);
   const double extent = extentOf(from);
-  // Patches below a millionth of the extent are not split; bounds below a billionth of it are
-  // as good as 0 (identical surfaces).
-  Refiner r(to, d, 1e-6 * extent);
-  const uint64_t budget =
-      d.queries + std::max(options.minBudget, uint64_t(options.budget * double(d.queries)));
-  while (!heap.empty() && heap.top().bound > d.max * (1 + options.tolerance) + 1e-9 * extent &&
+  // Below the absolute tolerance, a fraction of the extent, patches are not split and bounds are
+  // as good as the max (this also ends the search between identical surfaces).
+  const double absolute = options.absoluteTolerance * extent;
+  Refiner r(to, d, absolute);
+  const uint64_t budget = d.queries + uint64_t(options.budget * double(d.queries)) +
+                          options.perTriangle * from.tris.size();
+  while (!heap.empty() && heap.top().bound > d.max * (1 + options.tolerance) + absolute &&
          d.queries < budget) {
     const Patch p = heap.top();
     heap.pop();

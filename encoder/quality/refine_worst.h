@@ -3,7 +3,7 @@
 // its corners and centroid and which triangles of the other surface are nearest to them, which
 // bounds the distance of every point of the patch (see boundOf in refine_worst.cpp). The patch
 // with the largest bound is split in four at its edge midpoints and the new points measured, until
-// no patch's bound exceeds the largest distance found by more than `tolerance` of it (the maximum
+// no patch's bound exceeds the largest distance found by more than the tolerance (the maximum
 // can no longer grow: it is then the true one-sided Hausdorff distance within the tolerance), or
 // the query budget is spent. Sampling alone only ever finds a lower bound; this finds the maxima
 // inside triangles and on their edges that vertex, centroid and random samples miss.
@@ -19,10 +19,13 @@
 namespace tetspray::quality {
 
 struct RefineOptions {
-  double tolerance = 1e-3;  // relative: stop when no patch can hold a distance above max * (1 + it)
-  // Refinement queries: at most this many per query made before it, and at least minBudget.
+  // Stop when no patch can hold a distance above max * (1 + tolerance) + absoluteTolerance * the
+  // extent of the sampled surface's bounding box.
+  double tolerance = 1e-3;
+  double absoluteTolerance = 1e-7;
+  // Refinement queries: at most `budget` per query made before it plus `perTriangle` per triangle.
   double budget = 1.0;
-  uint64_t minBudget = 200000;
+  uint64_t perTriangle = 100;
 };
 
 // What has been measured on `from`: the distance of every vertex that a triangle uses (others

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace tetspray::quality {
 
@@ -26,6 +27,23 @@ Surface boundarySurface(const TetMesh& mesh) {
   for (const Vec3& p : mesh.positions) s.points.push_back(vec(p));
   s.tris = boundaryTriangles(mesh);
   return s;
+}
+
+std::vector<std::array<double, 9>> canonicalTriangles(const Surface& s) {
+  std::vector<std::array<double, 9>> out(s.tris.size());
+  for (size_t t = 0; t < s.tris.size(); ++t) {
+    const Tri& tri = s.tris[t];
+    auto less = [&](uint32_t a, uint32_t b) {
+      const glm::dvec3 &p = s.points[a], &q = s.points[b];
+      return std::tie(p.x, p.y, p.z) < std::tie(q.x, q.y, q.z);
+    };
+    const int first =
+        less(tri[1], tri[0]) ? (less(tri[2], tri[1]) ? 2 : 1) : (less(tri[2], tri[0]) ? 2 : 0);
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) out[t][3 * k + c] = s.points[tri[(first + k) % 3]][c];
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 double bboxDiagonal(const TetMesh& mesh) {

@@ -3,6 +3,7 @@
 // input can be held side by side.
 #pragma once
 
+#include <array>
 #include <glm/glm.hpp>
 #include <vector>
 
@@ -21,6 +22,11 @@ struct Surface {
 
 // The boundary triangles of `mesh` (tetspray::boundaryTriangles) over all of its positions.
 Surface boundarySurface(const TetMesh& mesh);
+
+// The triangles as their corners' coordinates, each rotated to start at its smallest corner (in
+// lexicographic order; orientation kept), sorted: equal for two surfaces exactly when they hold
+// the same oriented triangles, whatever the vertex numbering and triangle order.
+std::vector<std::array<double, 9>> canonicalTriangles(const Surface& s);
 
 // Length of the diagonal of the axis-aligned bounding box of the mesh's positions.
 double bboxDiagonal(const TetMesh& mesh);

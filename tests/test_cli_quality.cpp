@@ -1,0 +1,196 @@
+// `tetspray quality` end to end: a tetgen mesh encoded by `tetspray encode`, one line per level in
+// the table and in the --json output, the byte counts against the stream's chunks, the final
+// level within the quantization error, --plot (a PNG, or a clear error without gnuplot), --help
+// and bad options.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "decoder/format.h"
+#include "encoder/quality/surface.h"
+#include "encoder/quantize.h"
+#include "tests/codec_test_util.h"
+#include "tests/test_util.h"
+
+using namespace tetspray;
+using namespace tetspray::test;
+
+namespace {
+
+std::string q(const std::string& s) {
+  return shellQuote(s);
+}
+
+struct Encoded {
+  std::string mesh, spray;
+};
+
+// A Delaunay mesh of 150 random points, encoded with the default options once for all tests.
+class CliQuality : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    e_.mesh = tetgenRandomPoints(dir_->file("pts"), 150, 17) + ".node";
+    e_.spray = dir_->file("m.spray");
+    const CliRun r = runCli("encode " + q(e_.mesh) + " " + q(e_.spray) + " --quiet");
+    ASSERT_EQ(r.code, 0) << r.all;
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static TempDir* dir_;
+  static Encoded e_;
+};
+TempDir* CliQuality::dir_ = nullptr;
+Encoded CliQuality::e_;
+
+Json parsed(const CliRun& r) {
+  try {
+    return parseJson(r.out);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not JSON (" << e.what() << "): " << r.out;
+    return {};
+  }
+}
+
+// The largest distance between an input vertex and its place on the encoder's grid.
+double quantizationError(const TetMesh& m, unsigned bits) {
+  const Quantization qz = quantizePositions(m, bits);
+  double worst = 0;
+  for (size_t v = 0; v < m.vertexCount(); ++v) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double x = format::dequantize(uint32_t(qz.q[v][k]), qz.lo[k], qz.hi[k], bits);
+      d2 += (x - m.positions[v][k]) * (x - m.positions[v][k]);
+    }
+    worst = std::max(worst, std::sqrt(d2));
+  }
+  return worst;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+}  // namespace
+
+TEST_F(CliQuality, JsonLevels) {
+  const Encoded& e = e_;
+  const TetMesh input = readMeshOrFail(e.mesh);
+  const std::string stream = readText(e.spray);
+  const CliRun r = runCli("quality " + q(e.mesh) + " " + q(e.spray) + " --json --samples 5000");
+  ASSERT_EQ(r.code, 0) << r.all;
+  const Json j = parsed(r);
+  ASSERT_TRUE(j.has("levels")) << r.out;
+  const std::vector<Json>& levels = j["levels"].items;
+  const Framing f = parseFraming(stream);
+  // One chunk per level (the base, then the LOD chunks): each level needs the bytes up to the end
+  // of its chunk.
+  ASSERT_EQ(levels.size(), f.chunks.size());
+  EXPECT_EQ(uint64_t(j["stream_bytes"].num), stream.size());
+  EXPECT_EQ(uint64_t(j["input_vertices"].num), input.vertexCount());
+  for (size_t i = 0; i < levels.size(); ++i) {
+    const Json& l = levels[i];
+    SCOPED_TRACE("level " + std::to_string(i));
+    EXPECT_EQ(uint64_t(l["level"].num), i);
+    EXPECT_EQ(uint64_t(l["bytes"].num), f.chunks[i].end());
+    EXPECT_NEAR(l["stream_percent"].num, 100.0 * double(f.chunks[i].end()) / stream.size(), 1e-4);
+    EXPECT_GE(l["hausdorff_percent"].num, l["rms_percent"].num);
+    EXPECT_GE(l["hausdorff_bound_percent"].num, l["hausdorff_percent"].num);
+    EXPECT_NEAR(
+        l["hausdorff_percent"].num,
+        std::max(l["hausdorff_to_input_percent"].num, l["hausdorff_from_input_percent"].num), 1e-9);
+    EXPECT_GE(l["volume_difference_percent"].num, 0);
+    if (i > 0) {
+      EXPECT_GT(l["vertices"].num, levels[i - 1]["vertices"].num);
+    }
+  }
+  const Json& last = levels.back();
+  EXPECT_EQ(uint64_t(last["vertices"].num), input.vertexCount());
+  EXPECT_EQ(uint64_t(last["tets"].num), input.tetCount());
+  EXPECT_NEAR(last["stream_percent"].num, 100, 1e-9);
+  // The last level has the input's boundary on the grid: no farther than the largest vertex move.
+  const double diagonal = quality::bboxDiagonal(input);
+  EXPECT_NEAR(j["diagonal"].num, diagonal, 1e-5 * diagonal);
+  const double error = quantizationError(input, 16);
+  EXPECT_LE(last["hausdorff_percent"].num * diagonal / 100, error * (1 + 1e-5));
+  EXPECT_GT(last["hausdorff_percent"].num, 0);
+  EXPECT_LT(last["volume_difference_percent"].num, 0.01);
+  EXPECT_NEAR(j["first_level_percent"].num, levels[0]["stream_percent"].num, 1e-9);
+  // The JSON has one line per level.
+  size_t levelLines = 0;
+  for (const std::string& line : lines(r.out)) levelLines += line.rfind("{\"level\": ", 0) == 0;
+  EXPECT_EQ(levelLines, levels.size()) << r.out;
+}
+
+TEST_F(CliQuality, TableOneLinePerLevel) {
+  const Encoded& e = e_;
+  const size_t chunks = parseFraming(readText(e.spray)).chunks.size();
+  const CliRun r = runCli("quality " + q(e.mesh) + " " + q(e.spray) + " --samples 2000");
+  ASSERT_EQ(r.code, 0) << r.all;
+  size_t rows = 0;
+  for (const std::string& line : lines(r.out)) {
+    std::istringstream in(line);
+    unsigned level = 0;
+    if (in >> level) {
+      EXPECT_EQ(level, rows) << line;
+      ++rows;
+    }
+  }
+  EXPECT_EQ(rows, chunks) << r.out;
+  EXPECT_NE(r.out.find("first level: at"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Hausdorff <= 1 %"), std::string::npos) << r.out;
+  EXPECT_NE(r.all.find("tetspray: level 0 of"), std::string::npos) << "no progress: " << r.all;
+  const CliRun quiet =
+      runCli("quality " + q(e.mesh) + " " + q(e.spray) + " --samples 2000 --quiet");
+  EXPECT_EQ(quiet.all, quiet.out) << "--quiet still wrote to stderr";
+}
+
+TEST_F(CliQuality, Plot) {
+  const Encoded& e = e_;
+  TempDir dir;
+  const std::string png = dir.file("rd.png");
+  const std::string args =
+      "quality " + q(e.mesh) + " " + q(e.spray) + " --samples 2000 --plot " + q(png) + " --quiet";
+  // Without gnuplot on PATH: a clear error, and no file.
+  const CliRun none = runCli(args, "PATH=" + q(dir.file("empty")) + " ");
+  EXPECT_EQ(none.code, 1) << none.all;
+  EXPECT_NE(none.all.find("gnuplot-nox"), std::string::npos) << none.all;
+  EXPECT_FALSE(std::filesystem::exists(png));
+  if (runCommand("command -v gnuplot > /dev/null") != 0)
+    TETSPRAY_SKIP("gnuplot is not installed (scripts/setup installs gnuplot-nox)");
+  const CliRun r = runCli(args);
+  ASSERT_EQ(r.code, 0) << r.all;
+  const std::string bytes = readText(png);
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_TRUE(tempFilesIn(dir.path()).empty());
+}
+
+TEST_F(CliQuality, HelpAndBadUsage) {
+  const CliRun help = runCli("quality --help");
+  EXPECT_EQ(help.code, 0);
+  for (const char* opt : {"--plot", "--samples", "--json", "--quiet", "Hausdorff"})
+    EXPECT_NE(help.out.find(opt), std::string::npos) << opt;
+  EXPECT_NE(runCli("--help").out.find("quality"), std::string::npos);
+  TempDir dir;
+  const Encoded& e = e_;
+  EXPECT_EQ(runCli("quality " + q(e.mesh)).code, 2);
+  EXPECT_EQ(runCli("quality " + q(e.mesh) + " " + q(e.spray) + " --samples x").code, 2);
+  EXPECT_EQ(runCli("quality " + q(e.mesh) + " " + q(e.spray) + " --samples -1").code, 2);
+  // A stream cut short and a missing file are errors that name the file.
+  const std::string stream = readText(e.spray);
+  writeText(dir.file("cut.spray"), stream.substr(0, stream.size() / 2));
+  const CliRun cut = runCli("quality " + q(e.mesh) + " " + q(dir.file("cut.spray")) + " --quiet");
+  EXPECT_EQ(cut.code, 1);
+  EXPECT_NE(cut.all.find("cut.spray"), std::string::npos) << cut.all;
+  EXPECT_EQ(runCli("quality " + q(e.mesh) + " " + q(dir.file("none.spray"))).code, 1);
+}
