@@ -109,6 +109,10 @@ option(TETSPRAY_BENCH "Build the codec benchmark (bench/run runs it)" ON)
 if(TETSPRAY_BENCH)
   add_executable(bench_codec ${PROJECT_SOURCE_DIR}/bench/bench_codec.cpp)
   target_link_libraries(bench_codec PRIVATE tetspray_encoder)
+  # The rate-distortion benchmark on the shared meshes (bench/run runs it; not in scripts/test).
+  add_executable(bench_quality ${PROJECT_SOURCE_DIR}/bench/bench_quality.cpp)
+  target_link_libraries(bench_quality PRIVATE tetspray_encoder)
+  target_compile_definitions(bench_quality PRIVATE TETSPRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # tests/tools/lod_hashes: the native reference of the WebAssembly decoder's tests (tests/js) and
