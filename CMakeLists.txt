@@ -72,7 +72,7 @@ find_package(ZLIB REQUIRED)
 find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
 file(GLOB TETSPRAY_ENCODER_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/encoder/*.cpp ${PROJECT_SOURCE_DIR}/encoder/io/*.cpp
-     ${PROJECT_SOURCE_DIR}/encoder/stages/*.cpp)
+     ${PROJECT_SOURCE_DIR}/encoder/stages/*.cpp ${PROJECT_SOURCE_DIR}/encoder/quality/*.cpp)
 add_library(tetspray_encoder STATIC ${TETSPRAY_ENCODER_SOURCES})
 target_include_directories(tetspray_encoder PUBLIC ${PROJECT_SOURCE_DIR} ${GLM_INCLUDE_DIR})
 target_link_libraries(tetspray_encoder PUBLIC tetspray_decoder ZLIB::ZLIB)
@@ -117,6 +117,10 @@ if(TETSPRAY_BENCH)
     TETSPRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TETSPRAY_DECODE_TIME="$<TARGET_FILE:decode_time>")
   add_dependencies(bench_codec decode_time)
+  # The rate-distortion benchmark on the shared meshes (bench/run runs it; not in scripts/test).
+  add_executable(bench_quality ${PROJECT_SOURCE_DIR}/bench/bench_quality.cpp)
+  target_link_libraries(bench_quality PRIVATE tetspray_encoder)
+  target_compile_definitions(bench_quality PRIVATE TETSPRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # tests/tools/lod_hashes: the native reference of the WebAssembly decoder's tests (tests/js) and

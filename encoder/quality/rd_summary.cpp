@@ -1,0 +1,39 @@
+#include "encoder/quality/rd_summary.h"
+
+#include <algorithm>
+
+namespace tetspray::quality {
+
+namespace {
+
+Threshold firstWithin(const RateDistortion& rd, double percent) {
+  Threshold t;
+  t.hausdorffPercent = percent;
+  for (const LevelQuality& q : rd.levels)
+    if (q.hausdorff <= percent) {
+      t.reached = true;
+      t.level = q.level;
+      t.streamPercent = q.streamPercent;
+      break;
+    }
+  return t;
+}
+
+}  // namespace
+
+RdSummary summarize(const RateDistortion& rd) {
+  RdSummary s;
+  if (rd.levels.empty()) return s;
+  s.firstLevelPercent = rd.levels.front().streamPercent;
+  s.within1 = firstWithin(rd, 1.0);
+  s.within05 = firstWithin(rd, 0.5);
+  for (size_t i = 0; i < rd.levels.size(); ++i) {
+    const LevelQuality& q = rd.levels[i];
+    if (q.hausdorff > 0)
+      s.worstGap = std::max(s.worstGap, (q.hausdorffBound - q.hausdorff) / q.hausdorff);
+    if (i > 0 && q.hausdorff > rd.levels[i - 1].hausdorffBound) s.rises.push_back(q.level);
+  }
+  return s;
+}
+
+}  // namespace tetspray::quality
