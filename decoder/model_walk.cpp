@@ -140,9 +140,17 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
       return orient3dExact(q[link.verts[tri[0]]], q[link.verts[tri[1]]], q[link.verts[tri[2]]],
                            g->created) < 0;
     };
-    std::vector<uint32_t>& beyond = link.stack;  // fan vertices past a bad triangle
-    beyond.clear();
-    if (walk.verts.size() >= 2) {
+    auto impossible = [&](uint32_t y) {
+      if (orient3dExact(g->created, q[link.verts[y]], px, pv) <= 0) return true;
+      const uint32_t t = link.triangleWith(x, y);
+      return t != kNone && !relabels(t);
+    };
+    out.erase(std::remove_if(out.begin(), out.end(), impossible), out.end());
+    // The fan test only when it could still choose between candidates (it never drops the true
+    // one, so a list of one stays as it is).
+    if (out.size() >= 2 && walk.verts.size() >= 2) {
+      std::vector<uint32_t>& beyond = link.stack;  // fan vertices past a bad triangle
+      beyond.clear();
       const uint32_t prev = walk.verts[walk.verts.size() - 2];
       bool bad = false;
       uint32_t y = prev;
@@ -154,18 +162,14 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
         if (y == prev || y == kNone) break;
         if (bad) beyond.push_back(y);
       }
+      std::vector<uint32_t>& excluded = link.turnPos;  // all kNone between uses
+      if (excluded.size() != link.size()) excluded.assign(link.size(), kNone);
+      for (uint32_t z : beyond) excluded[z] = 0;
+      out.erase(std::remove_if(out.begin(), out.end(),
+                               [&](uint32_t z) { return excluded[z] != kNone; }),
+                out.end());
+      for (uint32_t z : beyond) excluded[z] = kNone;
     }
-    std::vector<uint32_t>& excluded = link.turnPos;  // all kNone between uses
-    if (excluded.size() != link.size()) excluded.assign(link.size(), kNone);
-    for (uint32_t y : beyond) excluded[y] = 0;
-    auto impossible = [&](uint32_t y) {
-      if (excluded[y] != kNone) return true;
-      if (orient3dExact(g->created, q[link.verts[y]], px, pv) <= 0) return true;
-      const uint32_t t = link.triangleWith(x, y);
-      return t != kNone && !relabels(t);
-    };
-    out.erase(std::remove_if(out.begin(), out.end(), impossible), out.end());
-    for (uint32_t y : beyond) excluded[y] = kNone;
     rankByRing(link, *g, out, scratch);
     return;
   }

@@ -342,8 +342,9 @@ void checkFlip(const TestStream& t, const std::vector<Region>& reg, size_t bit, 
       // In walk-first and paper streams geometry never steers connectivity; in geometry-first
       // streams the positions order the walk candidates, so a damaged position may decode to
       // another walk. Either way moved vertices must still leave every tet positive.
-      if (!t.geometryFirst)
+      if (!t.geometryFirst) {
         EXPECT_TRUE(o.last.tets == ref.tets) << what << ": a geometry bit changed the connectivity";
+      }
       tallyIfInvalid(o.last, r, what, tally);
       break;
     case Region::Fields:
