@@ -113,6 +113,7 @@ void rankStart(const Link& link, bool open, const WalkGeometry* g, std::vector<u
   WalkCoding coding;
   coding.openStartOnBorder = true;
   startChoices(link, open, coding, out);
+  if (g) link.relabelMemo.assign(link.tris.size(), 0);  // a new walk: nothing asked yet
   if (g)
     rankByRing(link, *g, out, link.scores);
   else
@@ -135,10 +136,18 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
     // step, the triangles left of x are the fan met turning left from the edge the walk came in
     // by, up to the edge it leaves by; so once that fan meets a triangle that could not be
     // relabelled, every vertex after it in the fan is impossible.
+    // The new vertex is fixed for the whole walk, so each triangle's answer is kept
+    // (relabelMemo: 0 not asked yet, 1 relabels, 2 does not; reset by rankStart).
+    std::vector<uint8_t>& memo = link.relabelMemo;
     auto relabels = [&](uint32_t t) {
-      const auto& tri = link.tris[t];
-      return orient3dExact(q[link.verts[tri[0]]], q[link.verts[tri[1]]], q[link.verts[tri[2]]],
-                           g->created) < 0;
+      if (!memo[t]) {
+        const auto& tri = link.tris[t];
+        memo[t] = orient3dExact(q[link.verts[tri[0]]], q[link.verts[tri[1]]],
+                                q[link.verts[tri[2]]], g->created) < 0
+                      ? 1
+                      : 2;
+      }
+      return memo[t] == 1;
     };
     auto impossible = [&](uint32_t y) {
       if (orient3dExact(g->created, q[link.verts[y]], px, pv) <= 0) return true;

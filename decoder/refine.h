@@ -82,6 +82,7 @@ struct Link {
   mutable std::vector<uint32_t> walkPos, stack, choices;
   mutable std::vector<uint64_t> scores;   // candidate ranking (decoder/model_walk.cpp)
   mutable std::vector<uint32_t> turnPos;  // all kNone between uses (decoder/model_walk.cpp)
+  mutable std::vector<uint8_t> relabelMemo;  // per triangle, during one geometry-first walk
   mutable std::vector<uint8_t> side;
 };
 
