@@ -32,6 +32,19 @@ function feed(d, bytes, seed) {
   return ok;
 }
 
+// Bytes 34..35 of a header (docs/FORMAT.md §3, the header check: CRC-16/CCITT-FALSE with those
+// two bytes taken as 0), after a test changed other header bytes on purpose.
+function resealHeader(bytes) {
+  const length = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength).getUint32(8, true);
+  let crc = 0xffff;
+  for (let i = 0; i < length; ++i) {
+    crc ^= (i === 34 || i === 35 ? 0 : bytes[i]) << 8;
+    for (let k = 0; k < 8; ++k) crc = crc & 0x8000 ? ((crc << 1) ^ 0x1021) & 0xffff : (crc << 1) & 0xffff;
+  }
+  bytes[34] = crc & 0xff;
+  bytes[35] = crc >> 8;
+}
+
 describe('broken streams', { skip }, () => {
   let fixtures;
   let tetspray;
@@ -77,8 +90,9 @@ describe('broken streams', { skip }, () => {
     const f = fixtures[0];
     const cases = [
       { change: (b) => (b[0] = 0x41), code: 1, message: /bad magic/ },
-      { change: (b) => (b[4] = 2), code: 2, message: /version 2 is not supported/ },
-      { change: (b) => (b[5] = 1), code: 2, message: /version 257/ },
+      { change: (b) => (b[4] = 1), code: 2, message: /version 1 is not supported/ },
+      { change: (b) => (b[4] = 3), code: 2, message: /version 3 is not supported/ },
+      { change: (b) => (b[5] = 1), code: 2, message: /version 258/ },
       { change: (b) => (b[8] = 3), code: 3, message: /header length/ },
     ];
     for (const c of cases) {
@@ -165,6 +179,7 @@ describe('broken streams', { skip }, () => {
     const big = f.bytes.slice();
     view(big).setBigUint64(12, 1n << 40n, true);
     view(big).setUint32(24, 0x7fffffff, true);
+    resealHeader(big);
     const d = await tetspray.createDecoder();
     assert.equal(d.append(big), false);
     assert.equal(d.streamBytes, 2 ** 40, 'the declared length, above 2^32, is read exactly');
@@ -178,12 +193,14 @@ describe('broken streams', { skip }, () => {
     d.dispose();
     const long = f.bytes.slice();
     view(long).setBigUint64(12, 1n << 40n, true);
+    resealHeader(long);
     const e = await tetspray.createDecoder();
     assert.equal(e.append(long), false);
     assert.equal(e.error, `stream byte ${f.bytes.length}: the stream ends before its declared length ${2 ** 40}`);
     e.dispose();
     const small = f.bytes.slice();
     view(small).setBigUint64(12, 90n, true);
+    resealHeader(small);
     const g = await tetspray.createDecoder();
     assert.equal(g.append(small), false);
     assert.match(g.error, /tets cannot fit in a stream of 90 bytes|runs past the declared stream length/);
@@ -206,6 +223,7 @@ describe('broken streams', { skip }, () => {
           const what = `chunk at byte ${at} of length ${length} in a stream declared ${declared} bytes long`;
           const bad = f.bytes.slice();
           view(bad).setBigUint64(12, declared, true);
+          resealHeader(bad);
           view(bad).setUint32(at, length, true);
           const native = nativeHashes(bad, { dir });
           const d = await tetspray.createDecoder();

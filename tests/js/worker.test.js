@@ -67,7 +67,10 @@ function multiMegabyteStream() {
     if (line.trim().startsWith('#') || t.length !== 4) continue;
     const [x, y, z] = t.slice(1).map(Number);
     const values = [];
-    for (let i = 0; i < fields; ++i) values.push((x * i).toFixed(4), (y - i).toFixed(4), (z * z + i).toFixed(4));
+    // Noise, not smooth functions: stream version 2 predicts smooth fields from the neighbours'
+    // values and would shrink them below the size this test needs.
+    const noise = (a) => (Math.abs(Math.sin(a) * 43758.5453) % 1).toFixed(4);
+    for (let i = 0; i < fields; ++i) values.push(noise(x * 12.9898 + i), noise(y * 78.233 + i), noise(z * 37.719 + i));
     out.push([...t, ...values].join(' '));
   }
   writeFileSync(path.join(dir, 'fields.node'), `${out.join('\n')}\n`);
