@@ -13,6 +13,18 @@ int TetMesh::findField(const std::string& name) const {
   return -1;
 }
 
+int TetMesh::findCellField(const std::string& name) const {
+  for (size_t i = 0; i < cellFields.size(); ++i)
+    if (cellFields[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int TetMesh::findRegions(const std::string& name) const {
+  for (size_t i = 0; i < regions.size(); ++i)
+    if (regions[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
 double signedVolume6(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double bx = b[0] - a[0], by = b[1] - a[1], bz = b[2] - a[2];
   const double cx = c[0] - a[0], cy = c[1] - a[1], cz = c[2] - a[2];
@@ -68,6 +80,8 @@ const char* problemName(Problem p) {
       return "non-finite coordinate";
     case Problem::FieldSizeMismatch:
       return "field size mismatch";
+    case Problem::CellDataSizeMismatch:
+      return "cell data size mismatch";
   }
   return "unknown problem";
 }
@@ -170,6 +184,21 @@ ValidationReport validate(const TetMesh& mesh, size_t maxFindings) {
       add(Problem::FieldSizeMismatch, i,
           "field '" + f.name + "': " + std::to_string(f.values.size()) + " values for " +
               std::to_string(nv) + " vertices of " + std::to_string(f.components) + " components");
+  }
+  const size_t nt = mesh.tetCount();
+  for (size_t i = 0; i < mesh.cellFields.size(); ++i) {
+    const Field& f = mesh.cellFields[i];
+    if (f.components < 1 || f.values.size() != static_cast<uint64_t>(f.components) * nt)
+      add(Problem::CellDataSizeMismatch, i,
+          "cell field '" + f.name + "': " + std::to_string(f.values.size()) + " values for " +
+              std::to_string(nt) + " tets of " + std::to_string(f.components) + " components");
+  }
+  for (size_t i = 0; i < mesh.regions.size(); ++i) {
+    const CellLabels& r = mesh.regions[i];
+    if (r.labels.size() != nt)
+      add(Problem::CellDataSizeMismatch, i,
+          "region set '" + r.name + "': " + std::to_string(r.labels.size()) + " labels for " +
+              std::to_string(nt) + " tets");
   }
 
   std::vector<char> referenced(nv, 0);

@@ -1,4 +1,5 @@
-// tetspray mesh model: positions, positively oriented tetrahedra and named per-vertex fields.
+// tetspray mesh model: positions, positively oriented tetrahedra, named per-vertex fields, and
+// per-tet data (integer region labels and float cell fields).
 //
 // This header is part of the dependency-free decoder core (standard library only, no exceptions),
 // so the same code compiles natively and to WebAssembly. Readers in encoder/ build a TetMesh;
@@ -18,28 +19,45 @@ using Tet = std::array<uint32_t, 4>;
 using Tri = std::array<uint32_t, 3>;
 using Edge = std::array<uint32_t, 2>;
 
-// A per-vertex field: `components` floats per vertex (1 = scalar, 3 = vector), vertex-major.
+// A field: `components` floats (1 = scalar, 3 = vector) per vertex (TetMesh::fields) or per tet
+// (TetMesh::cellFields), vertex- or tet-major.
 struct Field {
   std::string name;
   int components = 1;
-  std::vector<float> values;  // size() == components * vertex count
+  std::vector<float> values;  // size() == components * vertex count (or tet count)
 
   bool operator==(const Field& o) const {
     return name == o.name && components == o.components && values == o.values;
   }
 };
 
+// A set of integer labels, one per tet: material ids, subdomains, physical groups. Kept apart
+// from float cell fields because labels are categories (compared, never interpolated) and
+// int32 ids above 2^24 would not survive a float.
+struct CellLabels {
+  std::string name;
+  std::vector<int32_t> labels;  // size() == tet count
+
+  bool operator==(const CellLabels& o) const { return name == o.name && labels == o.labels; }
+};
+
 struct TetMesh {
   std::vector<Vec3> positions;
   std::vector<Tet> tets;  // positively oriented: orient3d(a, b, c, d) > 0, see signedVolume6()
   std::vector<Field> fields;
+  // Per-tet data, one entry (or `components` values) per tet, in tet order.
+  std::vector<Field> cellFields;
+  std::vector<CellLabels> regions;
 
   size_t vertexCount() const { return positions.size(); }
   size_t tetCount() const { return tets.size(); }
-  // Index of the field named `name`, or -1.
+  // Index of the field / cell field / region set named `name`, or -1.
   int findField(const std::string& name) const;
+  int findCellField(const std::string& name) const;
+  int findRegions(const std::string& name) const;
   bool operator==(const TetMesh& o) const {
-    return positions == o.positions && tets == o.tets && fields == o.fields;
+    return positions == o.positions && tets == o.tets && fields == o.fields &&
+           cellFields == o.cellFields && regions == o.regions;
   }
 };
 
@@ -63,6 +81,9 @@ enum class Problem {
   UnreferencedVertex,   // a vertex in no tet
   NonFiniteCoordinate,  // NaN or infinite coordinate
   FieldSizeMismatch,    // a field whose value count is not components * vertexCount()
+  // A cell field or region set whose value count is not (components *) tetCount(); `where` is
+  // its index in cellFields or regions.
+  CellDataSizeMismatch,
 };
 const char* problemName(Problem p);
 
@@ -73,8 +94,8 @@ struct Finding {
 };
 
 struct ValidationReport {
-  std::vector<Finding> findings;     // at most `maxFindings` per problem kind are kept verbatim
-  std::array<uint64_t, 9> counts{};  // total count per Problem
+  std::vector<Finding> findings;      // at most `maxFindings` per problem kind are kept verbatim
+  std::array<uint64_t, 10> counts{};  // total count per Problem
   uint64_t count(Problem p) const { return counts[static_cast<size_t>(p)]; }
   bool ok() const;  // no findings at all
 };
@@ -85,6 +106,7 @@ ValidationReport validate(const TetMesh& mesh, size_t maxFindings = 20);
 
 // ---- Repairs (readers apply them and count them) ----------------------------------------------
 
+// Neither repair reorders or drops tets, so per-tet data needs no update.
 // Swaps two indices of every negatively oriented tet; returns how many were swapped.
 size_t fixOrientation(TetMesh& mesh);
 // Drops vertices that no tet references, renumbering tets and fields consistently (order kept).

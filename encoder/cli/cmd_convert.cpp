@@ -12,9 +12,10 @@ const char* kConvertHelp =
     "Reads IN in any readable format and writes OUT as .vtu (opens in ParaView) or TetGen\n"
     "(.node + .ele; name either, or the stem). The output appears only once complete.\n"
     "Readers fix negatively oriented tets and drop unreferenced vertices before writing.\n"
+    ".vtu keeps per-tet data (cell fields, region labels); TetGen keeps the first region set.\n"
     "\n"
-    "  --json    print {input, output, vertices, tets, fields, flipped_tets, dropped_vertices,\n"
-    "            skipped_elements} as JSON\n"
+    "  --json    print {input, output, vertices, tets, fields, cell_fields, regions,\n"
+    "            flipped_tets, dropped_vertices, skipped_elements} as JSON\n"
     "  --quiet   no progress on stderr\n";
 }  // namespace
 
@@ -38,6 +39,10 @@ int runConvert(Args& args) {
         .value("tets", uint64_t(r.mesh.tetCount()));
     j.beginArray("fields");
     for (const Field& f : r.mesh.fields) j.value(nullptr, f.name);
+    j.endArray().beginArray("cell_fields");
+    for (const Field& f : r.mesh.cellFields) j.value(nullptr, f.name);
+    j.endArray().beginArray("regions");
+    for (const CellLabels& l : r.mesh.regions) j.value(nullptr, l.name);
     j.endArray()
         .value("flipped_tets", r.stats.flippedTets)
         .value("dropped_vertices", r.stats.droppedVertices)

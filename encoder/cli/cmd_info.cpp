@@ -1,4 +1,5 @@
 // tetspray info MESHFILE [--json] [--quiet]
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -19,18 +20,61 @@ const char* kInfoHelp =
     "per tet of T_lmax - T_0), connectivity bits per tet with the base, bytes by kind\n"
     "(docs/FORMAT.md lists the JSON keys). For a mesh:\n"
     "Reads a tet mesh and prints its vertices, tets, boundary triangles, connected components\n"
-    "(tets joined through shared vertices), per-vertex fields and the validation findings.\n"
+    "(tets joined through shared vertices), per-vertex fields, per-tet data (cell fields, and\n"
+    "region label sets with their number of distinct labels) and the validation findings.\n"
     "Readers fix negatively oriented tets and drop unreferenced vertices; both are counted.\n"
     "\n"
     "  --json    one JSON object: file, format, vertices, tets, boundary_triangles, components,\n"
-    "            fields (names), field_components, flipped_tets, dropped_vertices,\n"
+    "            fields (names), field_components, cell_fields ({name, kind, components}),\n"
+    "            regions ({name, kind, distinct_labels}), flipped_tets, dropped_vertices,\n"
     "            skipped_elements, notes, valid, problems (count per kind), findings\n"
     "  --quiet   no progress on stderr\n";
 
-constexpr Problem kProblems[] = {
-    Problem::IndexOutOfRange,     Problem::RepeatedVertex,      Problem::ZeroVolume,
-    Problem::NegativeOrientation, Problem::DuplicateTet,        Problem::NonManifoldFace,
-    Problem::UnreferencedVertex,  Problem::NonFiniteCoordinate, Problem::FieldSizeMismatch};
+constexpr Problem kProblems[] = {Problem::IndexOutOfRange,    Problem::RepeatedVertex,
+                                 Problem::ZeroVolume,         Problem::NegativeOrientation,
+                                 Problem::DuplicateTet,       Problem::NonManifoldFace,
+                                 Problem::UnreferencedVertex, Problem::NonFiniteCoordinate,
+                                 Problem::FieldSizeMismatch,  Problem::CellDataSizeMismatch};
+
+size_t distinctLabels(const CellLabels& r) {
+  std::vector<int32_t> v = r.labels;
+  std::sort(v.begin(), v.end());
+  return static_cast<size_t>(std::unique(v.begin(), v.end()) - v.begin());
+}
+
+void jsonCellData(Json& j, const TetMesh& m) {
+  j.beginArray("cell_fields");
+  for (const Field& f : m.cellFields)
+    j.beginObject()
+        .value("name", f.name)
+        .value("kind", "cell field")
+        .value("components", f.components)
+        .endObject();
+  j.endArray().beginArray("regions");
+  for (const CellLabels& r : m.regions)
+    j.beginObject()
+        .value("name", r.name)
+        .value("kind", "region labels")
+        .value("distinct_labels", uint64_t(distinctLabels(r)))
+        .endObject();
+  j.endArray();
+}
+
+void printCellData(const TetMesh& m) {
+  std::printf("cell fields:         ");
+  if (m.cellFields.empty()) std::printf("none");
+  for (size_t i = 0; i < m.cellFields.size(); ++i)
+    std::printf("%s%s (%d)", i ? ", " : "", m.cellFields[i].name.c_str(),
+                m.cellFields[i].components);
+  std::printf("\nregion labels:       ");
+  if (m.regions.empty()) std::printf("none");
+  for (size_t i = 0; i < m.regions.size(); ++i) {
+    const size_t n = distinctLabels(m.regions[i]);
+    std::printf("%s%s (%zu distinct label%s)", i ? ", " : "", m.regions[i].name.c_str(), n,
+                n == 1 ? "" : "s");
+  }
+  std::printf("\n");
+}
 
 }  // namespace
 
@@ -75,8 +119,9 @@ int runInfo(Args& args) {
     for (const Field& f : m.fields) j.value(nullptr, f.name);
     j.endArray().beginObject("field_components");
     for (const Field& f : m.fields) j.value(f.name.c_str(), f.components);
-    j.endObject()
-        .value("flipped_tets", r.stats.flippedTets)
+    j.endObject();
+    jsonCellData(j, m);
+    j.value("flipped_tets", r.stats.flippedTets)
         .value("dropped_vertices", r.stats.droppedVertices)
         .value("skipped_elements", r.stats.skippedElements);
     j.beginArray("notes");
@@ -101,6 +146,7 @@ int runInfo(Args& args) {
   for (size_t i = 0; i < m.fields.size(); ++i)
     std::printf("%s%s (%d)", i ? ", " : "", m.fields[i].name.c_str(), m.fields[i].components);
   std::printf("\n");
+  printCellData(m);
   std::printf(
       "reader:              %llu tets flipped, %llu unreferenced vertices dropped, "
       "%llu other elements skipped\n",

@@ -108,6 +108,17 @@ void finishMesh(const std::string& name, ReadResult& result) {
                         " values, expected " + std::to_string(f.components) + " x " +
                         std::to_string(nv));
   }
+  const uint64_t nt = m.tetCount();
+  for (const Field& f : m.cellFields)
+    if (f.components < 1 || f.values.size() != static_cast<uint64_t>(f.components) * nt)
+      throw MeshIoError(name + ": cell field '" + f.name + "' has " +
+                        std::to_string(f.values.size()) + " values, expected " +
+                        std::to_string(f.components) + " x " + std::to_string(nt) + " tets");
+  for (const CellLabels& r : m.regions)
+    if (r.labels.size() != nt)
+      throw MeshIoError(name + ": region labels '" + r.name + "' have " +
+                        std::to_string(r.labels.size()) + " values, expected one per tet (" +
+                        std::to_string(nt) + ")");
   for (std::string& note : result.stats.notes) note = printable(note, std::string::npos);
   result.stats.flippedTets += fixOrientation(m);
   result.stats.droppedVertices += dropUnreferencedVertices(m);

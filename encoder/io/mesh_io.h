@@ -1,5 +1,8 @@
 // Reading and writing tet meshes in the formats tetspray knows. Native only (encoder/).
 //
+// Readers keep per-tet data too: region labels (TetMesh::regions) and float cell fields
+// (TetMesh::cellFields), filtered to the tets kept when other cells are skipped.
+//
 // Every reader either returns a whole, checked mesh or throws MeshIoError whose message names the
 // file, the place (line, or byte offset for binary data) and what was expected. It never returns a
 // silently partial mesh. After parsing, finishMesh() fixes negatively oriented tets and drops
@@ -77,9 +80,10 @@ std::string writeVtu(const TetMesh& mesh);
 // TetGen writes two files: .node (with fields as attributes) and .ele.
 void writeTetGen(const TetMesh& mesh, std::string& nodeData, std::string& eleData);
 
-// Shared post-processing: checks tets' indices against the vertex count and fields' sizes (throws
-// MeshIoError naming `name`), rejects non-finite coordinates, rejects repeated vertices within a
-// tet, then fixes orientation and drops unreferenced vertices, counting both.
+// Shared post-processing: checks tets' indices against the vertex count, and the sizes of fields
+// and per-tet data (throws MeshIoError naming `name`), rejects non-finite coordinates, rejects
+// repeated vertices within a tet, then fixes orientation and drops unreferenced vertices, counting
+// both.
 void finishMesh(const std::string& name, ReadResult& result);
 
 // Whole-file helpers.

@@ -3,10 +3,16 @@
 // The layout follows the Gmsh reference manual, chapter "Gmsh file formats": section "MSH file
 // format" for version 4.1 (and its notes on 4.0), and "Legacy formats / MSH file format version 2"
 // for 2.x (2.0, 2.1 and 2.2 share one layout). A file is a sequence of sections "$Name ...
-// $EndName". tetspray reads $MeshFormat, $Nodes, $Elements and $NodeData; it parses $Entities,
-// $PartitionedEntities, $ElementData and $ElementNodeData only to step over them, and skips any
-// other section, as the manual says readers do ("any section with an unrecognized header is simply
-// ignored").
+// $EndName". tetspray reads $MeshFormat, $Nodes, $Elements, $NodeData and $ElementData, and the
+// physical tags of the volumes in $Entities and $PartitionedEntities (4.1; 4.0 ASCII $Entities);
+// it parses $ElementNodeData only to step over it, and skips any other section, as the manual says
+// readers do ("any section with an unrecognized header is simply ignored").
+//
+// Region labels: each tet's physical tag ("gmsh:physical"; 2.x: its first tag, 4.x: the first
+// physical tag of its volume entity; 0 for a tet in no physical group), or, in a file whose tets
+// have no physical tags, its elementary entity tag ("gmsh:geometrical"; in a partitioned 4.1 file,
+// the model entity the partition's entity comes from). $ElementData of 1 or 3 components become
+// cell fields, their values matched to the tets by element tag.
 //
 // Binary files: everything outside the ASCII header lines is raw native-endian data. The int 1
 // written after the "version file-type data-size" line tells the byte order of the writer. In 4.1,
@@ -30,6 +36,7 @@
 #include <vector>
 
 #include "encoder/io/byte_cursor.h"
+#include "encoder/io/cell_data.h"
 #include "encoder/io/mesh_io.h"
 #include "encoder/io/quote.h"
 #include "encoder/io/text_cursor.h"
@@ -195,6 +202,26 @@ struct PendingField {
   std::vector<uint8_t> given;  // per node: a value was read
 };
 
+// An $ElementData field being collected: (element tag, values) pairs in file order, matched to the
+// tets at the end, when every $Elements section has been read.
+struct PendingCellField {
+  std::string name;
+  int components = 1;
+  int64_t step = 0;
+  double time = 0;
+  int steps = 1;
+  std::vector<uint64_t> tags;
+  std::vector<float> values;  // components per tag
+};
+
+// A volume entity of $Entities or $PartitionedEntities, as far as the tets' labels need it.
+constexpr int64_t kNoTag = INT64_MIN;
+struct VolumeEntity {
+  int64_t physical = kNoTag;  // the first physical tag
+  uint64_t physicalCount = 0;
+  int64_t parent = kNoTag;  // partitioned: the model entity it is part of
+};
+
 // The header shared by $NodeData, $ElementData and $ElementNodeData.
 struct DataHeader {
   std::string name;
@@ -230,10 +257,13 @@ class GmshReader {
         readElements();
       } else if (section == "NodeData") {
         readNodeData();
-      } else if (section == "ElementData" || section == "ElementNodeData") {
+      } else if (section == "ElementData") {
+        readElementData();
+      } else if (section == "ElementNodeData") {
         skipElementData(section);
-      } else if (binary_ && (section == "Entities" || section == "PartitionedEntities")) {
-        skipEntitiesBinary(section == "PartitionedEntities");
+      } else if ((section == "Entities" || section == "PartitionedEntities") &&
+                 readsEntities(section == "PartitionedEntities")) {
+        readEntities(section == "PartitionedEntities");
       } else if (section == "MeshFormat") {
         failAt(at, "a second $MeshFormat section");
       } else if (section.compare(0, 3, "End") == 0) {
@@ -652,7 +682,9 @@ class GmshReader {
 
   // Keeps a tet (its first 4 nodes are the corners) or counts a skipped element. Every node tag
   // must be defined, as Gmsh itself requires ("Unknown node %lu in element %lu").
-  void addElement(int64_t type, const ElementInfo& info, int64_t elementTag, const Loc& loc) {
+  // `physical` and `entity` are the tet's tags (kNoTag where the file gives none).
+  void addElement(int64_t type, const ElementInfo& info, int64_t elementTag, const Loc& loc,
+                  int64_t physical, int64_t entity) {
     for (int k = 0; k < info.nodes; ++k) {
       uint32_t idx = lookup(nodeBuf_[k]);
       if (idx == kNone)
@@ -664,6 +696,9 @@ class GmshReader {
     }
     if (info.family == Family::Tetrahedron) {
       result_.mesh.tets.push_back({nodeIdx_[0], nodeIdx_[1], nodeIdx_[2], nodeIdx_[3]});
+      tetElementTags_.push_back(static_cast<uint64_t>(elementTag));
+      tetPhysical_.push_back(physical);
+      tetEntity_.push_back(entity);
       if (info.nodes > 4) ++higherOrderTets_[type];
     } else {
       ++skipped_[type];
@@ -717,9 +752,11 @@ class GmshReader {
         failAt(l, "element " + std::to_string(elementTag) + " declares " + num(ntags) +
                       " tags, but its line has only " + num(toks_.size() - 3) +
                       " values after them");
+      const int64_t physical = ntags > 0 ? parseInteger(toks_[3], "physical tag", l) : kNoTag;
+      const int64_t entity = ntags > 1 ? parseInteger(toks_[4], "elementary tag", l) : kNoTag;
       ElementInfo info;
       if (elementNodesFromLine(type, elementTag, 3 + ntags, l, info))
-        addElement(type, info, elementTag, l);
+        addElement(type, info, elementTag, l, physical, entity);
       tick(text_.offset());
     }
   }
@@ -755,10 +792,12 @@ class GmshReader {
         item.at(done + j);
         Loc el = binLoc();
         int32_t elementTag = readInt("element number");
-        skipBytes(4 * static_cast<uint64_t>(ntags), "element tags");
+        const int64_t physical = ntags > 0 ? readInt("physical tag") : kNoTag;
+        const int64_t entity = ntags > 1 ? readInt("elementary tag") : kNoTag;
+        if (ntags > 2) skipBytes(4 * static_cast<uint64_t>(ntags - 2), "element tags");
         for (int k = 0; k < info.nodes; ++k)
           nodeBuf_[k] = static_cast<uint64_t>(nonNegativeInt("node tag"));
-        addElement(type, info, elementTag, el);
+        addElement(type, info, elementTag, el, physical, entity);
         tick(bin_.position());
       }
       done += static_cast<uint64_t>(follow);
@@ -797,18 +836,19 @@ class GmshReader {
     for (uint64_t b = 0; b < numBlocks; ++b) {
       item.off();
       Loc bl;
-      int64_t type;
+      int64_t type, entity;
       uint64_t n;
       if (binary_) {
         bl = binLoc();
         readInt("entity dimension");
-        readInt("entity tag");
+        entity = readInt("entity tag");
         type = readInt("element type");
         n = readSize("number of elements in the block");
       } else {
-        integer(v41 ? "entity dimension" : "entity tag");
+        int64_t first = integer(v41 ? "entity dimension" : "entity tag");
         bl = tok_;
-        integer(v41 ? "entity tag" : "entity dimension");
+        int64_t second = integer(v41 ? "entity tag" : "entity dimension");
+        entity = v41 ? second : first;
         type = integer("element type");
         n = count("number of elements in the block");
       }
@@ -828,7 +868,7 @@ class GmshReader {
           Loc el = binLoc();
           uint64_t elementTag = readSize("element tag");
           for (int k = 0; k < info.nodes; ++k) nodeBuf_[k] = readSize("node tag");
-          addElement(type, info, static_cast<int64_t>(elementTag), el);
+          addElement(type, info, static_cast<int64_t>(elementTag), el, kNoTag, entity);
           tick(bin_.position());
         }
       } else {
@@ -838,7 +878,7 @@ class GmshReader {
           int64_t elementTag = parseInteger(toks_[0], "element tag", l);
           ElementInfo info;
           if (elementNodesFromLine(type, elementTag, 1, l, info))
-            addElement(type, info, elementTag, l);
+            addElement(type, info, elementTag, l, kNoTag, entity);
           tick(text_.offset());
         }
       }
@@ -940,15 +980,7 @@ class GmshReader {
       result_.stats.notes.push_back("skipped field " + quoted(name) + ": " + std::to_string(comps) +
                                     " components per node (tetspray keeps 1- and 3-component "
                                     "fields)");
-      if (binary_) {
-        skipBytes(n * per, "field values");
-        leaveBinary();
-      } else {
-        for (uint64_t i = 0; i < n * (1 + comps); ++i) {
-          std::string_view t = token("a field value");
-          if (t[0] == '$') badToken(tok_, "a field value", "a number", t);
-        }
-      }
+      skipDataValues(n, per, 1 + static_cast<uint64_t>(comps));
       expectEnd("$EndNodeData");
       return;
     }
@@ -980,13 +1012,92 @@ class GmshReader {
     expectEnd("$EndNodeData");
   }
 
-  // $ElementData: "elementTag value ..." per entity; $ElementNodeData: "elementTag
+  // Steps over `n` entries of a data section whose fields tetspray does not keep: `per` bytes each
+  // in a binary file (the size check is done), `tokens` numbers each in an ASCII one.
+  void skipDataValues(uint64_t n, uint64_t per, uint64_t tokens) {
+    if (binary_) {
+      skipBytes(n * per, "field values");
+      leaveBinary();
+      return;
+    }
+    for (uint64_t i = 0; i < n * tokens; ++i) {
+      std::string_view t = token("a field value");
+      if (t[0] == '$') badToken(tok_, "a field value", "a number", t);
+    }
+  }
+
+  PendingCellField& cellFieldFor(const std::string& name, int components, int64_t step,
+                                 double time) {
+    for (PendingCellField& f : cellFields_) {
+      if (f.name != name) continue;
+      if (f.step != step || f.components != components) {
+        // A later time step: keep the last one read, as for $NodeData.
+        ++f.steps;
+        f.step = step;
+        f.time = time;
+        f.components = components;
+        f.tags.clear();
+        f.values.clear();
+      }
+      return f;  // same step again: another partition of the same data, appended
+    }
+    PendingCellField f;
+    f.name = name;
+    f.components = components;
+    f.step = step;
+    f.time = time;
+    cellFields_.push_back(std::move(f));
+    return cellFields_.back();
+  }
+
+  // $ElementData: "elementTag value ..." per entity (binary: int tag, doubles). The tags are
+  // matched to the tets in finishCellFields(), so the section may come before $Elements.
+  void readElementData() {
+    DataHeader h = readDataHeader("$ElementData");
+    const int64_t comps = h.ints[1];
+    const uint64_t n = static_cast<uint64_t>(h.ints[2]);
+    std::string name =
+        h.name.empty() ? "cell_field" + num(cellFields_.size() + skippedFields_) : h.name;
+    if (binary_) {
+      text_.restOfLine();
+      enterBinary();
+    }
+    const uint64_t per = binary_ ? 4 + 8 * static_cast<uint64_t>(comps) : 2 * (1 + comps);
+    checkFits(n, per, here(), h.countAt, "$ElementData " + quoted(name), "values");
+    if (comps != 1 && comps != 3) {
+      ++skippedFields_;
+      result_.stats.notes.push_back("skipped element data " + quoted(name) + ": " +
+                                    std::to_string(comps) +
+                                    " components per element (tetspray keeps 1- and 3-component "
+                                    "cell fields)");
+      skipDataValues(n, per, 1 + static_cast<uint64_t>(comps));
+      expectEnd("$EndElementData");
+      return;
+    }
+    PendingCellField& f = cellFieldFor(name, static_cast<int>(comps), h.ints[0], h.time);
+    f.tags.reserve(f.tags.size() + n);
+    f.values.reserve(f.values.size() + n * static_cast<uint64_t>(comps));
+    Item item(this, "value", n);
+    for (uint64_t i = 0; i < n; ++i) {
+      item.at(i);
+      const int64_t tag = binary_ ? readInt("element tag") : integer("element tag");
+      f.tags.push_back(static_cast<uint64_t>(tag));
+      for (int64_t c = 0; c < comps; ++c)
+        f.values.push_back(
+            static_cast<float>(binary_ ? readDouble("element value") : real("element value")));
+      tick(here());
+    }
+    if (binary_) leaveBinary();
+    expectEnd("$EndElementData");
+  }
+
+  // $ElementNodeData: "elementTag
   // numNodesPerElement value ...". Binary: int tag [, int count], doubles.
   void skipElementData(const std::string& section) {
     Loc at = tok_;
     DataHeader h = readDataHeader("$" + section);
     result_.stats.notes.push_back("skipped element data " + quoted(h.name) + " ($" + section +
-                                  "; tetspray keeps per-vertex fields only)");
+                                  ": values per node of each element are not kept)");
     if (!binary_) {
       skipSection(section, at, /*note=*/false);
       return;
@@ -1013,42 +1124,72 @@ class GmshReader {
 
   // ---- Sections that are only stepped over -----------------------------------------------------
 
-  // $Entities / $PartitionedEntities in a binary 4.1 file are binary too, so they are parsed (the
-  // layout is the manual's, with Gmsh's readMSH4EntityInfo for the point bounding box: 3 doubles
-  // for points, 6 for the others).
-  void skipEntitiesBinary(bool partitioned) {
-    if (layout_ != Layout::V41) {
-      skipSection(partitioned ? "PartitionedEntities" : "Entities", tok_, false);
-      return;
-    }
-    enterBinary();
+  // Whether readEntities() parses the section: 4.1 (either form) and 4.0 ASCII $Entities. 2.x
+  // has no such sections, and 4.0's $PartitionedEntities is skipped (its tets are then labelled
+  // by entity tag).
+  bool readsEntities(bool partitioned) const {
+    return layout_ == Layout::V41 || (layout_ == Layout::V40 && !partitioned);
+  }
+
+  // Values of $Entities / $PartitionedEntities, read as text or binary (4.1 binary writes them
+  // binary, with ints for tags and size_t for counts).
+  Loc entityLoc() const { return binary_ ? binLoc() : tok_; }
+  int64_t entityInt(const char* what) { return binary_ ? readInt(what) : integer(what); }
+  void entityReals(int n) {
+    for (int k = 0; k < n; ++k)
+      binary_ ? readDouble("bounding box coordinate") : real("coordinate");
+  }
+  // A count of ints to follow, checked against the rest of the file.
+  uint64_t entityCount(const char* what, const char* section) {
+    Loc l = entityLoc();
+    uint64_t n = binary_ ? readSize(what) : count(what);
+    if (!binary_) l = tok_;
+    checkFits(n, binary_ ? 4 : 2, here(), l, section, what);
+    return n;
+  }
+
+  // The manual's layout: "numPoints numCurves numSurfaces numVolumes", then each entity: its
+  // tag, [partitioned: parentDim parentTag numPartitions partitionTags...], its box (a point's is
+  // X Y Z in 4.1, 6 values in 4.0), numPhysicalTags physicalTags..., [not points:
+  // numBoundingEntities tags...]. Partitioned sections start with numPartitions and the ghost
+  // entities (tag, partition pairs). Only the volumes are kept.
+  void readEntities(bool partitioned) {
+    const char* section = partitioned ? "$PartitionedEntities" : "$Entities";
+    if (binary_) enterBinary();
     if (partitioned) {
-      readSize("number of partitions");
-      Loc gl = binLoc();
-      uint64_t ghosts = readSize("number of ghost entities");
-      checkFits(ghosts, 8, bin_.position(), gl, "$PartitionedEntities", "ghost entities");
-      skipBytes(8 * ghosts, "ghost entities");
+      binary_ ? readSize("number of partitions") : count("number of partitions");
+      uint64_t ghosts = entityCount("number of ghost entities", section);
+      for (uint64_t i = 0; i < 2 * ghosts; ++i) entityInt("ghost entity tag or partition");
       result_.stats.notes.push_back("the mesh is partitioned; its partitions are read as one mesh");
     }
     uint64_t counts[4];
-    Loc cl = binLoc();
-    for (uint64_t& c : counts) c = readSize("number of entities");
-    for (int dim = 0; dim < 4; ++dim) {
-      checkFits(counts[dim], 4 + 24 + sizeT_, bin_.position(), cl, "$Entities", "entities");
-      for (uint64_t i = 0; i < counts[dim]; ++i) {
-        if (partitioned) {
-          skipInts(3, "entity tag, parent dimension and parent tag");
-          skipInts(readSize("number of partitions"), "partition tags");
-        } else {
-          skipInts(1, "entity tag");
-        }
-        skipBytes(dim > 0 ? 48 : 24, "entity bounding box");
-        skipInts(readSize("number of physical tags"), "physical tags");
-        if (dim > 0) skipInts(readSize("number of bounding entities"), "bounding entity tags");
-      }
-    }
-    leaveBinary();
+    for (uint64_t& c : counts) c = entityCount("number of entities", section);
+    for (int dim = 0; dim < 4; ++dim)
+      for (uint64_t i = 0; i < counts[dim]; ++i) readEntity(dim, partitioned, section);
+    if (binary_) leaveBinary();
     expectEnd(partitioned ? "$EndPartitionedEntities" : "$EndEntities");
+  }
+
+  void readEntity(int dim, bool partitioned, const char* section) {
+    const int64_t tag = entityInt("entity tag");
+    VolumeEntity e;
+    if (partitioned) {
+      entityInt("parent dimension");
+      e.parent = entityInt("parent tag");
+      const uint64_t parts = entityCount("number of partitions", section);
+      for (uint64_t k = 0; k < parts; ++k) entityInt("partition tag");
+    }
+    entityReals(dim == 0 && layout_ == Layout::V41 ? 3 : 6);
+    e.physicalCount = entityCount("number of physical tags", section);
+    for (uint64_t k = 0; k < e.physicalCount; ++k) {
+      const int64_t p = entityInt("physical tag");
+      if (k == 0) e.physical = p;
+    }
+    if (dim > 0) {
+      const uint64_t bounding = entityCount("number of bounding entities", section);
+      for (uint64_t k = 0; k < bounding; ++k) entityInt("bounding entity tag");
+    }
+    if (dim == 3) (partitioned ? partitionVolumes_ : volumes_)[tag] = e;
   }
 
   // Steps over a section tetspray does not read. ASCII content (all of an ASCII file, and the
@@ -1168,6 +1309,109 @@ class GmshReader {
       out.values = std::move(f.values);
       result_.mesh.fields.push_back(std::move(out));
     }
+    finishRegions();
+    finishCellFields();
+  }
+
+  // The volume entity a 4.x tet's block names: a partition's entity first, else the model's.
+  const VolumeEntity* volumeOf(int64_t entity) const {
+    auto it = partitionVolumes_.find(entity);
+    if (it != partitionVolumes_.end()) return &it->second;
+    auto jt = volumes_.find(entity);
+    return jt != volumes_.end() ? &jt->second : nullptr;
+  }
+
+  // Each tet's physical tag (0 for none), and whether any tet has one.
+  bool physicalTags(std::vector<int64_t>& out) {
+    const size_t nt = tetEntity_.size();
+    out.assign(nt, 0);
+    bool any = false;
+    uint64_t none = 0, several = 0;
+    for (size_t t = 0; t < nt; ++t) {
+      int64_t p = tetPhysical_[t];
+      if (layout_ != Layout::V2) {
+        const VolumeEntity* e = volumeOf(tetEntity_[t]);
+        p = e && e->physicalCount ? e->physical : kNoTag;
+        several += e && e->physicalCount > 1;
+      }
+      // Gmsh writes 0 in 2.x for an element in no physical group.
+      if (p == kNoTag || p == 0) {
+        ++none;
+        continue;
+      }
+      out[t] = p;
+      any = true;
+    }
+    if (any && none)
+      result_.stats.notes.push_back(num(none) + " of " + num(nt) +
+                                    " tets are in no physical group: labelled 0 in gmsh:physical");
+    if (any && several)
+      result_.stats.notes.push_back(num(several) +
+                                    " tets lie in volumes of several physical groups: labelled "
+                                    "with the first in gmsh:physical");
+    return any;
+  }
+
+  void finishRegions() {
+    std::vector<int64_t> labels;
+    if (physicalTags(labels)) {
+      addRegionsChecked(result_, "gmsh:physical", labels, "gmsh:physical");
+      return;
+    }
+    bool any = false;
+    for (size_t t = 0; t < tetEntity_.size(); ++t) {
+      int64_t e = tetEntity_[t];
+      if (layout_ != Layout::V2) {
+        auto it = partitionVolumes_.find(e);
+        if (it != partitionVolumes_.end() && it->second.parent != kNoTag) e = it->second.parent;
+      }
+      labels[t] = e == kNoTag ? 0 : e;
+      any = any || e != kNoTag;
+    }
+    if (any) addRegionsChecked(result_, "gmsh:geometrical", labels, "gmsh:geometrical");
+  }
+
+  // Matches the $ElementData values to the tets by element tag; tets without a value get 0.
+  void finishCellFields() {
+    if (cellFields_.empty()) return;
+    const size_t nt = tetElementTags_.size();
+    std::vector<std::pair<uint64_t, uint32_t>> byTag(nt);
+    for (size_t t = 0; t < nt; ++t) byTag[t] = {tetElementTags_[t], static_cast<uint32_t>(t)};
+    std::sort(byTag.begin(), byTag.end());
+    ReadStats& stats = result_.stats;
+    for (PendingCellField& f : cellFields_) {
+      const size_t c = static_cast<size_t>(f.components);
+      std::vector<float> values(nt * c, 0.0f);
+      std::vector<uint8_t> given(nt, 0);
+      uint64_t others = 0;
+      for (size_t j = 0; j < f.tags.size(); ++j) {
+        auto range =
+            std::equal_range(byTag.begin(), byTag.end(), std::make_pair(f.tags[j], 0u),
+                             [](const auto& a, const auto& b) { return a.first < b.first; });
+        others += range.first == range.second;
+        for (auto it = range.first; it != range.second; ++it) {
+          std::copy_n(f.values.begin() + j * c, c, values.begin() + it->second * c);
+          given[it->second] = 1;
+        }
+      }
+      size_t have = 0;
+      for (uint8_t g : given) have += g;
+      const std::string what = "cell field " + quoted(f.name);
+      if (f.steps > 1) {
+        char time[32];
+        std::snprintf(time, sizeof time, "%g", f.time);
+        stats.notes.push_back(what + ": " + std::to_string(f.steps) +
+                              " time steps in the file; kept the last one read (time step " +
+                              std::to_string(f.step) + ", time " + time + ")");
+      }
+      if (others)
+        stats.notes.push_back(what + ": " + num(others) +
+                              " values for elements that are not tetrahedra ignored");
+      if (have < nt)
+        stats.notes.push_back(what + " has values for " + num(have) + " of " + num(nt) +
+                              " tets; the others are set to 0");
+      addCellField(result_, f.name, f.components, std::move(values));
+    }
   }
 
   const std::string& name_;
@@ -1201,6 +1445,13 @@ class GmshReader {
   std::map<int64_t, uint64_t> higherOrderTets_;  // element type -> count
   std::vector<PendingField> fields_;
   size_t skippedFields_ = 0;
+
+  // Per tet, in tet order: its element tag (for $ElementData) and the tags $Elements gives it.
+  std::vector<uint64_t> tetElementTags_;
+  std::vector<int64_t> tetPhysical_;  // 2.x: the first tag; kNoTag without
+  std::vector<int64_t> tetEntity_;    // 2.x: the second tag; 4.x: the block's entity tag
+  std::map<int64_t, VolumeEntity> volumes_, partitionVolumes_;  // by entity tag
+  std::vector<PendingCellField> cellFields_;
 };
 
 }  // namespace

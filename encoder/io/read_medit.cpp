@@ -8,10 +8,12 @@
 //   Tetrahedra <n>    then n rows "v1 v2 v3 v4 ref", 1-based vertex numbers
 //   ... other sections "<Keyword> <n>" followed by n rows of a width fixed by the keyword ...
 //   End               (optional; many writers omit it)
-// Only the vertices and tetrahedra are kept; vertex and element references (region labels) are
-// dropped. A section whose keyword is unknown cannot be skipped, because its row width is
-// unknown, so it is an error.
+// Only the vertices and tetrahedra are kept, with each tet's reference number (its region label in
+// libMeshb's int, so int32) as the region set "medit:ref"; vertex references and the other
+// elements are dropped. A section whose keyword is unknown cannot be skipped, because its row width
+// is unknown, so it is an error.
 #include <algorithm>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -77,6 +79,13 @@ void checkRowStart(TextCursor& cur, uint64_t row, uint64_t count, std::string_vi
              " rows of section " + std::string(section));
 }
 
+int32_t tetReference(TextCursor& cur) {
+  int64_t ref = cur.integer("the element reference");
+  if (ref < INT32_MIN || ref > INT32_MAX)
+    cur.fail("element reference " + std::to_string(ref) + " does not fit a 32-bit int");
+  return static_cast<int32_t>(ref);
+}
+
 }  // namespace
 
 void readMedit(const std::string& name, const std::string& data, ReadResult& result,
@@ -106,6 +115,7 @@ void readMedit(const std::string& name, const std::string& data, ReadResult& res
   // Tetrahedra may come before Vertices; then their indices are checked at the end.
   uint64_t maxVertexRef = 0;
   size_t maxVertexRefLine = 0;
+  std::vector<int32_t> tetRefs;  // one per tet, of every tet section
 
   auto readTets = [&](std::string_view keyword, size_t nodes) {
     uint64_t count = cur.unsignedInteger("the number of tetrahedra");
@@ -128,7 +138,7 @@ void readMedit(const std::string& name, const std::string& data, ReadResult& res
         }
         if (k < 4) t[k] = static_cast<uint32_t>(v - 1);
       }
-      cur.integer("the element reference");
+      tetRefs.push_back(tetReference(cur));
       if ((i & 1023) == 0) tick();
     }
     haveTets = true;
@@ -212,6 +222,7 @@ void readMedit(const std::string& name, const std::string& data, ReadResult& res
     throw MeshIoError(name + ": no " + std::string(haveVertices ? "Tetrahedra" : "Vertices") +
                       " section (the file has: " + (seen.empty() ? "nothing" : seen) + ")");
   }
+  mesh.regions.push_back({"medit:ref", std::move(tetRefs)});
   stats.format = "medit .mesh ascii (version " + std::to_string(version) + ")";
 }
 

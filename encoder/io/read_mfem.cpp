@@ -19,8 +19,9 @@
 // 4 tetrahedron, 5 cube, 6 prism, 7 pyramid. Lines starting with '#' are comments. v1.1 differs
 // only by optional nonconforming-refinement sections (vertex_parents, coarse_elements); v1.2 may
 // end with "mfem_mesh_end". A curved mesh has "nodes" followed by a FiniteElementSpace and a
-// GridFunction in place of the vertex coordinates.
-#include <set>
+// GridFunction in place of the vertex coordinates. Each tet's attribute (MFEM's material id, an
+// int) is kept as the region set "mfem:attribute".
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -83,7 +84,7 @@ void readMfem(const std::string& name, const std::string& data, ReadResult& resu
   size_t elementsLine = 0;
   uint64_t maxVertexId = 0;  // the largest id a tet names, and where, for the check below
   size_t maxVertexIdLine = 0;
-  std::set<int64_t> attributes;
+  std::vector<int32_t> attributes;  // per tet: MFEM's element attribute (material id)
 
   auto readElementRows = [&](const char* section, bool keep) {
     uint64_t count =
@@ -101,6 +102,8 @@ void readMfem(const std::string& name, const std::string& data, ReadResult& resu
         cur.fail("unknown MFEM geometry type " + std::to_string(geometry) +
                  " (expected 0..7, see mfem/fem/geom.hpp)");
       const bool tet = keep && geometry == kTetrahedron;
+      if (tet && (attribute < INT32_MIN || attribute > INT32_MAX))
+        cur.fail("element attribute " + std::to_string(attribute) + " does not fit a 32-bit int");
       Tet t{};
       for (int k = 0; k < nverts; ++k) {
         int64_t v = cur.integer("a vertex id");
@@ -117,7 +120,7 @@ void readMfem(const std::string& name, const std::string& data, ReadResult& resu
       }
       if (tet) {
         mesh.tets.push_back(t);
-        attributes.insert(attribute);
+        attributes.push_back(static_cast<int32_t>(attribute));
       } else if (keep) {
         ++stats.skippedElements;
       }
@@ -188,9 +191,7 @@ void readMfem(const std::string& name, const std::string& data, ReadResult& resu
                       std::to_string(maxVertexId) + ", but the vertices section declares " +
                       std::to_string(mesh.positions.size()) + " vertices (ids 0.." +
                       std::to_string(mesh.positions.size() - 1) + ")");
-  if (attributes.size() > 1)
-    stats.notes.push_back(std::to_string(attributes.size()) +
-                          " element attributes (material ids) ignored");
+  mesh.regions.push_back({"mfem:attribute", std::move(attributes)});
   stats.format = "mfem mesh v1." + std::to_string(version % 10);
 }
 

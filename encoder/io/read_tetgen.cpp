@@ -4,7 +4,8 @@
 //   .node: "<#points> <dimension (3)> <#attributes> <boundary markers (0 or 1)>", then one line
 //          per point "<index> <x> <y> <z> [attributes] [boundary marker]".
 //   .ele:  "<#tetrahedra> <nodes per tet (4 or 10)> <#region attributes>", then one line per tet
-//          "<index> <node> <node> <node> <node> [6 more nodes] [attributes]".
+//          "<index> <node> <node> <node> <node> [6 more nodes] [attributes]". The attributes are
+//          kept per tet (addTetAttributes below).
 // '#' starts a comment running to the end of the line. Indices start at 0 or 1; like TetGen
 // (tetgenio::load_node_call), the first point's index decides, and every node reference in the
 // .ele file uses the same base. TetGen's own reader is line based, so this one is too: a row with
@@ -14,6 +15,8 @@
 //   # tetspray-fields: <name>:<components> <name>:<components> ...
 // naming the fields that the point attributes hold, in order, so that vector fields and field
 // names survive a write/read round trip. Names are percent-encoded (see write_tetgen.cpp).
+#include <cmath>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -197,6 +200,27 @@ bool findFieldComment(std::string_view data, std::vector<FieldSpec>& specs, size
   return false;
 }
 
+// The .ele attributes: the first is the region attribute TetGen's -A writes, "tetgen:region", any
+// further ones "tetgen:attribute_<k>". A column of integers becomes region labels; TetGen stores
+// attributes as doubles, so a column that is not all int32 values becomes a cell field instead.
+void addTetAttributes(const std::vector<std::vector<double>>& attributes, ReadResult& result) {
+  for (size_t k = 0; k < attributes.size(); ++k) {
+    const std::vector<double>& a = attributes[k];
+    std::string name = k == 0 ? "tetgen:region" : "tetgen:attribute_" + std::to_string(k);
+    bool integral = true;
+    for (double v : a)
+      integral = integral && v >= INT32_MIN && v <= INT32_MAX && v == std::floor(v);
+    if (integral) {
+      result.mesh.regions.push_back({name, std::vector<int32_t>(a.begin(), a.end())});
+    } else {
+      result.stats.notes.push_back("tet attribute " + std::to_string(k) +
+                                   " holds non-integer values: kept as the cell field " +
+                                   quoted(name));
+      result.mesh.cellFields.push_back({name, 1, std::vector<float>(a.begin(), a.end())});
+    }
+  }
+}
+
 }  // namespace
 
 void readTetGen(const std::string& nodeName, const std::string& nodeData,
@@ -358,9 +382,6 @@ void readTetGen(const std::string& nodeName, const std::string& nodeData,
   const size_t tetTokens = 1 + npt + static_cast<size_t>(regionCount);
   checkCountFits(eleName, eleHeaderLine, nt, tetTokens, eleData.size() - ele.offset(),
                  "tetrahedra");
-  if (regionCount > 0)
-    stats.notes.push_back(std::to_string(regionCount) + " region attribute" +
-                          (regionCount > 1 ? "s" : "") + " per tet ignored");
   if (npt == 10)
     stats.notes.push_back("10-node (quadratic) tets: only the 4 corner nodes are kept");
 
@@ -370,6 +391,8 @@ void readTetGen(const std::string& nodeName, const std::string& nodeData,
                                     : "valid node indices are " + std::to_string(firstNode) + ".." +
                                           std::to_string(lastNode) + " (" + nodeName + ")";
   mesh.tets.resize(nt);
+  std::vector<std::vector<double>> attributes(static_cast<size_t>(regionCount));
+  for (std::vector<double>& a : attributes) a.resize(nt);
   const uint64_t nodeBytes = nodeData.size();
   for (uint64_t i = 0; i < nt; ++i) {
     if (!nextRow(ele, row))
@@ -389,7 +412,7 @@ void readTetGen(const std::string& nodeName, const std::string& nodeData,
       if (k < 4) mesh.tets[i][k] = static_cast<uint32_t>(v - base);
     }
     for (size_t k = 0; k < static_cast<size_t>(regionCount); ++k)
-      rowReal(eleName, row, 1 + npt + k, "a region attribute");
+      attributes[k][i] = rowReal(eleName, row, 1 + npt + k, "a region attribute");
     if ((i & 1023) == 0) prog.at(nodeBytes + ele.offset());
   }
   if (nextRow(ele, row))
@@ -397,6 +420,7 @@ void readTetGen(const std::string& nodeName, const std::string& nodeData,
            "unexpected data after the " + std::to_string(nt) + " tetrahedra declared on line " +
                std::to_string(eleHeaderLine) + " (is the tet count wrong?)");
 
+  addTetAttributes(attributes, result);
   if (progress) progress(1.0);
   stats.format = std::string("tetgen .node/.ele (") + (base == 0 ? "0" : "1") + "-based)";
 }

@@ -11,7 +11,12 @@
 //    Reader/Writer Information Format");
 //  - array names are percent-encoded ("%20" for a space).
 // Binary data cannot be searched for keywords, so every section, including the ones tetspray
-// skips (CELL_DATA, tensors, lookup tables, dataset-level FIELD data), is parsed to its end.
+// skips (tensors, lookup tables, dataset-level FIELD data), is parsed to its end.
+//
+// CELL_DATA: integer SCALARS (and FIELD arrays) of one component become region labels, real ones
+// of 1 or 3 components cell fields, as do VECTORS and NORMALS; each named by its array. They are
+// read per cell of the file and cut down to the tets at the end (CELL_DATA may come before
+// CELL_TYPES says which cells are tets).
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -21,6 +26,7 @@
 #include <vector>
 
 #include "encoder/io/byte_cursor.h"
+#include "encoder/io/cell_data.h"
 #include "encoder/io/mesh_io.h"
 #include "encoder/io/quote.h"
 #include "encoder/io/text_cursor.h"
@@ -175,6 +181,16 @@ struct CellInfo {
   Tet first{};
 };
 
+// A CELL_DATA array, one value (labels) or `components` values (fields) per cell of the file.
+struct CellArray {
+  std::string name;
+  std::string what;  // for notes, e.g. "CELL_DATA SCALARS 'mat_id'"
+  bool labels = false;
+  int components = 1;
+  std::vector<int64_t> ints;  // labels
+  std::vector<float> reals;   // fields
+};
+
 class VtkLegacyReader {
  public:
   VtkLegacyReader(const std::string& name, const std::string& data, ReadResult& result,
@@ -211,6 +227,7 @@ class VtkLegacyReader {
     }
     if (!havePoints_) failAtEnd("the file has no POINTS section");
     if (haveCells_ && !haveCellTypes_) failAtEnd("the file has CELLS but no CELL_TYPES section");
+    keepCellArrays();
     result_.stats.format = "vtk legacy " + version_ + (binary_ ? " binary" : " ascii");
   }
 
@@ -422,6 +439,52 @@ class VtkLegacyReader {
     result_.mesh.fields.push_back(std::move(f));
   }
 
+  // Which CELL_DATA SCALARS and FIELD arrays are kept: integer ones of one component as labels,
+  // real ones of 1 or 3 components as fields (VECTORS and NORMALS are always kept as fields).
+  static bool keepsCellArray(const DataType& type, uint64_t comps) {
+    if (type.kind != Kind::Real) return comps == 1;
+    return comps == 1 || comps == 3;
+  }
+
+  // Reads `tuples` x `components` values of a CELL_DATA array, kept per cell until the tets are
+  // known (keepCellArrays()).
+  void readCellArray(const std::string& arrayName, int components, uint64_t tuples,
+                     const DataType& type, const std::string& what, bool vectors) {
+    CellArray a;
+    a.name = arrayName;
+    a.what = what;
+    a.labels = !vectors && type.kind != Kind::Real;
+    a.components = components;
+    const uint64_t n = mulSat(tuples, static_cast<uint64_t>(components));
+    beginValues(n, type, what);
+    if (a.labels) {
+      a.ints.resize(n);
+      for (uint64_t i = 0; i < n; ++i) a.ints[i] = nextInteger();
+    } else {
+      a.reals.resize(n);
+      for (uint64_t i = 0; i < n; ++i) a.reals[i] = static_cast<float>(nextReal());
+    }
+    endValues();
+    cellArrays_.push_back(std::move(a));
+  }
+
+  // Cuts the CELL_DATA arrays down to the tets and adds them to the mesh.
+  void keepCellArrays() {
+    if (cellArrays_.empty()) return;
+    if (!haveCellTypes_) failAtEnd("the file has CELL_DATA but no CELLS and CELL_TYPES sections");
+    if (cellDataCount_ != cellCount_)
+      failAtEnd("CELL_DATA declares " + std::to_string(cellDataCount_) +
+                " values, but CELLS declares " + plural(cellCount_, "cell"));
+    for (CellArray& a : cellArrays_) {
+      if (a.labels)
+        addRegionsFromCells(result_, a.name, a.ints, isTet_, a.what);
+      else
+        addCellField(result_, a.name, a.components,
+                     keepTetRows(a.reals, isTet_, static_cast<size_t>(a.components)));
+    }
+    cellArrays_.clear();
+  }
+
   // A METADATA block follows an array and ends at an empty line ("VTK Legacy Reader/Writer
   // Information Format"); tetspray has no use for component names or information keys.
   void skipMetadata() {
@@ -609,10 +672,12 @@ class VtkLegacyReader {
     std::map<int64_t, uint64_t> skipped;
     uint64_t quadratic = 0;
     std::vector<Tet>& tets = result_.mesh.tets;
+    isTet_.assign(n, 0);
     for (uint64_t c = 0; c < n; ++c) {
       int64_t type = nextInteger();
       const CellInfo& cell = cells_[c];
       if (type == kVtkTetra || type == kVtkQuadraticTetra) {
+        isTet_[c] = 1;
         uint64_t expected = type == kVtkTetra ? 4 : 10;
         if (cell.points != expected)
           fail("cell " + std::to_string(c) + " is a " + cellTypeName(type) + " with " +
@@ -637,7 +702,7 @@ class VtkLegacyReader {
     }
   }
 
-  // POINT_DATA (kept as fields where they have 1 or 3 components) or CELL_DATA (skipped).
+  // POINT_DATA (kept as fields where they have 1 or 3 components) or CELL_DATA (see the top).
   void readAttributes(bool pointData) {
     const char* section = pointData ? "POINT_DATA" : "CELL_DATA";
     uint64_t n =
@@ -652,13 +717,16 @@ class VtkLegacyReader {
     } else if (haveCells_ && n != cellCount_) {
       fail("CELL_DATA declares " + std::to_string(n) + " values, but CELLS declares " +
            plural(cellCount_, "cell"));
+    } else {
+      if (haveCellData_ && n != cellDataCount_)
+        fail("CELL_DATA declares " + std::to_string(n) + " values, but an earlier CELL_DATA " +
+             std::to_string(cellDataCount_));
+      haveCellData_ = true;
+      cellDataCount_ = n;
     }
-    uint64_t skippedCellArrays = 0;
+    const std::string kind = pointData ? "point data " : "cell data ";
     auto skippedPointData = [&](const std::string& what, const std::string& why) {
-      if (pointData)
-        note("point data " + what + " skipped: " + why);
-      else
-        ++skippedCellArrays;
+      note(kind + what + " skipped: " + why);
     };
     for (;;) {
       std::string_view kw = tc_.peek();
@@ -679,22 +747,24 @@ class VtkLegacyReader {
         std::string what = "SCALARS " + quoted(arr);
         if (pointData && (comps == 1 || comps == 3)) {
           readPointField(arr, static_cast<int>(comps), n, type, what);
+        } else if (!pointData && keepsCellArray(type, comps)) {
+          readCellArray(arr, static_cast<int>(comps), n, type, "CELL_DATA " + what, false);
         } else {
           skipArray(mulSat(n, comps), type, what);
           skippedPointData(quoted(arr) + " (SCALARS with " + std::to_string(comps) + " components)",
-                           "tetspray keeps 1- and 3-component data only");
+                           pointData ? "tetspray keeps 1- and 3-component data only"
+                                     : "tetspray keeps 1-component integer (region) and 1- or "
+                                       "3-component real data only");
         }
       } else if (equalsIgnoreCase(kw, "VECTORS") || equalsIgnoreCase(kw, "NORMALS")) {
         std::string key(word("VECTORS"));
         std::string arr = percentDecode(word("a name"));
         const DataType& type = dataType("the data type");
         std::string what = key + " " + quoted(arr);
-        if (pointData) {
+        if (pointData)
           readPointField(arr, 3, n, type, what);
-        } else {
-          skipArray(mulSat(n, 3), type, what);
-          ++skippedCellArrays;
-        }
+        else
+          readCellArray(arr, 3, n, type, "CELL_DATA " + what, true);
       } else if (equalsIgnoreCase(kw, "TENSORS") || equalsIgnoreCase(kw, "TENSORS6")) {
         std::string key(word("TENSORS"));
         std::string arr = percentDecode(word("a TENSORS name"));
@@ -735,7 +805,6 @@ class VtkLegacyReader {
       } else if (equalsIgnoreCase(kw, "FIELD")) {
         word("FIELD");
         readFieldData(pointData, n, section);
-        if (!pointData) ++skippedCellArrays;
       } else if (equalsIgnoreCase(kw, "METADATA")) {
         word("METADATA");
         skipMetadata();
@@ -743,15 +812,15 @@ class VtkLegacyReader {
         break;
       }
     }
-    if (skippedCellArrays > 0)
-      note("CELL_DATA skipped (" + plural(skippedCellArrays, "section") +
-           "): tetspray keeps per-vertex data only");
   }
 
   // "FIELD dataName numArrays", then per array "arrayName numComponents numTuples dataType" and
-  // its values. In POINT_DATA (`pointData`), arrays of 1 or 3 components become fields and every
-  // array must have `tuples` tuples. Returns the field data's name.
+  // its values. In POINT_DATA (`pointData`), arrays of 1 or 3 components become fields; in
+  // CELL_DATA, region labels or cell fields as SCALARS do; in both, every array must have `tuples`
+  // tuples. For the dataset's FIELD (section "dataset FIELD") nothing is kept. Returns the field
+  // data's name.
   std::string readFieldData(bool pointData, uint64_t tuples, const char* section) {
+    const bool cellData = !pointData && std::string_view(section) == "CELL_DATA";
     std::string fieldName = percentDecode(word("a FIELD name"));
     uint64_t arrays = count("the number of FIELD arrays");
     for (uint64_t a = 0; a < arrays; ++a) {
@@ -763,16 +832,22 @@ class VtkLegacyReader {
       uint64_t num = count("the FIELD array tuple count");
       const DataType& type = dataType("the FIELD array data type");
       std::string what = "FIELD array " + quoted(arr);
-      if (pointData && num != tuples)
+      if ((pointData || cellData) && num != tuples)
         fail(what + " has " + std::to_string(num) + " tuples, but " + section + " declares " +
              std::to_string(tuples));
       if (pointData && (comps == 1 || comps == 3)) {
         readPointField(arr, static_cast<int>(comps), num, type, what);
+      } else if (cellData && keepsCellArray(type, comps)) {
+        readCellArray(arr, static_cast<int>(comps), num, type, "CELL_DATA " + what, false);
       } else {
         skipArray(mulSat(comps, num), type, what);
         if (pointData)
           note("point data " + quoted(arr) + " (FIELD array with " + std::to_string(comps) +
                " components) skipped: tetspray keeps 1- and 3-component data only");
+        if (cellData)
+          note("cell data " + quoted(arr) + " (FIELD array with " + std::to_string(comps) +
+               " components) skipped: tetspray keeps 1-component integer (region) and 1- or "
+               "3-component real data only");
       }
       skipOptionalMetadata();
     }
@@ -802,6 +877,10 @@ class VtkLegacyReader {
   bool havePoints_ = false, haveCells_ = false, haveCellTypes_ = false;
   uint64_t pointCount_ = 0, cellCount_ = 0;
   std::vector<CellInfo> cells_;  // from CELLS, until CELL_TYPES says which are tets
+  std::vector<uint8_t> isTet_;   // per cell, from CELL_TYPES
+  bool haveCellData_ = false;
+  uint64_t cellDataCount_ = 0;
+  std::vector<CellArray> cellArrays_;
 };
 
 }  // namespace

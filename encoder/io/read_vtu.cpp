@@ -14,8 +14,10 @@
 //    whether the uncompressed header is encoded separately; Base64Reader accepts both.
 //  * format="appended": the data lives in <AppendedData>, starting after its '_' marker;
 //    offset="N" counts bytes (encoding="raw") or base64 characters (encoding="base64") from there.
-// Only <Points>, <Cells> (connectivity, offsets, types) and <PointData> are read; connectivity
-// holds each cell's point ids back to back and offsets[i] is where cell i ends.
+// Only <Points>, <Cells> (connectivity, offsets, types), <PointData> and <CellData> are read;
+// connectivity holds each cell's point ids back to back and offsets[i] is where cell i ends.
+// CellData arrays of an integer type and one component become region labels, Float32/Float64 ones
+// of 1 or 3 components cell fields, both cut down to the cells that are tets.
 #include <zlib.h>
 
 #include <algorithm>
@@ -28,6 +30,7 @@
 
 #include "encoder/io/base64.h"
 #include "encoder/io/byte_cursor.h"
+#include "encoder/io/cell_data.h"
 #include "encoder/io/mesh_io.h"
 #include "encoder/io/quote.h"
 #include "encoder/io/text_cursor.h"
@@ -218,8 +221,13 @@ struct PieceDesc {
   uint64_t numPoints = 0, numCells = 0;
   size_t pointsLine = 0, cellsLine = 0;
   std::optional<ArrayDesc> points, connectivity, offsets, types;
-  std::vector<ArrayDesc> pointData;
-  std::vector<std::string> cellData;
+  std::vector<ArrayDesc> pointData, cellData;
+};
+
+// What a piece contributes beside its points and tets.
+struct PieceData {
+  std::vector<Field> fields, cellFields;
+  std::vector<CellLabels> regions;
 };
 
 // Values of an integer array: raw bytes converted on access (half the memory of a copy), or
@@ -292,7 +300,7 @@ class VtuReader {
 
   void run() {
     parseStructure();
-    std::vector<std::vector<Field>> pieceFields;
+    std::vector<PieceData> pieceData;
     TetMesh& mesh = result_.mesh;
     uint64_t totalPoints = 0;
     for (PieceDesc& p : pieces_) {
@@ -302,8 +310,8 @@ class VtuReader {
                              " points in all, more than tetspray's limit of " +
                              std::to_string(kMaxPoints));
     }
-    for (PieceDesc& p : pieces_) pieceFields.push_back(readPiece(p, mesh));
-    mergeFields(pieceFields);
+    for (PieceDesc& p : pieces_) pieceData.push_back(readPiece(p, mesh));
+    mergePieces(pieceData);
     finishStats();
   }
 
@@ -517,7 +525,9 @@ class VtuReader {
           p.pointData.push_back(std::move(a));
           stored = &p.pointData.back();
         } else if (parent == "CellData") {
-          p.cellData.push_back(a.name);
+          if (a.name.empty()) a.name = "CellData " + std::to_string(p.cellData.size());
+          p.cellData.push_back(std::move(a));
+          stored = &p.cellData.back();
         }
         if (!tag.selfClosing) pending = stored;
       }
@@ -770,11 +780,12 @@ class VtuReader {
   }
 
   // ---- Pieces ----
-  // Appends the piece's points and tets to `mesh`; returns its point fields.
-  std::vector<Field> readPiece(PieceDesc& p, TetMesh& mesh) {
+  // Appends the piece's points and tets to `mesh`; returns its point and cell data.
+  PieceData readPiece(PieceDesc& p, TetMesh& mesh) {
     const uint64_t np = p.numPoints;
     const uint64_t base = mesh.positions.size();
-    std::vector<Field> fields;
+    PieceData data;
+    std::vector<Field>& fields = data.fields;
     if (np > 0 || p.points) {
       if (!p.points)
         failLine(
@@ -791,7 +802,8 @@ class VtuReader {
       for (uint64_t i = 0; i < np; ++i)
         mesh.positions.push_back({xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]});
     }
-    readCells(p, mesh, base);
+    std::vector<uint8_t> isTet;
+    readCells(p, mesh, base, isTet);
     for (ArrayDesc& a : p.pointData) {
       if (!a.scalar) {
         result_.stats.notes.push_back("point data " + quoted(a.name) + " skipped: type " +
@@ -814,15 +826,52 @@ class VtuReader {
       f.values.assign(v.begin(), v.end());
       fields.push_back(std::move(f));
     }
-    if (!p.cellData.empty()) {
-      std::string names;
-      for (const std::string& n : p.cellData) names += (names.empty() ? "" : ", ") + quoted(n);
-      result_.stats.notes.push_back("cell data skipped: " + names);
-    }
-    return fields;
+    for (ArrayDesc& a : p.cellData) readCellArray(p, a, isTet, data);
+    return data;
   }
 
-  void readCells(PieceDesc& p, TetMesh& mesh, uint64_t base) {
+  // One <CellData> array: region labels, a cell field, or a note saying why it is skipped.
+  void readCellArray(const PieceDesc& p, ArrayDesc& a, const std::vector<uint8_t>& isTet,
+                     PieceData& data) {
+    const uint64_t nc = p.numCells, comps = a.components;
+    std::string why;
+    if (!a.scalar)
+      why = "type " + quoted(a.typeName) + " is not numeric";
+    else if (a.scalar->integer && comps != 1)
+      why = "an integer array of " + std::to_string(comps) + " components is not region labels";
+    else if (!a.scalar->integer && comps != 1 && comps != 3)
+      why =
+          "it has " + std::to_string(comps) + " components (tetspray keeps scalars and 3-vectors)";
+    if (!why.empty()) {
+      result_.stats.notes.push_back("cell data " + quoted(a.name) + " skipped: " + why);
+      return;
+    }
+    const Expected ex{comps * nc, comps * nc,
+                      std::to_string(comps) + " x NumberOfCells = " + std::to_string(comps) +
+                          " x " + std::to_string(nc) + " = " + std::to_string(comps * nc)};
+    if (a.scalar->integer) {
+      IntArray v = readInts(a, ex);
+      std::vector<int64_t> kept;
+      for (size_t c = 0; c < isTet.size(); ++c)
+        if (isTet[c]) kept.push_back(v[c]);
+      size_t bad = 0;
+      if (!fitsLabels(kept, &bad)) {
+        result_.stats.notes.push_back("cell data " + quoted(a.name) + " skipped: value " +
+                                      std::to_string(kept[bad]) +
+                                      " does not fit a 32-bit region label");
+        return;
+      }
+      data.regions.push_back({a.name, std::vector<int32_t>(kept.begin(), kept.end())});
+      return;
+    }
+    std::vector<double> v = readReals(a, ex);
+    const std::vector<double> kept = keepTetRows(v, isTet, static_cast<size_t>(comps));
+    data.cellFields.push_back(
+        {a.name, static_cast<int>(comps), std::vector<float>(kept.begin(), kept.end())});
+  }
+
+  // Fills `isTet` with one entry per cell of the piece (left empty for an empty piece).
+  void readCells(PieceDesc& p, TetMesh& mesh, uint64_t base, std::vector<uint8_t>& isTet) {
     const uint64_t np = p.numPoints, nc = p.numCells;
     const size_t where = p.cellsLine ? p.cellsLine : p.line;
     const char* const names[] = {"connectivity", "offsets", "types"};
@@ -860,6 +909,7 @@ class VtuReader {
     std::map<int64_t, uint64_t> skipped;
     uint64_t quadratic = 0;
     mesh.tets.reserve(mesh.tets.size() + nc);
+    isTet.assign(nc, 0);
     for (uint64_t c = 0; c < nc; ++c) {
       const uint64_t begin = static_cast<uint64_t>(c + lead == 0 ? 0 : offsets[c + lead - 1]);
       const uint64_t end = static_cast<uint64_t>(offsets[c + lead]);
@@ -889,6 +939,7 @@ class VtuReader {
         t[k] = static_cast<uint32_t>(base + static_cast<uint64_t>(id));
       }
       mesh.tets.push_back(t);
+      isTet[c] = 1;
     }
     if (quadratic)
       result_.stats.notes.push_back(
@@ -904,49 +955,76 @@ class VtuReader {
     }
   }
 
-  // Keeps the point fields every piece has (same name and component count), concatenated.
-  void mergeFields(std::vector<std::vector<Field>>& pieceFields) {
-    if (pieceFields.empty()) return;
-    if (pieceFields.size() == 1) {
-      result_.mesh.fields = std::move(pieceFields[0]);
-      return;
+  // Keeps the point data, cell fields and region labels that every piece has (same name, and
+  // same component count for fields), concatenated in piece order.
+  void mergePieces(std::vector<PieceData>& pieces) {
+    std::vector<std::vector<Field>> fields, cellFields;
+    std::vector<std::vector<CellLabels>> regions;
+    for (PieceData& d : pieces) {
+      fields.push_back(std::move(d.fields));
+      cellFields.push_back(std::move(d.cellFields));
+      regions.push_back(std::move(d.regions));
     }
-    std::vector<std::string> noted;  // names of fields skipped
-    for (Field& f : pieceFields[0]) {
-      bool everywhere = true;
-      for (size_t p = 1; p < pieceFields.size() && everywhere; ++p) {
-        everywhere = std::any_of(pieceFields[p].begin(), pieceFields[p].end(), [&](const Field& g) {
-          return g.name == f.name && g.components == f.components;
-        });
-      }
-      if (!everywhere) {
-        noted.push_back(f.name);
-        result_.stats.notes.push_back("point data " + quoted(f.name) +
-                                      " skipped: not every piece has it");
-        continue;
-      }
-      Field merged = std::move(f);
-      for (size_t p = 1; p < pieceFields.size(); ++p) {
-        for (Field& g : pieceFields[p]) {
-          if (g.name == merged.name && g.components == merged.components) {
-            merged.values.insert(merged.values.end(), g.values.begin(), g.values.end());
-            g.components = 0;  // used
-            break;
-          }
-        }
-      }
-      result_.mesh.fields.push_back(std::move(merged));
-    }
-    for (size_t p = 1; p < pieceFields.size(); ++p)
-      for (const Field& g : pieceFields[p])
-        if (g.components != 0 && std::find(noted.begin(), noted.end(), g.name) == noted.end()) {
-          noted.push_back(g.name);
-          result_.stats.notes.push_back("point data " + quoted(g.name) +
-                                        " skipped: not every piece has it");
-        }
+    auto sameField = [](const Field& a, const Field& b) {
+      return a.name == b.name && a.components == b.components;
+    };
+    auto appendField = [](Field& to, Field& from) {
+      to.values.insert(to.values.end(), from.values.begin(), from.values.end());
+    };
+    auto sameLabels = [](const CellLabels& a, const CellLabels& b) { return a.name == b.name; };
+    auto appendLabels = [](CellLabels& to, CellLabels& from) {
+      to.labels.insert(to.labels.end(), from.labels.begin(), from.labels.end());
+    };
+    mergeAcross(fields, result_.mesh.fields, "point data", sameField, appendField);
+    // Cell data go through the helpers that keep the first of two arrays of the same name.
+    std::vector<Field> keptFields;
+    std::vector<CellLabels> keptRegions;
+    mergeAcross(cellFields, keptFields, "cell data", sameField, appendField);
+    mergeAcross(regions, keptRegions, "cell data", sameLabels, appendLabels);
+    for (Field& f : keptFields)
+      addCellField(result_, std::move(f.name), f.components, std::move(f.values));
+    for (CellLabels& r : keptRegions) addRegions(result_, std::move(r.name), std::move(r.labels));
     if (pieces_.size() > 1)
       result_.stats.notes.push_back(std::to_string(pieces_.size()) +
                                     " pieces joined into one mesh");
+  }
+
+  // Moves into `out` each item of the first piece that every other piece has too (`same`),
+  // joined by `append`; the others are named in a note each.
+  template <typename T, typename Same, typename Append>
+  void mergeAcross(std::vector<std::vector<T>>& per, std::vector<T>& out, const std::string& kind,
+                   Same same, Append append) {
+    if (per.empty()) return;
+    std::vector<std::vector<uint8_t>> used(per.size());
+    for (size_t p = 0; p < per.size(); ++p) used[p].assign(per[p].size(), 0);
+    std::vector<std::string> noted;
+    auto skip = [&](const std::string& name) {
+      if (std::find(noted.begin(), noted.end(), name) != noted.end()) return;
+      noted.push_back(name);
+      result_.stats.notes.push_back(kind + " " + quoted(name) + " skipped: not every piece has it");
+    };
+    for (T& item : per[0]) {
+      std::vector<size_t> match(per.size(), 0);
+      bool everywhere = true;
+      for (size_t p = 1; p < per.size() && everywhere; ++p) {
+        match[p] = per[p].size();
+        for (size_t j = 0; j < per[p].size() && match[p] == per[p].size(); ++j)
+          if (!used[p][j] && same(per[p][j], item)) match[p] = j;
+        everywhere = match[p] < per[p].size();
+      }
+      if (!everywhere) {
+        skip(item.name);
+        continue;
+      }
+      for (size_t p = 1; p < per.size(); ++p) {
+        append(item, per[p][match[p]]);
+        used[p][match[p]] = 1;
+      }
+      out.push_back(std::move(item));
+    }
+    for (size_t p = 1; p < per.size(); ++p)
+      for (size_t j = 0; j < per[p].size(); ++j)
+        if (!used[p][j]) skip(per[p][j].name);
   }
 
   void finishStats() {

@@ -7,7 +7,9 @@
 //   # tetspray-fields: <name>:<components> ...
 // Names are percent-encoded (%XX) for bytes that would break the comment's syntax: whitespace and
 // other control bytes, '%', ':' and '#'. read_tetgen.cpp parses that comment.
-// .ele: 0-based, "<#tets> 4 0", then "<index> n0 n1 n2 n3".
+// .ele: 0-based, "<#tets> 4 <0 or 1>", then "<index> n0 n1 n2 n3 [region]": the first region set,
+// if the mesh has one, as TetGen's region attribute (read back as "tetgen:region"). The format
+// has no place for more region sets or for cell fields; they are not written.
 #include <cstdio>
 #include <string>
 
@@ -80,12 +82,21 @@ void writeTetGen(const TetMesh& mesh, std::string& nodeData, std::string& eleDat
 
   eleData.clear();
   eleData.reserve(mesh.tetCount() * 48 + 32);
-  eleData += std::to_string(mesh.tetCount()) + " 4 0\n";
+  const CellLabels* region = mesh.regions.empty() ? nullptr : &mesh.regions[0];
+  if (region && region->labels.size() != mesh.tetCount())
+    throw MeshIoError("cannot write region labels '" + region->name +
+                      "': " + std::to_string(region->labels.size()) + " labels for " +
+                      std::to_string(mesh.tetCount()) + " tets");
+  eleData += std::to_string(mesh.tetCount()) + (region ? " 4 1\n" : " 4 0\n");
   for (size_t t = 0; t < mesh.tetCount(); ++t) {
     eleData += std::to_string(t);
     for (uint32_t v : mesh.tets[t]) {
       eleData += ' ';
       eleData += std::to_string(v);
+    }
+    if (region) {
+      eleData += ' ';
+      eleData += std::to_string(region->labels[t]);
     }
     eleData += '\n';
   }

@@ -4,8 +4,9 @@
 // [#blocks][block size][last block size, 0 if full][compressed size of each block]
 // (KitwarePublic wiki, "VTK XML Formats"). Points are Float64, so coordinates survive a round trip
 // exactly; connectivity and offsets are Int64 (vtkIdType), cell types UInt8 (10 = VTK_TETRA);
-// point fields are Float32, as tetspray keeps them. Names are XML-escaped. The output is a
-// function of the mesh only.
+// point fields are Float32, as tetspray keeps them; so are cell fields, and region labels are Int32
+// CellData (the region sets first, then the cell fields, so the reader, which tells them apart by
+// type, gets both back in order). Names are XML-escaped. The output is a function of the mesh only.
 #include <zlib.h>
 
 #include <algorithm>
@@ -77,15 +78,30 @@ std::string arrayXml(const ArrayEntry& a, const char* indent) {
   return s;
 }
 
-}  // namespace
-
-std::string writeVtu(const TetMesh& mesh) {
+void checkSizes(const TetMesh& mesh) {
   const size_t nv = mesh.vertexCount(), nt = mesh.tetCount();
   for (const Field& f : mesh.fields)
     if (f.components < 1 || f.values.size() != static_cast<size_t>(f.components) * nv)
       throw MeshIoError("vtu writer: field '" + f.name + "' has " +
                         std::to_string(f.values.size()) + " values, expected " +
                         std::to_string(f.components) + " x " + std::to_string(nv));
+  for (const Field& f : mesh.cellFields)
+    if (f.components < 1 || f.values.size() != static_cast<size_t>(f.components) * nt)
+      throw MeshIoError("vtu writer: cell field '" + f.name + "' has " +
+                        std::to_string(f.values.size()) + " values, expected " +
+                        std::to_string(f.components) + " x " + std::to_string(nt));
+  for (const CellLabels& r : mesh.regions)
+    if (r.labels.size() != nt)
+      throw MeshIoError("vtu writer: region labels '" + r.name + "' have " +
+                        std::to_string(r.labels.size()) + " values, expected " +
+                        std::to_string(nt));
+}
+
+}  // namespace
+
+std::string writeVtu(const TetMesh& mesh) {
+  checkSizes(mesh);
+  const size_t nv = mesh.vertexCount(), nt = mesh.tetCount();
   std::string appended, raw;
   auto add = [&](std::vector<ArrayEntry>& list, std::string type, std::string name, int comps) {
     list.push_back({std::move(type), std::move(name), comps, appended.size()});
@@ -93,11 +109,21 @@ std::string writeVtu(const TetMesh& mesh) {
     raw.clear();
   };
 
-  std::vector<ArrayEntry> pointData, points, cells;
+  std::vector<ArrayEntry> pointData, cellData, points, cells;
   for (const Field& f : mesh.fields) {
     raw.reserve(f.values.size() * 4);
     for (float v : f.values) putLE<float>(raw, v);
     add(pointData, "Float32", f.name, f.components);
+  }
+  for (const CellLabels& r : mesh.regions) {
+    raw.reserve(r.labels.size() * 4);
+    for (int32_t v : r.labels) putLE<int32_t>(raw, v);
+    add(cellData, "Int32", r.name, 1);
+  }
+  for (const Field& f : mesh.cellFields) {
+    raw.reserve(f.values.size() * 4);
+    for (float v : f.values) putLE<float>(raw, v);
+    add(cellData, "Float32", f.name, f.components);
   }
   raw.reserve(nv * 24);
   for (const Vec3& p : mesh.positions)
@@ -125,6 +151,7 @@ std::string writeVtu(const TetMesh& mesh) {
   for (const ArrayEntry& a : pointData) x += arrayXml(a, in5);
   x += "      </PointData>\n";
   x += "      <CellData>\n";
+  for (const ArrayEntry& a : cellData) x += arrayXml(a, in5);
   x += "      </CellData>\n";
   x += "      <Points>\n";
   x += arrayXml(points[0], in5);
