@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -129,10 +130,22 @@ TEST(TetGenRead, RealOctahedron) {
   EXPECT_EQ(r.mesh.vertexCount(), 330u);
   EXPECT_EQ(r.mesh.tetCount(), 1224u);
   EXPECT_NE(r.stats.format.find("1-based"), std::string::npos) << r.stats.format;
-  EXPECT_NE(
-      std::find(r.stats.notes.begin(), r.stats.notes.end(), "1 region attribute per tet ignored"),
-      r.stats.notes.end());
+  EXPECT_TRUE(r.stats.notes.empty()) << ::testing::PrintToString(r.stats.notes);
   EXPECT_TRUE(r.mesh.fields.empty());
+  // The region attribute column, read here by splitting the .ele file's lines.
+  std::istringstream ele(test::readText(dir + "/sfepy_octahedron.ele"));
+  std::string line;
+  std::getline(ele, line);
+  std::vector<int32_t> column;
+  while (std::getline(ele, line)) {
+    std::istringstream row(line.substr(0, line.find('#')));
+    std::vector<std::string> values{std::istream_iterator<std::string>(row), {}};
+    if (values.size() == 6) column.push_back(std::stoi(values[5]));
+  }
+  ASSERT_EQ(column.size(), 1224u);
+  ASSERT_EQ(r.mesh.regions.size(), 1u);
+  EXPECT_EQ(r.mesh.regions[0], (CellLabels{"tetgen:region", column}));
+  EXPECT_TRUE(r.mesh.cellFields.empty());
   EXPECT_EQ(r.stats.flippedTets, 0u);
   EXPECT_EQ(r.stats.droppedVertices, 0u);
   ValidationReport v = validate(r.mesh);
@@ -288,7 +301,81 @@ TEST(TetGenRead, AttributesAndMarkersBecomeFields) {
   EXPECT_EQ(m.fields[0], (Field{"attribute_0", 1, {0.5f, 1.5f, 2.5f, 3.5f, 4.5f}}));
   EXPECT_EQ(m.fields[1], (Field{"attribute_1", 1, {-1, -2, -3, -4, -5}}));
   EXPECT_EQ(m.fields[2], (Field{"boundary_marker", 1, {3, 0, 0, 7, 1}}));
-  EXPECT_EQ(r.stats.notes, std::vector<std::string>{"1 region attribute per tet ignored"});
+  EXPECT_TRUE(r.stats.notes.empty()) << ::testing::PrintToString(r.stats.notes);
+  ASSERT_EQ(m.regions.size(), 1u);
+  EXPECT_EQ(m.regions[0], (CellLabels{"tetgen:region", {10, 20}}));
+}
+
+// The first .ele attribute is the region set (named by a tetspray-region comment when there is
+// one), further integer ones more region sets, and a column with a fraction a cell field.
+TEST(TetGenRead, TetAttributesBecomeRegionsOrCellFields) {
+  TempDir dir;
+  ReadResult r = readPair(dir, kNode0,
+                          "# tetspray-region: mat%20id\n"
+                          "2 4 3\n0 0 1 2 3 -4 7 0.25\n1 1 2 3 4 2147483647 8 2\n");
+  const TetMesh& m = r.mesh;
+  ASSERT_EQ(m.regions.size(), 2u);
+  EXPECT_EQ(m.regions[0], (CellLabels{"mat id", {-4, 2147483647}}));
+  EXPECT_EQ(m.regions[1], (CellLabels{"tetgen:attribute_1", {7, 8}}));
+  ASSERT_EQ(m.cellFields.size(), 1u);
+  EXPECT_EQ(m.cellFields[0], (Field{"tetgen:attribute_2", 1, {0.25f, 2.0f}}));
+  EXPECT_EQ(r.stats.notes, std::vector<std::string>{
+                               "tet attribute 2 holds non-integer values: kept as the cell field "
+                               "'tetgen:attribute_2'"});
+  // Beyond int32, a column is not labels either; without the comment the name is TetGen's.
+  r = readPair(dir, kNode0, "2 4 1\n0 0 1 2 3 1\n1 1 2 3 4 4294967296\n");
+  EXPECT_TRUE(r.mesh.regions.empty());
+  ASSERT_EQ(r.mesh.cellFields.size(), 1u);
+  EXPECT_EQ(r.mesh.cellFields[0].name, "tetgen:region");
+}
+
+// A box of two materials: TetGen's -A labels each tet with the attribute of the region it lies
+// in, so the labels follow the internal facet at x = 1.
+TEST(TetGenRead, RegionAttributesOfATwoMaterialPoly) {
+  TempDir dir;
+  std::ostringstream poly;
+  auto index = [](int x, int y, int z) { return z * 6 + y * 3 + x; };
+  poly << "12 3 0 0\n";
+  for (int z = 0; z < 2; ++z)
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 3; ++x)
+        poly << index(x, y, z) << ' ' << x << ' ' << y << ' ' << z << '\n';
+  poly << "11 0\n";
+  for (int x = 0; x < 3; ++x)  // the two ends and the interface
+    poly << "1\n4 " << index(x, 0, 0) << ' ' << index(x, 1, 0) << ' ' << index(x, 1, 1) << ' '
+         << index(x, 0, 1) << '\n';
+  for (int x = 0; x < 2; ++x) {
+    for (int z = 0; z < 2; ++z)
+      poly << "1\n4 " << index(x, 0, z) << ' ' << index(x + 1, 0, z) << ' ' << index(x + 1, 1, z)
+           << ' ' << index(x, 1, z) << '\n';
+    for (int y = 0; y < 2; ++y)
+      poly << "1\n4 " << index(x, y, 0) << ' ' << index(x + 1, y, 0) << ' ' << index(x + 1, y, 1)
+           << ' ' << index(x, y, 1) << '\n';
+  }
+  poly << "0\n2\n1 0.5 0.5 0.5 1 0.05\n2 1.5 0.5 0.5 2 0.05\n";
+  test::writeText(dir.file("two.poly"), poly.str());
+  ASSERT_TRUE(test::runTetgen(dir.file("two.poly"), "pqAa0.05"));
+
+  ReadResult r = io::readMesh(dir.file("two.1.ele"));
+  const TetMesh& m = r.mesh;
+  ASSERT_EQ(m.regions.size(), 1u);
+  ASSERT_EQ(m.regions[0].labels.size(), m.tetCount());
+  double volume[3] = {0, 0, 0};
+  size_t misplaced = 0;
+  for (size_t t = 0; t < m.tetCount(); ++t) {
+    const int32_t label = m.regions[0].labels[t];
+    ASSERT_TRUE(label == 1 || label == 2) << label;
+    const Tet& tet = m.tets[t];
+    double cx = 0;
+    for (uint32_t v : tet) cx += m.positions[v][0] / 4;
+    misplaced += (cx < 1) != (label == 1);
+    volume[label] += signedVolume6(m.positions[tet[0]], m.positions[tet[1]], m.positions[tet[2]],
+                                   m.positions[tet[3]]) /
+                     6;
+  }
+  EXPECT_EQ(misplaced, 0u);
+  EXPECT_NEAR(volume[1], 1.0, 1e-12);
+  EXPECT_NEAR(volume[2], 1.0, 1e-12);
 }
 
 TEST(TetGenRead, FieldCommentGroupsAttributes) {
@@ -377,6 +464,28 @@ TEST(TetGenWrite, ExactText) {
   m.fields.clear();
   io::writeTetGen(m, node, ele);
   EXPECT_EQ(node.substr(0, 8), "4 3 0 0\n");
+}
+
+// The first region set is the .ele attribute, named by a comment; other per-tet data have no
+// place in the format.
+TEST(TetGenWrite, WritesTheFirstRegionSet) {
+  TetMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  m.tets = {{0, 1, 2, 3}};
+  m.regions = {{"gmsh:physical #1", {-7}}, {"other", {3}}};
+  m.cellFields = {Field{"stress", 1, {2.5f}}};
+  std::string node, ele;
+  io::writeTetGen(m, node, ele);
+  EXPECT_EQ(ele, "# tetspray-region: gmsh%3Aphysical%20%231\n1 4 1\n0 0 1 2 3 -7\n");
+  TempDir dir;
+  ReadResult r = readPair(dir, node, ele);
+  ASSERT_EQ(r.mesh.regions.size(), 1u);
+  EXPECT_EQ(r.mesh.regions[0], m.regions[0]);
+  EXPECT_TRUE(r.mesh.cellFields.empty());
+  m.regions[0].labels.clear();
+  std::string e = errorOf([&] { io::writeTetGen(m, node, ele); });
+  EXPECT_NE(e.find("region labels 'gmsh:physical #1': 0 labels for 1 tets"), std::string::npos)
+      << e;
 }
 
 TEST(TetGenWrite, RejectsInconsistentField) {

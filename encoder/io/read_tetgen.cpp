@@ -14,7 +14,9 @@
 // tetspray's writer (write_tetgen.cpp) adds a comment line before the header,
 //   # tetspray-fields: <name>:<components> <name>:<components> ...
 // naming the fields that the point attributes hold, in order, so that vector fields and field
-// names survive a write/read round trip. Names are percent-encoded (see write_tetgen.cpp).
+// names survive a write/read round trip, and, in the .ele file when it writes a region attribute,
+//   # tetspray-region: <name>
+// naming the region set that attribute holds. Names are percent-encoded (see write_tetgen.cpp).
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -200,13 +202,42 @@ bool findFieldComment(std::string_view data, std::vector<FieldSpec>& specs, size
   return false;
 }
 
-// The .ele attributes: the first is the region attribute TetGen's -A writes, "tetgen:region", any
-// further ones "tetgen:attribute_<k>". A column of integers becomes region labels; TetGen stores
-// attributes as doubles, so a column that is not all int32 values becomes a cell field instead.
-void addTetAttributes(const std::vector<std::vector<double>>& attributes, ReadResult& result) {
+// The name in a "# tetspray-region: <name>" comment before the .ele header, or "" when there is
+// none (or its name is badly escaped).
+std::string regionComment(std::string_view data) {
+  static constexpr std::string_view kTag = "tetspray-region:";
+  size_t pos = 0;
+  while (pos < data.size()) {
+    size_t end = data.find('\n', pos);
+    if (end == std::string_view::npos) end = data.size();
+    std::string_view text = data.substr(pos, end - pos);
+    const size_t first = text.find_first_not_of(" \t\r");
+    if (first != std::string_view::npos) {
+      if (text[first] != '#') return "";  // the header: no comment before it
+      std::string_view body = text.substr(first + 1);
+      const size_t b = body.find_first_not_of(" \t");
+      if (b != std::string_view::npos && body.substr(b, kTag.size()) == kTag) {
+        std::vector<std::string_view> tokens;  // the writer's escapes leave no '#' or blank
+        splitTokens(body.substr(b + kTag.size()), tokens);
+        std::string name;
+        if (tokens.size() == 1 && percentDecode(tokens[0], name)) return name;
+        return "";
+      }
+    }
+    pos = end + 1;
+  }
+  return "";
+}
+
+// The .ele attributes: the first is the region attribute TetGen's -A writes, named by a
+// tetspray-region comment or "tetgen:region", any further ones "tetgen:attribute_<k>". A column of
+// integers becomes region labels; TetGen stores attributes as doubles, so a column that is not all
+// int32 values becomes a cell field instead.
+void addTetAttributes(const std::vector<std::vector<double>>& attributes,
+                      const std::string& firstName, ReadResult& result) {
   for (size_t k = 0; k < attributes.size(); ++k) {
     const std::vector<double>& a = attributes[k];
-    std::string name = k == 0 ? "tetgen:region" : "tetgen:attribute_" + std::to_string(k);
+    std::string name = k == 0 ? firstName : "tetgen:attribute_" + std::to_string(k);
     bool integral = true;
     for (double v : a)
       integral = integral && v >= INT32_MIN && v <= INT32_MAX && v == std::floor(v);
@@ -420,7 +451,8 @@ void readTetGen(const std::string& nodeName, const std::string& nodeData,
            "unexpected data after the " + std::to_string(nt) + " tetrahedra declared on line " +
                std::to_string(eleHeaderLine) + " (is the tet count wrong?)");
 
-  addTetAttributes(attributes, result);
+  const std::string regionName = regionComment(eleData);
+  addTetAttributes(attributes, regionName.empty() ? "tetgen:region" : regionName, result);
   if (progress) progress(1.0);
   stats.format = std::string("tetgen .node/.ele (") + (base == 0 ? "0" : "1") + "-based)";
 }

@@ -8,8 +8,10 @@
 // Names are percent-encoded (%XX) for bytes that would break the comment's syntax: whitespace and
 // other control bytes, '%', ':' and '#'. read_tetgen.cpp parses that comment.
 // .ele: 0-based, "<#tets> 4 <0 or 1>", then "<index> n0 n1 n2 n3 [region]": the first region set,
-// if the mesh has one, as TetGen's region attribute (read back as "tetgen:region"). The format
-// has no place for more region sets or for cell fields; they are not written.
+// if the mesh has one, as TetGen's region attribute, named by a comment before the header,
+//   # tetspray-region: <name>
+// (percent-encoded as field names are). The format has no place for more region sets or for cell
+// fields; they are not written.
 #include <cstdio>
 #include <string>
 
@@ -87,6 +89,7 @@ void writeTetGen(const TetMesh& mesh, std::string& nodeData, std::string& eleDat
     throw MeshIoError("cannot write region labels '" + region->name +
                       "': " + std::to_string(region->labels.size()) + " labels for " +
                       std::to_string(mesh.tetCount()) + " tets");
+  if (region) eleData += "# tetspray-region: " + percentEncode(region->name) + "\n";
   eleData += std::to_string(mesh.tetCount()) + (region ? " 4 1\n" : " 4 0\n");
   for (size_t t = 0; t < mesh.tetCount(); ++t) {
     eleData += std::to_string(t);
