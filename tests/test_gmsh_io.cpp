@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -358,19 +359,30 @@ GModel cubeModel() {
   return m;
 }
 
-// What the reader must produce for cubeModel(): tets (corners only) and the kept fields, then the
-// shared finishMesh() post-processing.
-ReadResult expectedCube(const GModel& m) {
+// What the reader must produce for cubeModel() written as `v`: tets (corners only), the kept
+// fields and per-tet data, then the shared finishMesh() post-processing.
+ReadResult expectedCube(const GModel& m, Variant v) {
   ReadResult r;
   std::map<uint64_t, uint32_t> index;
   for (const GNode& p : m.nodes) {
     index[p.tag] = static_cast<uint32_t>(r.mesh.positions.size());
     r.mesh.positions.push_back({p.x, p.y, p.z});
   }
-  for (const GElement& e : m.elements)
-    if (e.type == 4 || e.type == 11)
-      r.mesh.tets.push_back(
-          {index[e.nodes[0]], index[e.nodes[1]], index[e.nodes[2]], index[e.nodes[3]]});
+  // Physical tag 9 for volumes (2.x writes it per element; 4.x's $Entities gives it to volume 1),
+  // else the elementary entity tag; $ElementData "element id" is the element's index.
+  const bool v2 = v == Variant::V22Ascii || v == Variant::V22Binary;
+  CellLabels tags{v2 || m.extras ? "gmsh:physical" : "gmsh:geometrical", {}};
+  Field elementId{"element id", 1, {}};
+  for (size_t k = 0; k < m.elements.size(); ++k) {
+    const GElement& e = m.elements[k];
+    if (e.type != 4 && e.type != 11) continue;
+    r.mesh.tets.push_back(
+        {index[e.nodes[0]], index[e.nodes[1]], index[e.nodes[2]], index[e.nodes[3]]});
+    tags.labels.push_back(tags.name == "gmsh:physical" ? 9 : e.entity);
+    elementId.values.push_back(static_cast<float>(k));
+  }
+  r.mesh.regions = {tags};
+  if (m.extras) r.mesh.cellFields = {elementId};
   for (size_t d : {size_t(2), size_t(1)}) {  // the last "temperature" step, then "velocity"
     const GData& g = m.nodeData[d];
     Field f;
@@ -428,6 +440,28 @@ TEST(GmshIo, RealMonkeyMesh) {
   EXPECT_EQ(r.stats.skippedElements, 0u);
   EXPECT_EQ(r.stats.droppedVertices, 0u);
   EXPECT_TRUE(hasNote(r, "skipped section $Surface")) << allNotes(r);
+  // No physical groups: each tet's label is the entity tag of its $Elements block, read here by
+  // walking the block headers ("entityDim entityTag elementType count", then count lines).
+  std::istringstream in(test::readText(dir + "/ipc_monkey8K.msh"));
+  std::string line;
+  while (std::getline(in, line) && line != "$Elements") {
+  }
+  size_t blocks = 0, total = 0;
+  in >> blocks >> total;
+  std::getline(in, line);
+  std::vector<int32_t> entityTags;
+  for (size_t b = 0; b < blocks; ++b) {
+    int dim = 0, entity = 0, type = 0;
+    size_t n = 0;
+    in >> dim >> entity >> type >> n;
+    std::getline(in, line);
+    for (size_t k = 0; k < n && std::getline(in, line); ++k)
+      if (type == 4) entityTags.push_back(entity);
+  }
+  ASSERT_EQ(entityTags.size(), 52864u);
+  ASSERT_EQ(r.mesh.regions.size(), 1u);
+  EXPECT_EQ(r.mesh.regions[0], (CellLabels{"gmsh:geometrical", entityTags}));
+  EXPECT_TRUE(r.mesh.cellFields.empty());
   ValidationReport report = validate(r.mesh);
   EXPECT_TRUE(report.ok()) << (report.findings.empty() ? "" : report.findings[0].message);
   // Progress: a few dozen calls, nondecreasing, within [0, 1].
@@ -443,14 +477,13 @@ TEST(GmshIo, RealMonkeyMesh) {
 TEST(GmshIo, AllVariantsReadToTheSameMesh) {
   TempDir dir;
   const GModel m = cubeModel();
-  const ReadResult expected = expectedCube(m);
-  ASSERT_EQ(expected.mesh.vertexCount(), 12u);  // 8 cube corners + 4 tet corners
-  ASSERT_EQ(expected.mesh.tetCount(), 7u);
-  ASSERT_EQ(expected.stats.droppedVertices, 7u);  // 6 mid-edge nodes + the lone node
-
   for (Variant v : {Variant::V22Ascii, Variant::V22Binary, Variant::V40Ascii, Variant::V41Ascii,
                     Variant::V41Binary}) {
     SCOPED_TRACE(variantName(v));
+    const ReadResult expected = expectedCube(m, v);
+    ASSERT_EQ(expected.mesh.vertexCount(), 12u);  // 8 cube corners + 4 tet corners
+    ASSERT_EQ(expected.mesh.tetCount(), 7u);
+    ASSERT_EQ(expected.stats.droppedVertices, 7u);  // 6 mid-edge nodes + the lone node
     ReadResult r = readString(dir, "cube.msh", writeMsh(m, v));
     EXPECT_EQ(r.stats.format, std::string("gmsh ") + variantName(v));
     EXPECT_EQ(r.mesh, expected.mesh);
@@ -467,7 +500,12 @@ TEST(GmshIo, AllVariantsReadToTheSameMesh) {
                         "field 'temperature': 2 time steps in the file; kept the last one "
                         "read (time step 1, time 0.5)"))
         << allNotes(r);
-    EXPECT_TRUE(hasNote(r, "skipped element data 'element id'")) << allNotes(r);
+    EXPECT_TRUE(hasNote(r,
+                        "cell field 'element id': 21 values for elements that are not "
+                        "tetrahedra ignored"))
+        << allNotes(r);
+    EXPECT_TRUE(hasNote(r, "skipped element data 'corner values' ($ElementNodeData"))
+        << allNotes(r);
     EXPECT_TRUE(hasNote(r, "skipped section $Comments")) << allNotes(r);
     EXPECT_FALSE(hasNote(r, "byte-swapped")) << allNotes(r);
   }
@@ -476,9 +514,9 @@ TEST(GmshIo, AllVariantsReadToTheSameMesh) {
 TEST(GmshIo, ByteSwappedBinaryIsDetected) {
   TempDir dir;
   const GModel m = cubeModel();
-  const ReadResult expected = expectedCube(m);
   for (Variant v : {Variant::V22Binary, Variant::V41Binary}) {
     SCOPED_TRACE(variantName(v));
+    const ReadResult expected = expectedCube(m, v);
     std::string data = writeMsh(m, v, /*swap=*/true);
     ASSERT_NE(data, writeMsh(m, v, false));
     ReadResult r = readString(dir, "swapped.msh", data);
@@ -488,15 +526,26 @@ TEST(GmshIo, ByteSwappedBinaryIsDetected) {
   }
 }
 
-TEST(GmshIo, PartitionedEntitiesAreSkipped) {
+TEST(GmshIo, PartitionedEntitiesAreRead) {
   TempDir dir;
   GModel m = cubeModel();
   m.partitioned = true;
-  const ReadResult expected = expectedCube(m);
+  for (Variant v : {Variant::V41Ascii, Variant::V41Binary}) {
+    SCOPED_TRACE(variantName(v));
+    const ReadResult expected = expectedCube(m, v);
+    ReadResult r = readString(dir, "parts.msh", writeMsh(m, v));
+    EXPECT_EQ(r.mesh, expected.mesh);
+    EXPECT_TRUE(hasNote(r, "the mesh is partitioned")) << allNotes(r);
+  }
+  // Tets in the partition's volume 12 (whose physical tag only $PartitionedEntities gives).
+  m.extras = false;
+  for (GElement& e : m.elements)
+    if (e.dim == 3) e.entity = 12;
   for (Variant v : {Variant::V41Ascii, Variant::V41Binary}) {
     SCOPED_TRACE(variantName(v));
     ReadResult r = readString(dir, "parts.msh", writeMsh(m, v));
-    EXPECT_EQ(r.mesh, expected.mesh);
+    ASSERT_EQ(r.mesh.regions.size(), 1u);
+    EXPECT_EQ(r.mesh.regions[0], (CellLabels{"gmsh:physical", std::vector<int32_t>(7, 9)}));
   }
 }
 
@@ -509,24 +558,13 @@ TEST(GmshIo, MinimalFileWithoutExtras) {
     ReadResult r = readString(dir, "plain.msh", writeMsh(m, v));
     EXPECT_EQ(r.mesh.tetCount(), 7u);
     EXPECT_TRUE(r.mesh.fields.empty());
+    // 2.2 gives every element its physical tag; 4.1 without $Entities has the entity tags only.
+    const CellLabels labels = v == Variant::V22Binary
+                                  ? CellLabels{"gmsh:physical", std::vector<int32_t>(7, 9)}
+                                  : CellLabels{"gmsh:geometrical", std::vector<int32_t>(7, 1)};
+    EXPECT_EQ(r.mesh.regions, std::vector<CellLabels>{labels});
+    EXPECT_TRUE(r.mesh.cellFields.empty());
   }
-}
-
-// Partial NodeData: nodes without a value get 0, and the reader says so.
-TEST(GmshIo, PartialNodeDataIsZeroFilled) {
-  TempDir dir;
-  GModel m = cubeModel();
-  m.extras = false;
-  GData f{"pressure", 1, 0, 0.0, {}};
-  f.values.push_back({10, {7.0}});  // only corner 0 (tag 10)
-  m.nodeData = {f};
-  ReadResult r = readString(dir, "partial.msh", writeMsh(m, Variant::V41Ascii));
-  ASSERT_EQ(r.mesh.fields.size(), 1u);
-  const std::vector<float>& vals = r.mesh.fields[0].values;
-  EXPECT_EQ(std::count(vals.begin(), vals.end(), 7.0f), 1);
-  EXPECT_EQ(std::count(vals.begin(), vals.end(), 0.0f), static_cast<long>(vals.size()) - 1);
-  EXPECT_TRUE(hasNote(r, "field 'pressure' has values for 1 of 19 nodes; the others are set to 0"))
-      << allNotes(r);
 }
 
 // ---- A TetGen mesh through 4.1 binary -------------------------------------------------------
@@ -570,6 +608,119 @@ std::string oneTet41(const std::string& element, int type = 4) {
 // Three nodes in 2.2 ASCII (lines 4-9), then `rest`.
 std::string threeNodes22(const std::string& rest) {
   return std::string(kHead22) + "$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n" + rest;
+}
+
+// ---- Region labels and cell fields ----------------------------------------------------------
+
+// 2.2 ASCII, four nodes (lines 4-10), then the $Elements lines given.
+std::string tets22(const std::string& elements, size_t count) {
+  return std::string(kHead22) +
+         "$Nodes\n5\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n5 1 1 1\n$EndNodes\n$Elements\n" +
+         std::to_string(count) + "\n" + elements + "$EndElements\n";
+}
+
+TEST(GmshIo, PhysicalTagsElseGeometrical) {
+  TempDir dir;
+  // Physical tags where given; an element in no physical group (tag 0) is labelled 0.
+  ReadResult r = readString(dir, "p.msh",
+                            tets22("1 4 2 7 3 1 2 3 4\n2 2 2 5 1 1 2 3\n3 4 2 0 3 2 3 4 5\n", 3));
+  ASSERT_EQ(r.mesh.regions.size(), 1u);
+  EXPECT_EQ(r.mesh.regions[0], (CellLabels{"gmsh:physical", {7, 0}}));
+  EXPECT_TRUE(hasNote(r, "1 of 2 tets are in no physical group: labelled 0")) << allNotes(r);
+  // No physical tags at all: the elementary tags.
+  r = readString(dir, "g.msh", tets22("1 4 2 0 3 1 2 3 4\n3 4 2 0 -4 2 3 4 5\n", 2));
+  ASSERT_EQ(r.mesh.regions.size(), 1u);
+  EXPECT_EQ(r.mesh.regions[0], (CellLabels{"gmsh:geometrical", {3, -4}}));
+  // Only a physical tag, or no tags: what there is.
+  r = readString(dir, "one.msh", tets22("1 4 1 8 1 2 3 4\n", 1));
+  EXPECT_EQ(r.mesh.regions, (std::vector<CellLabels>{{"gmsh:physical", {8}}}));
+  r = readString(dir, "none.msh", tets22("1 4 0 1 2 3 4\n", 1));
+  EXPECT_TRUE(r.mesh.regions.empty());
+  // A tag beyond int32: not labels, and a note says so.
+  r = readString(dir, "big.msh", tets22("1 4 2 4294967296 1 1 2 3 4\n", 1));
+  EXPECT_TRUE(r.mesh.regions.empty());
+  EXPECT_TRUE(hasNote(r, "gmsh:physical skipped: value 4294967296 does not fit")) << allNotes(r);
+}
+
+// 4.1 ASCII: volumes 1 (physical 5 and 6) and 2 (none) in $Entities, a tet in each.
+std::string twoVolumes41(const std::string& entities) {
+  return std::string(kHead41) + "$Entities\n" + entities + "$EndEntities\n" +
+         "$Nodes\n1 5 1 5\n3 1 0 5\n1\n2\n3\n4\n5\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 1 1\n"
+         "$EndNodes\n$Elements\n2 2 1 2\n3 1 4 1\n1 1 2 3 4\n3 2 4 1\n2 2 3 4 5\n$EndElements\n";
+}
+
+TEST(GmshIo, PhysicalTagsOfVolumeEntities) {
+  TempDir dir;
+  ReadResult r = readString(dir, "v.msh",
+                            twoVolumes41("0 0 0 2\n1 0 0 0 1 1 1 2 5 6 0\n"
+                                         "2 0 0 0 1 1 1 0 0\n"));
+  EXPECT_EQ(r.mesh.regions, (std::vector<CellLabels>{{"gmsh:physical", {5, 0}}}));
+  EXPECT_TRUE(hasNote(r, "1 tets lie in volumes of several physical groups")) << allNotes(r);
+  EXPECT_TRUE(hasNote(r, "1 of 2 tets are in no physical group")) << allNotes(r);
+  // Without physical groups, the entity tags.
+  r = readString(dir, "w.msh", twoVolumes41("0 0 0 2\n1 0 0 0 1 1 1 0 0\n2 0 0 0 1 1 1 0 0\n"));
+  EXPECT_EQ(r.mesh.regions, (std::vector<CellLabels>{{"gmsh:geometrical", {1, 2}}}));
+  // A truncated entity names its line.
+  const std::string path = dir.file("bad.msh");
+  std::string msg = errorOf(path, twoVolumes41("0 0 0 2\n1 0 0 0 1 1 1 2 5\n"));
+  EXPECT_NE(
+      msg.find(
+          path +
+          ":7: expected physical tag (an integer), got '$EndEntities': the section ends early"),
+      std::string::npos)
+      << msg;
+  msg = errorOf(path, twoVolumes41("0 0 0 1\n1 0 0 0 1 1 1 99999999 5\n"));
+  EXPECT_NE(
+      msg.find(path + ":6: $Entities declares 99999999 physical tags, but the 156 bytes left"),
+      std::string::npos)
+      << msg;
+}
+
+// $ElementData: vectors, values for some tets only, a second time step, before $Elements.
+TEST(GmshIo, ElementDataBecomesCellFields) {
+  TempDir dir;
+  const std::string data =
+      "$ElementData\n1\n\"flux\"\n1\n0\n3\n0\n3\n2\n1 1 2 3\n9 4 5 6\n$EndElementData\n"
+      "$ElementData\n1\n\"heat\"\n1\n0\n3\n0\n1\n1\n3 0.5\n$EndElementData\n"
+      "$ElementData\n1\n\"heat\"\n1\n1\n3\n1\n1\n2\n3 1.5\n1 -2\n$EndElementData\n"
+      "$ElementData\n1\n\"tensor\"\n1\n0\n3\n0\n9\n1\n1 1 2 3 4 5 6 7 8 9\n$EndElementData\n";
+  std::string file = tets22("1 4 2 1 1 1 2 3 4\n2 2 2 1 1 1 2 3\n3 4 2 1 1 2 3 4 5\n", 3);
+  file.insert(file.find("$Elements"), data);
+  ReadResult r = readString(dir, "d.msh", file);
+  ASSERT_EQ(r.mesh.cellFields.size(), 2u);
+  EXPECT_EQ(r.mesh.cellFields[0], (Field{"flux", 3, {1, 2, 3, 0, 0, 0}}));
+  EXPECT_EQ(r.mesh.cellFields[1], (Field{"heat", 1, {-2, 1.5f}}));
+  EXPECT_TRUE(hasNote(r, "cell field 'flux': 1 values for elements that are not tetrahedra"))
+      << allNotes(r);
+  EXPECT_TRUE(hasNote(r, "cell field 'flux' has values for 1 of 2 tets; the others are set to 0"))
+      << allNotes(r);
+  EXPECT_TRUE(hasNote(r, "cell field 'heat': 2 time steps in the file; kept the last one read"))
+      << allNotes(r);
+  EXPECT_TRUE(hasNote(r, "skipped element data 'tensor': 9 components per element")) << allNotes(r);
+  // A value that is not a number names its line.
+  const std::string path = dir.file("bad.msh");
+  file.replace(file.find("9 4 5 6"), 7, "9 4 x 6");
+  std::string msg = errorOf(path, file);
+  EXPECT_NE(msg.find(path + ":22: expected element value (a number), got 'x' (value 2 of 2)"),
+            std::string::npos)
+      << msg;
+}
+
+// Partial NodeData: nodes without a value get 0, and the reader says so.
+TEST(GmshIo, PartialNodeDataIsZeroFilled) {
+  TempDir dir;
+  GModel m = cubeModel();
+  m.extras = false;
+  GData f{"pressure", 1, 0, 0.0, {}};
+  f.values.push_back({10, {7.0}});  // only corner 0 (tag 10)
+  m.nodeData = {f};
+  ReadResult r = readString(dir, "partial.msh", writeMsh(m, Variant::V41Ascii));
+  ASSERT_EQ(r.mesh.fields.size(), 1u);
+  const std::vector<float>& vals = r.mesh.fields[0].values;
+  EXPECT_EQ(std::count(vals.begin(), vals.end(), 7.0f), 1);
+  EXPECT_EQ(std::count(vals.begin(), vals.end(), 0.0f), static_cast<long>(vals.size()) - 1);
+  EXPECT_TRUE(hasNote(r, "field 'pressure' has values for 1 of 19 nodes; the others are set to 0"))
+      << allNotes(r);
 }
 
 TEST(GmshIoErrors, TemplatesAreValid) {

@@ -1140,11 +1140,11 @@ class GmshReader {
       binary_ ? readDouble("bounding box coordinate") : real("coordinate");
   }
   // A count of ints to follow, checked against the rest of the file.
-  uint64_t entityCount(const char* what, const char* section) {
+  uint64_t entityCount(const char* what, const char* noun, const char* section) {
     Loc l = entityLoc();
     uint64_t n = binary_ ? readSize(what) : count(what);
     if (!binary_) l = tok_;
-    checkFits(n, binary_ ? 4 : 2, here(), l, section, what);
+    checkFits(n, binary_ ? 4 : 2, here(), l, section, noun);
     return n;
   }
 
@@ -1158,12 +1158,12 @@ class GmshReader {
     if (binary_) enterBinary();
     if (partitioned) {
       binary_ ? readSize("number of partitions") : count("number of partitions");
-      uint64_t ghosts = entityCount("number of ghost entities", section);
+      uint64_t ghosts = entityCount("number of ghost entities", "ghost entities", section);
       for (uint64_t i = 0; i < 2 * ghosts; ++i) entityInt("ghost entity tag or partition");
       result_.stats.notes.push_back("the mesh is partitioned; its partitions are read as one mesh");
     }
     uint64_t counts[4];
-    for (uint64_t& c : counts) c = entityCount("number of entities", section);
+    for (uint64_t& c : counts) c = entityCount("number of entities", "entities", section);
     for (int dim = 0; dim < 4; ++dim)
       for (uint64_t i = 0; i < counts[dim]; ++i) readEntity(dim, partitioned, section);
     if (binary_) leaveBinary();
@@ -1176,17 +1176,18 @@ class GmshReader {
     if (partitioned) {
       entityInt("parent dimension");
       e.parent = entityInt("parent tag");
-      const uint64_t parts = entityCount("number of partitions", section);
+      const uint64_t parts = entityCount("number of partitions", "partition tags", section);
       for (uint64_t k = 0; k < parts; ++k) entityInt("partition tag");
     }
     entityReals(dim == 0 && layout_ == Layout::V41 ? 3 : 6);
-    e.physicalCount = entityCount("number of physical tags", section);
+    e.physicalCount = entityCount("number of physical tags", "physical tags", section);
     for (uint64_t k = 0; k < e.physicalCount; ++k) {
       const int64_t p = entityInt("physical tag");
       if (k == 0) e.physical = p;
     }
     if (dim > 0) {
-      const uint64_t bounding = entityCount("number of bounding entities", section);
+      const uint64_t bounding =
+          entityCount("number of bounding entities", "bounding entity tags", section);
       for (uint64_t k = 0; k < bounding; ++k) entityInt("bounding entity tag");
     }
     if (dim == 3) (partitioned ? partitionVolumes_ : volumes_)[tag] = e;
