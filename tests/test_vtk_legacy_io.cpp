@@ -189,7 +189,9 @@ std::vector<double> perPoint3(size_t n, Vec3 (*f)(size_t)) {
   return v;
 }
 
-// The small mesh as a VTK legacy file, with CELL_DATA (skipped) before POINT_DATA holding
+// The small mesh as a VTK legacy file, with CELL_DATA (integer SCALARS and a FIELD array as region
+// labels, VECTORS and a real FIELD array as cell fields, a 2-component SCALARS skipped) before
+// POINT_DATA holding
 // SCALARS with the default and with a named lookup table (whose own LOOKUP_TABLE section follows),
 // VECTORS, TENSORS (skipped) and a FIELD with two arrays, one of them percent-encoded. Version 5
 // files also get dataset-level FIELD data and a METADATA block, as VTK 9 writes them.
@@ -212,7 +214,14 @@ std::string smallMeshFile(const std::string& version, bool binary) {
     o.values({255, 0, 0, 255, 0, 0, 255, 255}, "unsigned_char");
   else
     o.values({1, 0, 0, 1, 0, 0, 1, 1}, "float");
-  o.text("FIELD cellFields 1\nquality 1 6 double\n").values({1, 2, 3, 4, 5, 6}, "double");
+  o.text("SCALARS zone unsigned_char\nLOOKUP_TABLE default\n")
+      .values({3, 4, 5, 6, 7, 8}, "unsigned_char");
+  o.text("VECTORS flow float\n")
+      .values({0, 0, 0.5, 1, -1, 0.5, 2, -2, 0.5, 3, -3, 0.5, 4, -4, 0.5, 5, -5, 0.5}, "float");
+  o.text("SCALARS pair float 2\nLOOKUP_TABLE default\n")
+      .values(std::vector<double>(12, 0.25), "float");
+  o.text("FIELD cellFields 2\nquality 1 6 double\n").values({1, 2, 3, 4, 5, 6}, "double");
+  o.text("mat%20id 1 6 int\n").values({10, 11, 12, 13, 14, 15}, "int");
 
   o.text("POINT_DATA " + std::to_string(np) + "\n");
   o.text("SCALARS temperature float 1\nLOOKUP_TABLE default\n")
@@ -253,6 +262,10 @@ TetMesh expectedSmallMesh() {
   field("velocity", 3, perPoint3(n, velocity));
   field("pressure", 1, perPoint(n, pressure));
   field("heat flux", 3, perPoint3(n, heatFlux));
+  // The CELL_DATA of the tets: cells 0, 2, 4 and 5.
+  e.regions = {{"material", {0, 0, 0, 1}}, {"zone", {3, 5, 7, 8}}, {"mat id", {10, 12, 14, 15}}};
+  e.cellFields = {Field{"flow", 3, {0, 0, 0.5f, 2, -2, 0.5f, 4, -4, 0.5f, 5, -5, 0.5f}},
+                  Field{"quality", 1, {1, 3, 5, 6}}};
   return e;
 }
 
@@ -284,6 +297,11 @@ TEST(VtkLegacyReal, CylinderLinearBinary) {
   ASSERT_GE(vel, 0);
   EXPECT_EQ(r.mesh.fields[velNorm].components, 1);
   EXPECT_EQ(r.mesh.fields[vel].components, 3);
+  // The file has no CELL_DATA section, so no per-tet data.
+  EXPECT_EQ(test::readText(dir + "/vtkdata_CylinderLinear.vtk").find("CELL_DATA"),
+            std::string::npos);
+  EXPECT_TRUE(r.mesh.regions.empty());
+  EXPECT_TRUE(r.mesh.cellFields.empty());
   for (const Field& f : r.mesh.fields) {
     ASSERT_EQ(f.values.size(), f.components * r.mesh.vertexCount()) << f.name;
     for (float v : f.values) ASSERT_TRUE(std::isfinite(v)) << f.name;
@@ -331,7 +349,8 @@ TEST_P(VtkLegacyVariants, ReadsTheSmallMesh) {
   EXPECT_TRUE(hasNote(r, "1 VTK_VERTEX cell")) << ::testing::PrintToString(r.stats.notes);
   EXPECT_TRUE(hasNote(r, "1 VTK_QUADRATIC_TETRA cell")) << ::testing::PrintToString(r.stats.notes);
   EXPECT_TRUE(hasNote(r, "'stress' (TENSORS)")) << ::testing::PrintToString(r.stats.notes);
-  EXPECT_TRUE(hasNote(r, "CELL_DATA skipped")) << ::testing::PrintToString(r.stats.notes);
+  EXPECT_TRUE(hasNote(r, "cell data 'pair' (SCALARS with 2 components) skipped"))
+      << ::testing::PrintToString(r.stats.notes);
   EXPECT_EQ(r.stats.flippedTets, 0u);
   EXPECT_EQ(r.stats.droppedVertices, 6u);  // the quadratic tet's mid-edge points
 }
@@ -349,6 +368,8 @@ INSTANTIATE_TEST_SUITE_P(AllLayouts, VtkLegacyVariants,
                              if (c == '.') c = '_';
                            return s;
                          });
+
+const std::string kFourPoints = "POINTS 4 float\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
 
 TEST(VtkLegacy, AllVariantsReadIdentically) {
   ReadResult first;
@@ -382,6 +403,37 @@ TEST(VtkLegacy, FieldArraysOfOtherShapes) {
   EXPECT_TRUE(hasNote(r, "'uv' (FIELD array with 2 components) skipped"))
       << ::testing::PrintToString(r.stats.notes);
   EXPECT_EQ(r.stats.format, "vtk legacy 4.2 ascii");
+}
+
+// CELL_DATA may come before the cells (kept per cell until CELL_TYPES says which are tets);
+// integer labels beyond int32 are not labels; a count that does not match the cells is an error.
+TEST(VtkLegacy, CellDataBeforeTheCells) {
+  const std::string cells = "CELLS 2 9\n4 0 1 2 3\n3 0 1 2\nCELL_TYPES 2\n10 5\n";
+  const std::string cellData =
+      "CELL_DATA 2\nSCALARS big long 1\nLOOKUP_TABLE default\n4294967296 1\n"
+      "SCALARS id short\nLOOKUP_TABLE default\n-3 4\nNORMALS n int\n1 2 3 4 5 6\n";
+  ReadResult r;
+  io::readVtkLegacy("c.vtk", header("4.2", false) + kFourPoints + cellData + cells, r, nullptr);
+  io::finishMesh("c.vtk", r);
+  EXPECT_EQ(r.mesh.regions, (std::vector<CellLabels>{{"id", {-3}}}));
+  EXPECT_EQ(r.mesh.cellFields, (std::vector<Field>{{"n", 3, {1, 2, 3}}}));
+  EXPECT_TRUE(hasNote(r,
+                      "CELL_DATA SCALARS 'big' skipped: value 4294967296 does not fit a 32-bit "
+                      "region label"))
+      << ::testing::PrintToString(r.stats.notes);
+  ReadResult bad;
+  std::string data = header("4.2", false) + kFourPoints + cellData;
+  data.replace(data.find("CELL_DATA 2"), 11, "CELL_DATA 3");
+  data.replace(data.find("4294967296 1"), 12, "1 2 3");
+  data.replace(data.find("-3 4"), 4, "-3 4 5");
+  data.replace(data.find("1 2 3 4 5 6"), 11, "1 2 3 4 5 6 7 8 9");
+  try {
+    io::readVtkLegacy("c.vtk", data + cells, bad, nullptr);
+    ADD_FAILURE() << "no error";
+  } catch (const MeshIoError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "c.vtk: CELL_DATA declares 3 values, but CELLS declares 2 cells");
+  }
 }
 
 // ---- TetGen round trip
