@@ -5,6 +5,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -44,6 +45,16 @@ std::string meshDiff(const TetMesh& a, const TetMesh& b) {
   for (size_t i = 0; i < std::min(a.fields.size(), b.fields.size()); ++i)
     if (!(a.fields[i] == b.fields[i]))
       s << "; field " << i << " '" << a.fields[i].name << "' vs '" << b.fields[i].name << "'";
+  s << ", cell fields " << a.cellFields.size() << " vs " << b.cellFields.size();
+  for (size_t i = 0; i < std::min(a.cellFields.size(), b.cellFields.size()); ++i)
+    if (!(a.cellFields[i] == b.cellFields[i]))
+      s << "; cell field " << i << " '" << a.cellFields[i].name << "' vs '" << b.cellFields[i].name
+        << "'";
+  s << ", region sets " << a.regions.size() << " vs " << b.regions.size();
+  for (size_t i = 0; i < std::min(a.regions.size(), b.regions.size()); ++i)
+    if (!(a.regions[i] == b.regions[i]))
+      s << "; region set " << i << " '" << a.regions[i].name << "' vs '" << b.regions[i].name
+        << "'";
   return s.str();
 }
 
@@ -88,6 +99,17 @@ TetMesh boxMesh() {
     v.values.insert(v.values.end(), {float(i), -0.25f * i, 2.0f});
   }
   m.fields = {s, v};
+  return m;
+}
+
+// boxMesh() with per-tet data: two materials (one label beyond what a float holds exactly), a
+// scalar and a vector cell field, names that need XML escaping.
+TetMesh boxWithCellData() {
+  TetMesh m = boxMesh();
+  m.regions = {{"material <id>", {1, 1, 1, 2, 2, 2}}, {"big & small", {-5, 16777217, 0, 0, 7, 7}}};
+  Field q{"cell quality", 1, {0.5f, 0.25f, 1, 2, 4, 8}}, f{"cell \"flux\"", 3, {}};
+  for (int t = 0; t < 6; ++t) f.values.insert(f.values.end(), {float(t), -1.5f, 0.125f * t});
+  m.cellFields = {q, f};
   return m;
 }
 
@@ -138,7 +160,7 @@ struct Array {
 struct Grid {
   size_t numPoints = 0, numCells = 0;
   Array points, connectivity, offsets, types;
-  std::vector<Array> pointData;
+  std::vector<Array> pointData, cellData;
 };
 
 enum class Kind { Ascii, Base64, AppendedRaw, AppendedBase64 };
@@ -187,6 +209,8 @@ std::string bytesOf(const Array& a, bool be) {
       put<int64_t>(s, static_cast<int64_t>(v), be);
     else if (a.type == "UInt8")
       put<uint8_t>(s, static_cast<uint8_t>(v), be);
+    else if (a.type == "Int16")
+      put<int16_t>(s, static_cast<int16_t>(v), be);
     else
       ADD_FAILURE() << "test writer: type " << a.type;
   }
@@ -318,8 +342,9 @@ Written writeVariant(const Grid& g, const Variant& v) {
   x += "      <PointData>\n";
   for (const Array& a : g.pointData) array(a, "        ", false);
   x += "      </PointData>\n";
-  x += "      <CellData>\n        <DataArray type=\"Float32\" Name=\"cell quality\" "
-       "format=\"ascii\">\n          1 2 3\n        </DataArray>\n      </CellData>\n";
+  x += "      <CellData>\n";
+  for (const Array& a : g.cellData) array(a, "        ", false);
+  x += "      </CellData>\n";
   x += "      <Points>\n";
   array(g.points, "        ", true);
   x += "      </Points>\n      <Cells>\n";
@@ -337,7 +362,9 @@ Written writeVariant(const Grid& g, const Variant& v) {
   return w;
 }
 
-// The grid of `m`, plus a 2-component point array the reader must skip.
+// The grid of `m`, plus a 2-component point array and a 2-component integer cell array the reader
+// must skip. Region labels are written in the variant's integer type (signed: the labels may be
+// negative), cell fields in its point type.
 Grid gridOf(const TetMesh& m, const Variant& v) {
   Grid g;
   g.numPoints = m.vertexCount();
@@ -358,6 +385,14 @@ Grid gridOf(const TetMesh& m, const Variant& v) {
   Array uv{"uv", "Float32", 2, {}};
   for (size_t i = 0; i < 2 * m.vertexCount(); ++i) uv.values.push_back(0.5 * i);
   g.pointData.insert(g.pointData.begin() + 1, uv);
+  for (const CellLabels& r : m.regions)
+    g.cellData.push_back({r.name,
+                          v.intType == "UInt32" ? "Int32" : v.intType,
+                          1,
+                          {r.labels.begin(), r.labels.end()}});
+  g.cellData.push_back({"pair", "Int32", 2, std::vector<double>(2 * m.tetCount(), 3)});
+  for (const Field& f : m.cellFields)
+    g.cellData.push_back({f.name, v.pointsType, f.components, {f.values.begin(), f.values.end()}});
   return g;
 }
 
@@ -446,6 +481,53 @@ Variant variantNamed(const std::string& label) {
 
 // ---- The real file ------------------------------------------------------------------------------
 
+std::string unb64(const std::string& in) {
+  std::string out;
+  uint32_t acc = 0;
+  int bits = 0;
+  for (char c : in) {
+    const char* A = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const char* p = std::strchr(A, c);
+    if (c == '\0' || !p) continue;  // padding and white space
+    acc = acc << 6 | static_cast<uint32_t>(p - A);
+    if ((bits += 6) >= 8) out += static_cast<char>((acc >> (bits -= 8)) & 0xFF);
+  }
+  return out;
+}
+
+// The values of the shared .vtu's one CellData array (Float32, base64, zlib, UInt32 header).
+std::vector<float> kieferStress(const std::string& file) {
+  const size_t cellData = file.find("<CellData");
+  const size_t begin = file.find('>', file.find("<DataArray", cellData)) + 1;
+  std::string text = file.substr(begin, file.find("</DataArray>", begin) - begin);
+  text.erase(std::remove_if(text.begin(), text.end(), [](char c) { return std::isspace(c); }),
+             text.end());
+  uint32_t blocks;
+  std::memcpy(&blocks, unb64(text.substr(0, 8)).data(), 4);
+  const size_t headerChars = (4 * (3 + blocks) + 2) / 3 * 4;
+  const std::string header = unb64(text.substr(0, headerChars));
+  const std::string body = unb64(text.substr(headerChars));
+  uint32_t blockSize, lastSize;
+  std::memcpy(&blockSize, header.data() + 4, 4);
+  std::memcpy(&lastSize, header.data() + 8, 4);
+  std::string raw;
+  size_t at = 0;
+  for (uint32_t b = 0; b < blocks; ++b) {
+    uint32_t compressed;
+    std::memcpy(&compressed, header.data() + 12 + 4 * b, 4);
+    uLongf size = b + 1 == blocks && lastSize ? lastSize : blockSize;
+    std::string out(size, '\0');
+    EXPECT_EQ(uncompress(reinterpret_cast<Bytef*>(&out[0]), &size,
+                         reinterpret_cast<const Bytef*>(body.data() + at), compressed),
+              Z_OK);
+    raw += out.substr(0, size);
+    at += compressed;
+  }
+  std::vector<float> v(raw.size() / 4);
+  std::memcpy(v.data(), raw.data(), 4 * v.size());
+  return v;
+}
+
 TEST(VtuRealFile, KieferQuadraticTets) {
   std::string dir = test::sharedDataDir();
   if (dir.empty()) TETSPRAY_SKIP(test::kNoSharedData);
@@ -461,9 +543,18 @@ TEST(VtuRealFile, KieferQuadraticTets) {
   std::string notes;
   for (const std::string& n : r.stats.notes) notes += n + "\n";
   EXPECT_NE(notes.find("56786 quadratic tets (VTK type 24)"), std::string::npos) << notes;
-  EXPECT_NE(notes.find("cell data skipped: 'Equivalent (von-Mises) Stress (psi)'"),
-            std::string::npos)
-      << notes;
+  // The per-cell stress, decoded here independently (base64, a separately encoded UInt32 header,
+  // zlib blocks); every cell is a tet, so the values are the file's, in order.
+  const std::vector<float> stress =
+      kieferStress(test::readText(dir + "/vtkdata_kiefer_dataset.vtu"));
+  ASSERT_EQ(stress.size(), 56786u);
+  ASSERT_EQ(r.mesh.cellFields.size(), 1u);
+  EXPECT_EQ(r.mesh.cellFields[0], (Field{"Equivalent (von-Mises) Stress (psi)", 1, stress}));
+  std::vector<float> distinct = stress;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  EXPECT_EQ(distinct.size(), 43774u);  // as meshio and a Python decode of the file count them
+  EXPECT_TRUE(r.mesh.regions.empty());
   ValidationReport rep = validate(r.mesh);
   EXPECT_TRUE(rep.ok()) << (rep.findings.empty() ? "" : rep.findings[0].message);
   // Progress: several calls, increasing, within [0, 1], ending at 1.
@@ -480,7 +571,7 @@ class VtuVariantTest : public ::testing::TestWithParam<Variant> {};
 TEST_P(VtuVariantTest, ReadsTheSameMesh) {
   const Variant& v = GetParam();
   TempDir dir;
-  const TetMesh expected = boxMesh();
+  const TetMesh expected = boxWithCellData();
   const std::string path = dir.file(v.label + ".vtu");
   test::writeText(path, writeVariant(gridOf(expected, v), v).text);
   ReadResult r = io::readMesh(path);
@@ -492,7 +583,10 @@ TEST_P(VtuVariantTest, ReadsTheSameMesh) {
   std::string notes;
   for (const std::string& n : r.stats.notes) notes += n + "\n";
   EXPECT_NE(notes.find("point data 'uv' skipped: it has 2 components"), std::string::npos) << notes;
-  EXPECT_NE(notes.find("cell data skipped: 'cell quality'"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("cell data 'pair' skipped: an integer array of 2 components is not region "
+                       "labels"),
+            std::string::npos)
+      << notes;
 }
 
 INSTANTIATE_TEST_SUITE_P(Encodings, VtuVariantTest, ::testing::ValuesIn(variants()),
@@ -507,6 +601,8 @@ TEST(VtuRead, TriangleAndQuadraticTet) {
   expected.tets = {{0, 1, 2, 3}, {4, 5, 6, 7}};
   Field s{"s", 1, {1, 2, 3, 4, 5, 6, 7, 8}};
   expected.fields = {s};
+  expected.regions = {{"zone", {-5, 7}}};
+  expected.cellFields = {Field{"heat", 1, {0.5f, 1.5f}}};
   for (const char* label : {"ascii", "appended_raw_zlib_uint32", "base64_zlib_uint64"}) {
     SCOPED_TRACE(label);
     Variant v = variantNamed(label);
@@ -529,6 +625,10 @@ TEST(VtuRead, TriangleAndQuadraticTet) {
     g.offsets = {"offsets", v.intType, 0, {4, 7, 17}};
     g.types = {"types", "UInt8", 0, {10, 5, 24}};
     g.pointData = {field};
+    // Per cell; the triangle's values are dropped with it.
+    g.cellData = {{"zone", "Int16", 0, {-5, 6, 7}},
+                  {"heat", "Float64", 1, {0.5, 9, 1.5}},
+                  {"wide", "UInt32", 1, {1, 2, 4294967295.0}}};
     TempDir dir;
     test::writeText(dir.file("mixed.vtu"), writeVariant(g, v).text);
     ReadResult r = io::readMesh(dir.file("mixed.vtu"));
@@ -539,6 +639,10 @@ TEST(VtuRead, TriangleAndQuadraticTet) {
     for (const std::string& n : r.stats.notes) notes += n + "\n";
     EXPECT_NE(notes.find("skipped 1 cells of VTK type 5 (triangle)"), std::string::npos) << notes;
     EXPECT_NE(notes.find("1 quadratic tets (VTK type 24)"), std::string::npos) << notes;
+    EXPECT_NE(notes.find("cell data 'wide' skipped: value 4294967295 does not fit a 32-bit region "
+                         "label"),
+              std::string::npos)
+        << notes;
   }
 }
 
@@ -556,7 +660,7 @@ TEST(VtuRead, UnescapedQuotesInNames) {
 }
 
 TEST(VtuRead, OffsetsWithLeadingZeroAndTwoPieces) {
-  TetMesh box = boxMesh();
+  TetMesh box = boxWithCellData();
   Variant v = variantNamed("ascii");
   Grid g = gridOf(box, v);
   g.offsets.values.insert(g.offsets.values.begin(), 0.0);
@@ -565,6 +669,8 @@ TEST(VtuRead, OffsetsWithLeadingZeroAndTwoPieces) {
   size_t b = one.find("    <Piece"), e = one.find("  </UnstructuredGrid>");
   std::string two = one, second = one.substr(b, e - b);
   replaceOnce(second, "Name=\"flow &lt;velocity>\"", "Name=\"other\"");
+  replaceOnce(second, "Name=\"big &amp; small\"", "Name=\"big\"");
+  replaceOnce(second, "Name=\"cell quality\"", "Name=\"quality\"");
   two.insert(e, second);
   TempDir dir;
   test::writeText(dir.file("two.vtu"), two);
@@ -583,9 +689,20 @@ TEST(VtuRead, OffsetsWithLeadingZeroAndTwoPieces) {
   for (const std::string& n : r.stats.notes) notes += n + "\n";
   EXPECT_NE(notes.find("point data 'flow <velocity>' skipped: not every piece has it\n"
                        "point data 'other' skipped: not every piece has it\n"
+                       "cell data 'cell quality' skipped: not every piece has it\n"
+                       "cell data 'quality' skipped: not every piece has it\n"
+                       "cell data 'big & small' skipped: not every piece has it\n"
+                       "cell data 'big' skipped: not every piece has it\n"
                        "2 pieces joined into one mesh\n"),
             std::string::npos)
       << notes;
+  // The cell data both pieces have, joined in piece order.
+  std::vector<int32_t> material = box.regions[0].labels;
+  material.insert(material.end(), material.begin(), material.end());
+  EXPECT_EQ(r.mesh.regions, (std::vector<CellLabels>{{"material <id>", material}}));
+  std::vector<float> flux = box.cellFields[1].values;
+  flux.insert(flux.end(), flux.begin(), flux.end());
+  EXPECT_EQ(r.mesh.cellFields, (std::vector<Field>{{"cell \"flux\"", 3, flux}}));
   EXPECT_TRUE(validate(r.mesh).ok());
 }
 
@@ -619,10 +736,34 @@ TEST(VtuRoundTrip, WriterLayout) {
   EXPECT_NE(x.find("<DataArray type=\"UInt8\" Name=\"types\""), std::string::npos);
   EXPECT_NE(x.find("<AppendedData encoding=\"raw\">\n   _"), std::string::npos);
   EXPECT_EQ(x.substr(x.size() - 11), "</VTKFile>\n");
+  // Cell data: the region sets as Int32, then the cell fields as Float32.
+  x = io::writeVtu(boxWithCellData());
+  const size_t cells = x.find("<CellData>");
+  ASSERT_NE(cells, std::string::npos);
+  const size_t a = x.find(
+      "<DataArray type=\"Int32\" Name=\"material &lt;id&gt;\" "
+      "NumberOfComponents=\"1\"",
+      cells);
+  const size_t b = x.find("<DataArray type=\"Int32\" Name=\"big &amp; small\"", cells);
+  const size_t c = x.find("<DataArray type=\"Float32\" Name=\"cell quality\"", cells);
+  const size_t d = x.find(
+      "<DataArray type=\"Float32\" Name=\"cell &quot;flux&quot;\" "
+      "NumberOfComponents=\"3\"",
+      cells);
+  EXPECT_TRUE(a < b && b < c && c < d && d < x.find("</CellData>")) << x.substr(cells, 800);
+  TetMesh bad = boxWithCellData();
+  bad.regions[1].labels.pop_back();
+  try {
+    io::writeVtu(bad);
+    ADD_FAILURE() << "no error";
+  } catch (const MeshIoError& e) {
+    EXPECT_STREQ(e.what(), "vtu writer: region labels 'big & small' have 5 values, expected 6");
+  }
 }
 
 TEST(VtuRoundTrip, SmallAndGeneratedMeshes) {
   expectRoundTrip(boxMesh(), "box");
+  expectRoundTrip(boxWithCellData(), "box with cell data");
   expectRoundTrip(gridMesh(12, 7), "grid 12^3");  // arrays of several 32 KiB blocks
   expectRoundTrip(TetMesh(), "empty");
 }
@@ -639,6 +780,19 @@ TEST(VtuRoundTrip, TetgenRandomPoints) {
                                      static_cast<float>(std::sin(p[2]))});
   }
   mesh.fields = {s, v};
+  // Per-tet data too: labels by octant, the centroid as a vector, its distance as a scalar.
+  CellLabels octant{"octant", {}};
+  Field centroid{"centroid", 3, {}}, distance{"distance", 1, {}};
+  for (const Tet& t : mesh.tets) {
+    Vec3 c{0, 0, 0};
+    for (uint32_t i : t)
+      for (int k = 0; k < 3; ++k) c[k] += mesh.positions[i][k] / 4;
+    octant.labels.push_back((c[0] > 0.5) + 2 * (c[1] > 0.5) + 4 * (c[2] > 0.5) - 100000);
+    for (double x : c) centroid.values.push_back(static_cast<float>(x));
+    distance.values.push_back(static_cast<float>(std::sqrt(c[0] * c[0] + c[1] * c[1])));
+  }
+  mesh.regions = {octant};
+  mesh.cellFields = {centroid, distance};
   expectRoundTrip(mesh, "tetgen 2000 points");
 }
 
