@@ -48,7 +48,8 @@ std::string flippedTetMesh(const TempDir& dir) {
   return dir.file("flip.node");
 }
 
-// A seeded tetgen mesh with a scalar and a vector field, written as .vtu.
+// A seeded tetgen mesh with a scalar and a vector field, two region sets (halves by x: labels 3
+// and 5; every tet its own label) and a scalar cell field, written as .vtu.
 std::string meshWithFields(const TempDir& dir, TetMesh* mesh) {
   TetMesh m = readMeshOrFail(tetgenRandomPoints(dir.file("pts"), 200, 31) + ".node");
   Field s{"heat", 1, {}}, v{"wind", 3, {}};
@@ -57,6 +58,16 @@ std::string meshWithFields(const TempDir& dir, TetMesh* mesh) {
     for (int k = 0; k < 3; ++k) v.values.push_back(float(p[k] - k));
   }
   m.fields = {s, v};
+  CellLabels half{"half", {}}, own{"own", {}};
+  Field x{"x of corner 0", 1, {}};
+  for (size_t t = 0; t < m.tetCount(); ++t) {
+    const double cx = m.positions[m.tets[t][0]][0];
+    half.labels.push_back(cx < 0.5 ? 3 : 5);
+    own.labels.push_back(int32_t(t));
+    x.values.push_back(float(cx));
+  }
+  m.regions = {half, own};
+  m.cellFields = {x};
   const std::string path = dir.file("fields.vtu");
   io::writeMesh(path, m);
   if (mesh) *mesh = m;
@@ -81,12 +92,35 @@ TEST(CliMesh, InfoJsonOfAMesh) {
   EXPECT_EQ(j["fields"].items[1].str, "wind");
   EXPECT_EQ(j["field_components"]["heat"].num, 1.0);
   EXPECT_EQ(j["field_components"]["wind"].num, 3.0);
+  ASSERT_EQ(j["cell_fields"].items.size(), 1u);
+  EXPECT_EQ(j["cell_fields"].items[0]["name"].str, "x of corner 0");
+  EXPECT_EQ(j["cell_fields"].items[0]["kind"].str, "cell field");
+  EXPECT_EQ(j["cell_fields"].items[0]["components"].num, 1.0);
+  ASSERT_EQ(j["regions"].items.size(), 2u);
+  EXPECT_EQ(j["regions"].items[0]["name"].str, "half");
+  EXPECT_EQ(j["regions"].items[0]["kind"].str, "region labels");
+  EXPECT_EQ(j["regions"].items[0]["distinct_labels"].num, 2.0);
+  EXPECT_EQ(j["regions"].items[1]["distinct_labels"].num, double(m.tetCount()));
+  EXPECT_EQ(j["problems"][problemName(Problem::CellDataSizeMismatch)].num, 0.0);
   EXPECT_EQ(num(j, "flipped_tets"), 0.0);
   EXPECT_EQ(num(j, "dropped_vertices"), 0.0);
   EXPECT_EQ(num(j, "skipped_elements"), 0.0);
   EXPECT_EQ(j["valid"].kind, Json::Bool);
   EXPECT_TRUE(j["valid"].b);
   EXPECT_TRUE(j["findings"].items.empty());
+
+  // The text form lists them too.
+  const CliRun t = runCli("info " + q(path));
+  ASSERT_EQ(t.code, 0) << t.all;
+  EXPECT_NE(t.out.find("\ncell fields:         x of corner 0 (1)\n"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("\nregion labels:       half (2 distinct labels), own (" +
+                       std::to_string(m.tetCount()) + " distinct labels)\n"),
+            std::string::npos)
+      << t.out;
+  const CliRun none = runCli("info " + q(flippedTetMesh(dir)));
+  EXPECT_NE(none.out.find("\ncell fields:         none\nregion labels:       none\n"),
+            std::string::npos)
+      << none.out;
 }
 
 TEST(CliMesh, InfoReportsRepairsAndProblems) {
@@ -136,6 +170,10 @@ TEST(CliMesh, ConvertVtuToTetGenAndBack) {
   EXPECT_EQ(num(j, "vertices"), double(m.vertexCount()));
   EXPECT_EQ(num(j, "tets"), double(m.tetCount()));
   ASSERT_EQ(j["fields"].items.size(), 2u);
+  ASSERT_EQ(j["cell_fields"].items.size(), 1u);
+  EXPECT_EQ(j["cell_fields"].items[0].str, "x of corner 0");
+  ASSERT_EQ(j["regions"].items.size(), 2u);
+  EXPECT_EQ(j["regions"].items[1].str, "own");
   EXPECT_EQ(num(j, "flipped_tets"), 0.0);
   EXPECT_EQ(num(j, "dropped_vertices"), 0.0);
   EXPECT_EQ(num(j, "skipped_elements"), 0.0);
@@ -160,6 +198,9 @@ TEST(CliMesh, ConvertVtuToTetGenAndBack) {
     EXPECT_EQ(b.fields[f].components, m.fields[f].components);
     EXPECT_EQ(b.fields[f].values, m.fields[f].values) << m.fields[f].name;
   }
+  // TetGen holds the first region set only (its .ele attribute), under its name.
+  EXPECT_EQ(b.regions, std::vector<CellLabels>{m.regions[0]});
+  EXPECT_TRUE(b.cellFields.empty());
 }
 
 TEST(CliMesh, ConvertFixesOrientation) {

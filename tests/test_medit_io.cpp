@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <sstream>
 
 #include "decoder/mesh.h"
 #include "encoder/io/mesh_io.h"
@@ -55,6 +56,22 @@ TEST(MeditRead, RealElbow) {
   EXPECT_TRUE(v.ok()) << (v.findings.empty() ? "" : v.findings[0].message);
   // The file's first vertex row: "0.0000000000e+00 0.0000000000e+00 3.0000000000e-02 0".
   EXPECT_EQ(r.mesh.positions[0], (Vec3{0, 0, 0.03}));
+  // The tets' reference numbers, read here as the 5th value of each Tetrahedra row.
+  std::istringstream in(test::readText(dir + "/sfepy_elbow.mesh"));
+  std::string word;
+  while (in >> word && word != "Tetrahedra") {
+  }
+  size_t count = 0;
+  in >> count;
+  std::vector<int32_t> refs(count);
+  for (int32_t& ref : refs) {
+    int64_t vertex;
+    for (int k = 0; k < 4; ++k) in >> vertex;
+    in >> ref;
+  }
+  ASSERT_EQ(refs.size(), 8161u);
+  EXPECT_EQ(r.mesh.regions, (std::vector<CellLabels>{{"medit:ref", refs}}));
+  EXPECT_TRUE(r.mesh.cellFields.empty());
 }
 
 TEST(MeditRead, SkipsOtherSectionsAndCountsSkippedElements) {
@@ -85,6 +102,7 @@ TEST(MeditRead, SkipsOtherSectionsAndCountsSkippedElements) {
   EXPECT_EQ(r.stats.skippedElements, 8u);
   EXPECT_EQ(r.stats.format, "medit .mesh ascii (version 1)");
   EXPECT_TRUE(r.mesh.fields.empty());  // vertex references are dropped
+  EXPECT_EQ(r.mesh.regions, (std::vector<CellLabels>{{"medit:ref", {7, 8}}}));
   EXPECT_TRUE(validate(r.mesh).ok());
 }
 
@@ -93,6 +111,25 @@ TEST(MeditRead, TetrahedraBeforeVerticesAndNoEnd) {
   ReadResult r = readText(dir, "MeshVersionFormatted 2\nDimension 3\n" + kTets + kVertices);
   EXPECT_EQ(r.mesh.vertexCount(), 5u);
   EXPECT_EQ(r.mesh.tetCount(), 2u);
+  EXPECT_EQ(r.mesh.regions, (std::vector<CellLabels>{{"medit:ref", {7, 8}}}));
+}
+
+TEST(MeditRead, ReferencesOfEveryTetSection) {
+  // Linear and quadratic tets in one file: one label per tet, in file order.
+  TempDir dir;
+  ReadResult r = readText(dir,
+                          "MeshVersionFormatted 2\nDimension 3\nVertices 10\n"
+                          "0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n.5 0 0 0\n.5 .5 0 0\n0 .5 0 0\n"
+                          "0 0 .5 0\n.5 0 .5 0\n0 .5 .5 0\n"
+                          "Tetrahedra 1\n1 2 3 4 -2147483648\n"
+                          "TetrahedraP2 1\n1 2 3 4 5 6 7 8 9 10 2147483647\n");
+  EXPECT_EQ(r.mesh.regions,
+            (std::vector<CellLabels>{{"medit:ref", {-2147483647 - 1, 2147483647}}}));
+  std::string e = readError(dir, "MeshVersionFormatted 2\nDimension 3\n" + kVertices +
+                                     "Tetrahedra\n2\n1 2 3 4 7\n2 3 4 5 2147483648\n");
+  EXPECT_NE(e.find("m.mesh:13: element reference 2147483648 does not fit a 32-bit int"),
+            std::string::npos)
+      << e;
 }
 
 TEST(MeditRead, QuadraticTetsKeepCorners) {

@@ -90,6 +90,63 @@ TEST(Mesh, ReportsEachProblemWithWhere) {
   EXPECT_TRUE(sawRepeated);
 }
 
+TEST(Mesh, CellDataSizesAreChecked) {
+  TetMesh m = cube();
+  m.regions = {{"material", std::vector<int32_t>(6, 1)}};
+  m.cellFields = {Field{"stress", 3, std::vector<float>(18, 0.5f)}};
+  EXPECT_TRUE(validate(m).ok());
+  m.regions.push_back({"short", {1, 2}});
+  m.cellFields.push_back(Field{"odd", 1, std::vector<float>(7, 0)});
+  ValidationReport r = validate(m);
+  EXPECT_EQ(r.count(Problem::CellDataSizeMismatch), 2u);
+  ASSERT_EQ(r.findings.size(), 2u);
+  EXPECT_EQ(r.findings[0].message, "cell field 'odd': 7 values for 6 tets of 1 components");
+  EXPECT_EQ(r.findings[0].where, 1u);
+  EXPECT_EQ(r.findings[1].message, "region set 'short': 2 labels for 6 tets");
+  EXPECT_EQ(r.findings[1].where, 1u);
+  EXPECT_STREQ(problemName(Problem::CellDataSizeMismatch), "cell data size mismatch");
+  // The earlier kinds keep their places (the counts are indexed by them).
+  EXPECT_EQ(static_cast<int>(Problem::FieldSizeMismatch), 8);
+  EXPECT_EQ(static_cast<int>(Problem::CellDataSizeMismatch), 9);
+}
+
+TEST(Mesh, EqualityIncludesPerTetData) {
+  TetMesh a = cube(), b = cube();
+  a.regions = {{"material", std::vector<int32_t>(6, 1)}};
+  EXPECT_FALSE(a == b);
+  b.regions = a.regions;
+  EXPECT_TRUE(a == b);
+  b.regions[0].labels[5] = 2;
+  EXPECT_FALSE(a == b);
+  b = a;
+  b.cellFields = {Field{"q", 1, std::vector<float>(6, 0)}};
+  EXPECT_FALSE(a == b);
+  EXPECT_EQ(b.findCellField("q"), 0);
+  EXPECT_EQ(b.findRegions("material"), 0);
+  EXPECT_EQ(b.findRegions("q"), -1);
+}
+
+// The repairs keep tets in place, so per-tet data stay with their tets.
+TEST(Mesh, RepairsKeepPerTetDataAligned) {
+  TetMesh m = cube();
+  m.regions = {{"id", {0, 1, 2, 3, 4, 5}}};
+  std::swap(m.tets[3][0], m.tets[3][1]);
+  m.positions.push_back({9, 9, 9});
+  m.fields[0].values.push_back(9);
+  const std::vector<Tet> before = m.tets;
+  EXPECT_EQ(fixOrientation(m), 1u);
+  EXPECT_EQ(dropUnreferencedVertices(m), 1u);
+  ASSERT_EQ(m.tets.size(), before.size());
+  for (size_t t = 0; t < before.size(); ++t) {
+    Tet a = m.tets[t], b = before[t];
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    EXPECT_EQ(a, b) << "tet " << t << " moved";
+  }
+  EXPECT_EQ(m.regions[0].labels, (std::vector<int32_t>{0, 1, 2, 3, 4, 5}));
+  EXPECT_TRUE(validate(m).ok());
+}
+
 TEST(Mesh, ReportsIndexOutOfRange) {
   TetMesh m = cube();
   m.tets.push_back({0, 1, 3, 42});

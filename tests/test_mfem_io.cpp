@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <sstream>
 
 #include "decoder/mesh.h"
 #include "encoder/io/mesh_io.h"
@@ -71,6 +72,24 @@ TEST(MfemRead, RealBeam) {
                             r.mesh.positions[t[3]]) /
               6;
   EXPECT_NEAR(volume, 8.0, 1e-12);  // the beam is 8 x 1 x 1
+  // Each tet's attribute, read here from the file's elements section ("attribute geometry ...").
+  std::istringstream in(test::readText(dir + "/mfem_beam-tet.mesh"));
+  std::string word;
+  while (in >> word && word != "elements") {
+  }
+  size_t count = 0;
+  in >> count;
+  std::vector<int32_t> attributes;
+  std::string line;
+  std::getline(in, line);
+  for (size_t i = 0; i < count && std::getline(in, line); ++i) {
+    std::istringstream row(line);
+    int attribute = 0, geometry = 0;
+    row >> attribute >> geometry;
+    if (geometry == 4) attributes.push_back(attribute);
+  }
+  ASSERT_EQ(attributes.size(), 48u);
+  EXPECT_EQ(r.mesh.regions, (std::vector<CellLabels>{{"mfem:attribute", attributes}}));
 }
 
 TEST(MfemRead, MixedElementsAreSkippedAndCounted) {
@@ -81,7 +100,9 @@ TEST(MfemRead, MixedElementsAreSkippedAndCounted) {
   EXPECT_EQ(sorted(r.mesh.tets[0]), (std::array<uint32_t, 4>{0, 1, 2, 3}));
   EXPECT_EQ(sorted(r.mesh.tets[1]), (std::array<uint32_t, 4>{1, 2, 3, 4}));
   EXPECT_EQ(r.stats.skippedElements, 3u);  // prism, cube, triangle; not the 2 boundary ones
-  EXPECT_EQ(r.stats.notes, std::vector<std::string>{"2 element attributes (material ids) ignored"});
+  EXPECT_TRUE(r.stats.notes.empty()) << ::testing::PrintToString(r.stats.notes);
+  // The attributes of the two tets; the skipped elements' attributes go with them.
+  EXPECT_EQ(r.mesh.regions, (std::vector<CellLabels>{{"mfem:attribute", {1, 2}}}));
   EXPECT_TRUE(validate(r.mesh).ok());
 }
 
