@@ -79,6 +79,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* bytes, size_t size) {
     FUZZ_CHECK(f.components >= 1 && f.values.size() == uint64_t(f.components) * nv,
                "field of %zu values, %d x %llu", f.values.size(), f.components,
                (unsigned long long)nv);
+  const uint64_t nt = m.tetCount();
+  for (const Field& f : m.cellFields)
+    FUZZ_CHECK(f.components >= 1 && f.values.size() == uint64_t(f.components) * nt,
+               "cell field of %zu values, %d x %llu", f.values.size(), f.components,
+               (unsigned long long)nt);
+  for (const CellLabels& l : m.regions)
+    FUZZ_CHECK(l.labels.size() == nt, "region set of %zu labels for %llu tets", l.labels.size(),
+               (unsigned long long)nt);
   for (const std::string& note : r.stats.notes)
     for (unsigned char c : note) FUZZ_CHECK(c >= 0x20 && c < 0x7f, "byte 0x%02x in a note", c);
   return 0;
