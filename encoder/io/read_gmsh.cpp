@@ -372,12 +372,6 @@ class GmshReader {
     return sizeT_ == 8 ? bin_.read<uint64_t>(what) : bin_.read<uint32_t>(what);
   }
   void skipBytes(uint64_t n, const char* what) { bin_.bytes(n, what); }
-  // Skips `n` 4-byte ints after checking they are there (n comes from the file).
-  void skipInts(uint64_t n, const char* what) {
-    Loc l = binLoc();
-    checkFits(n, 4, bin_.position(), l, "the file", what);
-    skipBytes(4 * n, what);
-  }
   int32_t nonNegativeInt(const char* what) {
     Loc l = binLoc();
     int32_t v = readInt(what);
@@ -1136,8 +1130,12 @@ class GmshReader {
   Loc entityLoc() const { return binary_ ? binLoc() : tok_; }
   int64_t entityInt(const char* what) { return binary_ ? readInt(what) : integer(what); }
   void entityReals(int n) {
-    for (int k = 0; k < n; ++k)
-      binary_ ? readDouble("bounding box coordinate") : real("coordinate");
+    for (int k = 0; k < n; ++k) {
+      if (binary_)
+        readDouble("bounding box coordinate");
+      else
+        real("bounding box coordinate");
+    }
   }
   // A count of ints to follow, checked against the rest of the file.
   uint64_t entityCount(const char* what, const char* noun, const char* section) {
@@ -1157,7 +1155,10 @@ class GmshReader {
     const char* section = partitioned ? "$PartitionedEntities" : "$Entities";
     if (binary_) enterBinary();
     if (partitioned) {
-      binary_ ? readSize("number of partitions") : count("number of partitions");
+      if (binary_)
+        readSize("number of partitions");
+      else
+        count("number of partitions");
       uint64_t ghosts = entityCount("number of ghost entities", "ghost entities", section);
       for (uint64_t i = 0; i < 2 * ghosts; ++i) entityInt("ghost entity tag or partition");
       result_.stats.notes.push_back("the mesh is partitioned; its partitions are read as one mesh");
@@ -1353,6 +1354,7 @@ class GmshReader {
     return any;
   }
 
+  // The region set: physical tags where the tets have any, else their elementary entity tags.
   void finishRegions() {
     std::vector<int64_t> labels;
     if (physicalTags(labels)) {
