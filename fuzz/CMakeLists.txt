@@ -26,7 +26,8 @@ target_include_directories(fuzz_decoder PUBLIC ${TETSPRAY_ROOT})
 find_package(ZLIB REQUIRED)
 find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
 file(GLOB ENCODER_SOURCES CONFIGURE_DEPENDS ${TETSPRAY_ROOT}/encoder/*.cpp
-     ${TETSPRAY_ROOT}/encoder/io/*.cpp)
+     ${TETSPRAY_ROOT}/encoder/io/*.cpp ${TETSPRAY_ROOT}/encoder/stages/*.cpp
+     ${TETSPRAY_ROOT}/encoder/quality/*.cpp)
 add_library(fuzz_encoder STATIC ${ENCODER_SOURCES})
 target_include_directories(fuzz_encoder PUBLIC ${TETSPRAY_ROOT} ${GLM_INCLUDE_DIR})
 target_link_libraries(fuzz_encoder PUBLIC fuzz_decoder ZLIB::ZLIB)
