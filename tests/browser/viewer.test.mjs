@@ -15,10 +15,9 @@ import {
 const why = missing();
 if (why) console.log(`# browser tests skipped: ${why}`);
 
-// The throttled rate: the 40 kB fixture then takes about 2.5 s, long enough to see the levels come
-// in one by one (and to see the first long before the last on a busy machine), short enough for
-// a quick suite.
-const throttleKbps = 128;
+// The throttled rate: the fixture (26 kB in stream version 2, 40 kB in version 1) then takes
+// about 3 s, long enough to see the levels come in one by one after the page has loaded.
+const throttleKbps = 64;
 // The ends of the viridis colour map (the default): its purple-blue start and yellow end.
 const viridisEnds = { low: [210, 300], high: [40, 95] };
 
