@@ -13,7 +13,7 @@ namespace tetspray {
 struct EncodeOptions {
   bool paper = false;         // --mode paper: the paper's constraints and fixed-length codes
   unsigned coordBits = 16;    // 8..24
-  uint32_t baseVertices = 0;  // 0: max(32, V / 16)
+  uint32_t baseVertices = 0;  // 0: defaultBaseVertices() (encoder/simplify.h)
   bool keepOrder = false;     // store the permutation back to the input's vertex numbering
   // Progress per LOD: (lod, vertices, tets, elapsed seconds).
   std::function<void(uint32_t, uint32_t, uint64_t, double)> progress;

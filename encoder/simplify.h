@@ -8,15 +8,39 @@
 #include <vector>
 
 #include "decoder/mesh.h"
+#include "encoder/quantize.h"
 
 namespace tetspray {
+
+// A per-vertex field as the stream stores it: integers 0 .. max over each component's range
+// (docs/FORMAT.md section 7), `components` per vertex, vertex-major.
+struct QuantizedField {
+  int components = 1;
+  uint32_t max = 65535;
+  std::vector<uint16_t> values;
+};
 
 // The mesh the simplifier works on: quantized integer positions (the decoder's, so geometric
 // validity is decided on exactly the coordinates it will have) and the input's numbering.
 struct QuantizedMesh {
   std::vector<std::array<int32_t, 3>> q;
   std::vector<Tet> tets;
+  // Default mode measures the error a collapse brings into what the user sees. `step` is the
+  // length of one grid step on each axis, in the input's units, so that the error is measured on
+  // the input's shape rather than on the grid's cube (which stretches a long part's short axes);
+  // `fields` are the fields as stored, so that their error orders the collapses too. Both are
+  // optional: without them the grid is taken as cubic and only the boundary surface counts.
+  std::array<double, 3> step{1, 1, 1};
+  std::vector<QuantizedField> fields;
 };
+
+// The simplifier's mesh for `mesh` quantized as `quant` at `coordBits` per coordinate, with its
+// fields as the stream stores them (fields[i]: field i's values, 0 .. fieldMax): what the
+// encoder hands to simplify() so that default mode measures errors on the input's shape and in
+// its fields.
+QuantizedMesh simplifierMesh(const TetMesh& mesh, const Quantization& quant, unsigned coordBits,
+                             const std::vector<std::vector<uint16_t>>& fields,
+                             uint32_t fieldMax = 65535);
 
 // One half-edge collapse: `removed` merges into `keep`, which keeps its position. What the
 // inverse split needs, in input vertex numbers:
@@ -29,9 +53,15 @@ struct Collapse {
 
 struct SimplifyOptions {
   bool paper = false;           // the paper's requirements 2 and 3 only; no batch-size cut-off
-  uint32_t baseVertices = 0;    // stop at or below this many vertices (0: the default rule)
+  uint32_t baseVertices = 0;    // stop at or below this many vertices (0: defaultBaseVertices())
   double featureAngleDeg = 30;  // boundary edges sharper than this are features
   std::function<void(uint32_t batch, uint32_t vertices, uint64_t tets)> progress;
+};
+
+// Why simplification ended.
+enum class SimplifyStop {
+  ReachedBase,      // at or below the base size asked for
+  NoValidCollapse,  // above it: no collapse that keeps every level valid and codable remains
 };
 
 struct SimplifyResult {
@@ -39,10 +69,13 @@ struct SimplifyResult {
   std::vector<Tet> baseTets;                   // T_0, input numbering
   std::vector<uint32_t> baseVertices;          // ascending
   uint64_t featureEdges = 0, corners = 0;
+  SimplifyStop stop = SimplifyStop::ReachedBase;
 };
 
-// The default rule for the base mesh size: max(32, V / 16).
-uint32_t defaultBaseVertices(uint32_t vertices);
+// The base mesh size simplification stops at when none is asked for: in paper mode
+// max(32, V / 16), as the paper's experiments; in default mode kDefaultBaseVertices (see
+// simplify.cpp for why).
+uint32_t defaultBaseVertices(uint32_t vertices, bool paper);
 
 SimplifyResult simplify(const QuantizedMesh& mesh, const SimplifyOptions& options);
 

@@ -136,6 +136,24 @@ TEST(CliCodec, EncodeAndInfoJson) {
   EXPECT_EQ(json(paper, "encode --mode paper --json")["mode"].str, "paper");
 }
 
+// A base that cannot be reached is reported: two lone tets cannot lose a vertex.
+TEST(CliCodec, UnreachableBaseNoted) {
+  TempDir dir;
+  writeText(dir.file("two.node"),
+            "8 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n5 3 0 0\n6 4 0 0\n7 3 1 0\n8 3 0 1\n");
+  writeText(dir.file("two.ele"), "2 4 0\n1 1 2 3 4\n2 5 6 7 8\n");
+  const CliRun enc = cli("encode " + q(dir.file("two.node")) + " " + q(dir.file("two.spray")) +
+                         " --base-vertices 4");
+  ASSERT_EQ(enc.code, 0) << enc.all;
+  EXPECT_NE(enc.all.find("base of 4 vertices not reached: at 8 vertices no collapse remains"),
+            std::string::npos)
+      << enc.all;
+  const CliRun quiet = cli("encode " + q(dir.file("two.node")) + " " + q(dir.file("q.spray")) +
+                           " --base-vertices 4 --quiet");
+  ASSERT_EQ(quiet.code, 0) << quiet.all;
+  EXPECT_EQ(quiet.all.find("not reached"), std::string::npos) << quiet.all;
+}
+
 TEST(CliCodec, DecodeLevels) {
   TempDir dir;
   const std::string in = tetgenMesh(dir);

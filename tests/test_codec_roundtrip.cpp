@@ -5,8 +5,9 @@
 // At the last level the decoded mesh must be the input: the same oriented tets (up to the even
 // permutations of a tet's corners) after mapping vertices through the stored permutation, the
 // positions within half a quantization step, the fields within half a 16-bit step. At every
-// level the mesh must be valid (validate() finds nothing, on the decoded coordinates), grow,
-// match the counts analyzeStream() reports, keep a manifold boundary and stay one piece.
+// level the mesh must be valid (validate() finds nothing, on the decoded coordinates; every tet
+// positive on the integer grid), grow, match the counts analyzeStream() reports, keep a manifold
+// boundary of the input's Euler characteristic and the input's number of pieces.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -74,17 +75,42 @@ void addFields(TetMesh& m) {
 
 // ---- Checks -----------------------------------------------------------------------------------
 
+// V - E + F of a triangle surface (its vertices, edges and triangles).
+long eulerCharacteristic(const std::vector<Tri>& tris) {
+  std::set<uint32_t> verts;
+  std::set<std::pair<uint32_t, uint32_t>> edges;
+  for (const Tri& t : tris)
+    for (int k = 0; k < 3; ++k) {
+      verts.insert(t[k]);
+      edges.insert({std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])});
+    }
+  return long(verts.size()) - long(edges.size()) + long(tris.size());
+}
+
+// Tets that are not positively oriented on the decoder's integer grid (the exact test).
+size_t nonPositiveOnGrid(Decoder& d) {
+  const std::vector<std::array<uint32_t, 3>>& q = d.quantizedPositions();
+  auto at = [&](uint32_t v) {
+    return std::array<int32_t, 3>{int32_t(q[v][0]), int32_t(q[v][1]), int32_t(q[v][2])};
+  };
+  size_t bad = 0;
+  for (const Tet& t : d.tets()) bad += orientExact(at(t[0]), at(t[1]), at(t[2]), at(t[3])) <= 0;
+  return bad;
+}
+
 std::string label(const EncodeOptions& o) {
   return std::string(o.paper ? "paper" : "default") + (o.keepOrder ? "+keep-order" : "") + " " +
          std::to_string(o.coordBits) + " bits";
 }
 
-// Every level: valid, growing, with analyzeStream()'s counts, a manifold boundary where the input
-// has one, and the input's number of connected components.
+// Every level: valid, positive on the grid, growing, with analyzeStream()'s counts, a manifold
+// boundary of the input's Euler characteristic where the input has one (simplification keeps the
+// boundary's topology), and the input's number of connected components.
 void checkEveryLevel(const std::string& stream, const TetMesh& input, const StreamFigures& fig,
                      const std::string& what) {
   SCOPED_TRACE(what);
   const bool manifoldBoundary = nonManifoldBoundaryEdges(boundaryTriangles(input)) == 0;
+  const long boundaryChi = eulerCharacteristic(boundaryTriangles(input));
   const size_t components = connectedComponents(input);
   const Framing framing = parseFraming(stream);
   ASSERT_EQ(fig.lodVertices.size(), fig.lods + 1u);
@@ -106,6 +132,7 @@ void checkEveryLevel(const std::string& stream, const TetMesh& input, const Stre
     // Every tet positive, none repeated, manifold faces: the decoder's promise for every level.
     const ValidationReport r = validate(m, 3);
     ASSERT_TRUE(r.ok()) << firstFinding(r);
+    EXPECT_EQ(nonPositiveOnGrid(d), 0u) << "tets flat or inverted on the integer grid";
     EXPECT_GT(d.vertexCount(), prevV);
     EXPECT_GT(d.tetCount(), prevT);
     prevV = d.vertexCount();
@@ -117,6 +144,7 @@ void checkEveryLevel(const std::string& stream, const TetMesh& input, const Stre
     EXPECT_EQ(bt, boundaryTriangles(m));
     if (manifoldBoundary) {
       EXPECT_EQ(nonManifoldBoundaryEdges(bt), 0u);
+      EXPECT_EQ(eulerCharacteristic(bt), boundaryChi) << "the boundary's topology changed";
     }
     EXPECT_EQ(connectedComponents(m), components);
   }
@@ -383,8 +411,8 @@ TEST(CodecRoundTrip, MeshWithFields) {
 constexpr double kFigureTolerance = 0.02;
 constexpr double kPaperRefinementBitsPerTet = 5.15117;
 constexpr double kPaperConnectivityBitsPerTet = 8.24486;
-constexpr double kDefaultRefinementBitsPerTet = 4.67321;
-constexpr double kDefaultConnectivityBitsPerTet = 7.80933;
+constexpr double kDefaultRefinementBitsPerTet = 4.67985;
+constexpr double kDefaultConnectivityBitsPerTet = 7.80741;
 
 void expectWithinTolerance(double measured, double pinned, const char* what) {
   EXPECT_NEAR(measured, pinned, pinned * kFigureTolerance)
@@ -471,21 +499,72 @@ TEST(CodecOptions, BaseVerticesHonoured) {
       const StreamFigures f = analyzeStream(s);
       SCOPED_TRACE(std::string(paper ? "paper" : "default") + ", base " + std::to_string(want));
       EXPECT_EQ(f.baseVertices, rep.baseVertices);
-      // Paper mode goes on while any collapse is valid; default mode may also stop when a batch
-      // gets too small to pay for its marking bits, which the first (coarsest) LOD then shows.
-      if (f.baseVertices > want) {
-        ASSERT_FALSE(paper) << "paper mode stopped at " << f.baseVertices << " vertices";
-        ASSERT_GE(f.lodVertices.size(), 2u);
-        EXPECT_LT(f.lodVertices[1] - f.lodVertices[0], f.lodVertices[1] / 64 + 1)
-            << "default mode stopped at " << f.baseVertices << " vertices with large batches left";
-      }
-      if (paper) {
-        EXPECT_EQ(f.baseVertices, want) << "each collapse removes one vertex";
-      }
+      // Each collapse removes one vertex, and neither mode stops while a valid collapse remains.
+      EXPECT_EQ(f.baseVertices, want);
       Decoder d;
       EXPECT_EQ(appendAll(d, s), DecodeStatus::Complete) << d.errorMessage();
       EXPECT_EQ(d.vertexCount(), m.vertexCount());
     }
+}
+
+// Without --base-vertices default mode goes as far as valid collapses go; where the base asked
+// for cannot be reached, simplify() says why. Two lone tets cannot lose a vertex.
+TEST(CodecOptions, BaseVerticesUnreachableIsReported) {
+  TempDir dir;
+  TetMesh m = delaunay(dir, 300, 21);
+  {
+    QuantizedMesh qm;
+    qm.q = quantizePositions(m, 16).q;
+    qm.tets = m.tets;
+    const SimplifyResult r = simplify(qm, SimplifyOptions{});
+    EXPECT_EQ(r.stop, SimplifyStop::ReachedBase);
+    EXPECT_LE(r.baseVertices.size(), 32u) << "default mode stopped early";
+  }
+  TetMesh lone;
+  lone.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1},
+                    {3, 0, 0}, {4, 0, 0}, {3, 1, 0}, {3, 0, 1}};
+  lone.tets = {{0, 1, 2, 3}, {4, 5, 6, 7}};
+  ASSERT_TRUE(validate(lone).ok());
+  QuantizedMesh qm;
+  qm.q = quantizePositions(lone, 16).q;
+  qm.tets = lone.tets;
+  for (bool paper : {true, false}) {
+    SimplifyOptions so;
+    so.paper = paper;
+    so.baseVertices = 4;
+    const SimplifyResult r = simplify(qm, so);
+    EXPECT_EQ(r.stop, SimplifyStop::NoValidCollapse);
+    EXPECT_EQ(r.baseVertices.size(), 8u);
+    EXPECT_TRUE(r.batches.empty());
+  }
+}
+
+// Default mode orders collapses by the error they bring into each field too: with a field that
+// steps from 0 to 1 across the plane x = 0.5, the finest batch merges no vertices across the step
+// (each such collapse changes the field by its whole range), while without the field it does.
+TEST(CodecOptions, FieldErrorOrdersCollapses) {
+  TempDir dir;
+  const TetMesh m = delaunay(dir, 2000, 17);
+  QuantizedMesh qm;
+  const Quantization quant = quantizePositions(m, 16);
+  std::vector<uint16_t> step(m.vertexCount());
+  for (size_t v = 0; v < m.vertexCount(); ++v) step[v] = m.positions[v][0] > 0.5 ? 65535 : 0;
+  TetMesh withField = m;
+  withField.fields.push_back({"step", 1, std::vector<float>(m.vertexCount())});
+  qm = simplifierMesh(withField, quant, 16, {step});
+  ASSERT_EQ(qm.fields.size(), 1u);
+  auto crossings = [&](const SimplifyResult& r) {
+    size_t n = 0;
+    for (const Collapse& c : r.batches.at(0)) n += step[c.keep] != step[c.removed];
+    return n;
+  };
+  const SimplifyResult aware = simplify(qm, SimplifyOptions{});
+  ASSERT_FALSE(aware.batches.empty());
+  EXPECT_EQ(crossings(aware), 0u);
+  qm.fields.clear();
+  const SimplifyResult blind = simplify(qm, SimplifyOptions{});
+  ASSERT_FALSE(blind.batches.empty());
+  EXPECT_GT(crossings(blind), 0u);
 }
 
 // A base at least as large as the mesh leaves nothing to simplify: a stream with the base mesh
@@ -580,6 +659,14 @@ TEST_P(RealMeshRoundTrip, EveryLevel) {
   EncodeOptions o;
   o.paper = GetParam().paper;
   roundTrip(m, o, !(kSanitized && large));
+  // Default mode simplifies deep: the first level arrives within 5 % of the stream (issue 9).
+  if (!o.paper && m.tetCount() >= 1000) {
+    const std::string s = encodeMesh(m, o);
+    const Framing framing = parseFraming(s);
+    ASSERT_FALSE(framing.chunks.empty());
+    EXPECT_LE(double(framing.chunks[0].end()), 0.05 * double(s.size()))
+        << "the base mesh takes more than 5 % of the stream";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, RealMeshRoundTrip, ::testing::ValuesIn(realCases()),

@@ -22,7 +22,8 @@ const char* kEncodeHelp =
     "                     Table 1); default: link condition and truncated binary codes\n"
     "  --bits N           bits per coordinate, 8..24 (default 16); decoded positions are "
     "quantized\n"
-    "  --base-vertices N  stop simplifying at N vertices (default max(32, V/16))\n"
+    "  --base-vertices N  stop simplifying at N vertices, or where no valid collapse remains\n"
+    "                     (default: as far as that in default mode, max(32, V/16) in paper mode)\n"
     "  --keep-order       also store the vertex permutation, so decoding restores the input's\n"
     "                     vertex numbering (costs V * ceil(log2 V) bits)\n"
     "  --json             print the stream's figures (as 'tetspray info --json') on stdout\n"
@@ -83,6 +84,14 @@ int runEncode(Args& args) {
                  "keep every tet positive (more --bits avoids it)\n",
                  (unsigned long long)rep.degenerateAfterQuantization, opt.coordBits,
                  (unsigned long long)rep.verticesMovedByQuantization);
+  // Simplification stops above the base asked for only where no collapse that keeps every level
+  // valid and codable remains (encoder/simplify.h, SimplifyStop).
+  if (opt.baseVertices && rep.baseVertices > opt.baseVertices && !quiet)
+    std::fprintf(stderr,
+                 "tetspray: note: base of %u vertices not reached: at %u vertices no collapse "
+                 "remains that keeps every level valid (positive tets on the grid, manifold "
+                 "links and boundary)\n",
+                 opt.baseVertices, rep.baseVertices);
   io::writeFileAtomic(files[1], stream);
   if (!quiet)
     std::fprintf(stderr,

@@ -1,0 +1,177 @@
+// Half-edge collapses on the simplifier's mesh (paper section 3): see collapse_mesh.h.
+#include "encoder/collapse_mesh.h"
+
+#include <algorithm>
+
+namespace tetspray {
+
+namespace {
+
+template <typename T>
+void sortUnique(std::vector<T>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
+void eraseFrom(std::vector<uint32_t>& list, uint32_t x) {
+  auto it = std::find(list.begin(), list.end(), x);
+  if (it != list.end()) {
+    *it = list.back();
+    list.pop_back();
+  }
+}
+
+}  // namespace
+
+CollapseMesh::CollapseMesh(const QuantizedMesh& m) : tets_(m.tets) {
+  const size_t nv = m.q.size();
+  tetAlive_.assign(tets_.size(), 1);
+  star_.assign(nv, {});
+  for (uint32_t t = 0; t < tets_.size(); ++t)
+    for (uint32_t v : tets_[t]) star_[v].push_back(t);
+  vAlive_.assign(nv, 0);
+  for (size_t v = 0; v < nv; ++v) vAlive_[v] = !star_[v].empty();
+  aliveVertices_ = uint32_t(std::count(vAlive_.begin(), vAlive_.end(), 1));
+  aliveTets_ = tets_.size();
+  boundary_.assign(nv, 0);
+  bf_.assign(nv, {});
+  stamp_.assign(nv, 0);
+  findBoundary();
+}
+
+// The faces that only one tet has, found by sorting all faces once.
+void CollapseMesh::findBoundary() {
+  std::vector<std::pair<uint64_t, uint64_t>> faces;  // (first two, third << 32 | tet * 4 + face)
+  faces.reserve(tets_.size() * 4);
+  for (uint32_t t = 0; t < tets_.size(); ++t)
+    for (int f = 0; f < 4; ++f) {
+      Tri k = tetFace(tets_[t], f);
+      std::sort(k.begin(), k.end());
+      faces.push_back(
+          {(uint64_t(k[0]) << 32) | k[1], (uint64_t(k[2]) << 32) | (t * 4 + uint32_t(f))});
+    }
+  std::sort(faces.begin(), faces.end());
+  auto same = [&](size_t i, size_t j) {
+    return faces[i].first == faces[j].first && (faces[i].second >> 32) == (faces[j].second >> 32);
+  };
+  for (size_t i = 0; i < faces.size();) {
+    size_t j = i + 1;
+    while (j < faces.size() && same(i, j)) ++j;
+    if (j - i == 1) {
+      const uint32_t ref = uint32_t(faces[i].second);
+      inputBoundary_.push_back(tetFace(tets_[ref / 4], int(ref % 4)));
+    }
+    i = j;
+  }
+  for (const Tri& f : inputBoundary_)
+    for (uint32_t v : f) {
+      boundary_[v] = 1;
+      bf_[v].push_back(f);
+    }
+}
+
+// Boundary faces containing v (outward orientation), from v's star: the faces through v that
+// only one of v's tets has. Keys pack the two other vertices, since v is common to all.
+void CollapseMesh::computeBoundaryFaces(uint32_t v, std::vector<Tri>& out) const {
+  std::vector<std::pair<uint64_t, uint32_t>>& faces = faceScratch_;  // (key, tet * 4 + face)
+  faces.clear();
+  for (uint32_t t : star_[v]) {
+    const Tet& tet = tets_[t];
+    for (int f = 0; f < 4; ++f) {
+      if (tet[f] == v) continue;
+      uint32_t a = kNone, b = kNone;
+      for (int k = 0; k < 4; ++k)
+        if (k != f && tet[k] != v) (a == kNone ? a : b) = tet[k];
+      faces.push_back({packPair(a, b), t * 4 + uint32_t(f)});
+    }
+  }
+  std::sort(faces.begin(), faces.end(),
+            [](const std::pair<uint64_t, uint32_t>& x, const std::pair<uint64_t, uint32_t>& y) {
+              return x.first < y.first;
+            });
+  out.clear();
+  for (size_t i = 0; i < faces.size();) {
+    size_t j = i + 1;
+    while (j < faces.size() && faces[j].first == faces[i].first) ++j;
+    if (j - i == 1) out.push_back(tetFace(tets_[faces[i].second / 4], int(faces[i].second % 4)));
+    i = j;
+  }
+}
+
+void CollapseMesh::neighbours(uint32_t v, std::vector<uint32_t>& out) const {
+  out.clear();
+  if (++stampNow_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    stampNow_ = 1;
+  }
+  stamp_[v] = stampNow_;
+  const std::vector<uint32_t>& star = star_[v];
+  for (size_t i = 0; i < star.size(); ++i) {
+    if (i + 4 < star.size()) __builtin_prefetch(&tets_[star[i + 4]]);
+    for (uint32_t x : tets_[star[i]])
+      if (stamp_[x] != stampNow_) {
+        stamp_[x] = stampNow_;
+        out.push_back(x);
+      }
+  }
+}
+
+Collapse CollapseMesh::collapse(uint32_t v2, uint32_t v1) {
+  Collapse c;
+  c.keep = v1;
+  c.removed = v2;
+  for (uint32_t t : star_[v2]) {
+    Tet& tet = tets_[t];
+    if (hasTetVertex(tet, v1)) {
+      uint32_t a = kNone, b = kNone;
+      for (uint32_t x : tet)
+        if (x != v1 && x != v2) (a == kNone ? a : b) = x;
+      c.cut.push_back({std::min(a, b), std::max(a, b)});
+      for (uint32_t x : tet)
+        if (x != v2) eraseFrom(star_[x], t);
+      tetAlive_[t] = 0;
+      --aliveTets_;
+    } else {
+      Tri o{};
+      int k = 0;
+      for (uint32_t& x : tet) {
+        if (x == v2)
+          x = v1;
+        else
+          o[k++] = x;
+      }
+      std::sort(o.begin(), o.end());
+      c.removedSide.push_back(o);
+      star_[v1].push_back(t);
+    }
+  }
+  std::sort(c.cut.begin(), c.cut.end());
+  std::sort(c.removedSide.begin(), c.removedSide.end());
+  star_[v2].clear();
+  vAlive_[v2] = 0;
+  --aliveVertices_;
+  // Boundary faces change only where faces were relabelled (those through v2, seen by their
+  // other vertices) or where removed tets were (v1 and the cut vertices); and when v2 is
+  // interior, no vertex becomes a boundary vertex, so interior ones need no look.
+  const bool v2OnBoundary = boundary_[v2];
+  std::vector<uint32_t> around{v1};
+  for (const Edge& e : c.cut) around.insert(around.end(), e.begin(), e.end());
+  for (const Tri& f : bf_[v2]) around.insert(around.end(), f.begin(), f.end());
+  bf_[v2].clear();
+  sortUnique(around);
+  for (uint32_t v : around) {
+    if (v == v2 || (!v2OnBoundary && !boundary_[v])) continue;
+    computeBoundaryFaces(v, bf_[v]);
+    boundary_[v] = !bf_[v].empty();
+  }
+  return c;
+}
+
+void CollapseMesh::survivors(std::vector<Tet>& tets, std::vector<uint32_t>& vertices) const {
+  for (uint32_t t = 0; t < tets_.size(); ++t)
+    if (tetAlive_[t]) tets.push_back(tets_[t]);
+  for (uint32_t v = 0; v < vAlive_.size(); ++v)
+    if (vAlive_[v]) vertices.push_back(v);
+}
+
+}  // namespace tetspray

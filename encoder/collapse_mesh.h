@@ -1,0 +1,68 @@
+// The mesh the simplifier collapses edges in (paper section 3, the half-edge collapse): the tets
+// with each vertex's star, and the boundary faces through each vertex, kept up to date through
+// every collapse. It knows nothing of costs or of which collapses are allowed (collapse_check.h
+// decides that); it only performs them and records what the inverse split needs.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "encoder/simplify.h"
+
+namespace tetspray {
+
+// An unordered pair of vertex numbers as one sortable key.
+inline uint64_t packPair(uint32_t a, uint32_t b) {
+  return a < b ? (uint64_t(a) << 32) | b : (uint64_t(b) << 32) | a;
+}
+
+inline bool hasTetVertex(const Tet& t, uint32_t v) {
+  return t[0] == v || t[1] == v || t[2] == v || t[3] == v;
+}
+
+class CollapseMesh {
+ public:
+  explicit CollapseMesh(const QuantizedMesh& m);
+
+  uint32_t vertexSlots() const { return uint32_t(star_.size()); }
+  uint32_t aliveVertices() const { return aliveVertices_; }
+  uint64_t aliveTets() const { return aliveTets_; }
+  bool alive(uint32_t v) const { return vAlive_[v]; }
+  bool onBoundary(uint32_t v) const { return boundary_[v]; }
+  const Tet& tet(uint32_t t) const { return tets_[t]; }
+  const std::vector<uint32_t>& star(uint32_t v) const { return star_[v]; }  // v's tets
+  // The boundary faces through v, oriented outward.
+  const std::vector<Tri>& boundaryFaces(uint32_t v) const { return bf_[v]; }
+  // Every boundary face of the input, in the order initial quadrics are built from.
+  const std::vector<Tri>& inputBoundary() const { return inputBoundary_; }
+
+  // The vertices sharing a tet with v (v itself excluded), in no particular order.
+  void neighbours(uint32_t v, std::vector<uint32_t>& out) const;
+
+  // Collapses `removed` into `keep` (which keeps its position) and returns what the inverse
+  // split needs. The caller has checked the collapse.
+  Collapse collapse(uint32_t removed, uint32_t keep);
+
+  // The surviving tets and vertices (the base mesh, when simplification ends).
+  void survivors(std::vector<Tet>& tets, std::vector<uint32_t>& vertices) const;
+
+ private:
+  void findBoundary();
+  void computeBoundaryFaces(uint32_t v, std::vector<Tri>& out) const;
+
+  std::vector<Tet> tets_;
+  std::vector<uint8_t> tetAlive_;
+  std::vector<std::vector<uint32_t>> star_;
+  std::vector<uint8_t> vAlive_, boundary_;
+  std::vector<std::vector<Tri>> bf_;
+  std::vector<Tri> inputBoundary_;
+  uint32_t aliveVertices_ = 0;
+  uint64_t aliveTets_ = 0;
+  // A stamp per vertex for neighbours() instead of a sort: it runs for every vertex in every
+  // batch.
+  mutable std::vector<uint32_t> stamp_;
+  mutable uint32_t stampNow_ = 0;
+  mutable std::vector<std::pair<uint64_t, uint32_t>> faceScratch_;
+};
+
+}  // namespace tetspray
