@@ -1,4 +1,4 @@
-// The .spray stream format, version 1 (docs/FORMAT.md is the full description).
+// The .spray stream format, version 2 (docs/FORMAT.md is the full description).
 //
 // Little-endian throughout. A fixed header (magic, version, counts, bounding box, quantization,
 // field descriptions), then chunks, each [u32 payload bytes][u8 type][payload]: one BASE chunk
@@ -12,11 +12,12 @@
 namespace tetspray::format {
 
 constexpr uint8_t kMagic[4] = {'T', 'S', 'P', 'R'};
-constexpr uint16_t kVersion = 1;
+constexpr uint16_t kVersion = 2;
 
 // Header flags.
-constexpr uint16_t kFlagPaperCodes = 1;   // fixed-length codes and plain positions (--mode paper)
-constexpr uint16_t kFlagPermutation = 2;  // a PERMUTATION chunk follows the last LOD chunk
+constexpr uint16_t kFlagPaperCodes = 1;     // fixed-length codes and plain positions (--mode paper)
+constexpr uint16_t kFlagPermutation = 2;    // a PERMUTATION chunk follows the last LOD chunk
+constexpr uint16_t kFlagGeometryFirst = 4;  // default mode: positions before walks (§6)
 
 constexpr uint8_t kChunkBase = 1;
 constexpr uint8_t kChunkLod = 2;
@@ -27,7 +28,10 @@ constexpr size_t kChunkPrefixBytes = 5;   // u32 length + u8 type
 constexpr size_t kLodFixedBytes = 24;     // six u32 counts at the start of a LOD payload
 constexpr size_t kBaseFixedBytes = 20;    // five u32 counts at the start of a BASE payload
 
-constexpr unsigned kFieldBits = 16;  // per-vertex field values are quantized to 16 bits
+constexpr unsigned kMaxFieldBits = 16;  // per-vertex field values: 1 .. 16 bits (--field-bits)
+// A default-mode LOD chunk's connectivity section has at least one byte per kMarksPerByte
+// vertices visited, so that the time spent on marking bits is bounded per byte received.
+constexpr uint64_t kMarksPerByte = 256;
 constexpr unsigned kMinCoordBits = 8, kMaxCoordBits = 24;
 // Hostile-stream limits. No stream may declare more tets than kMaxTetsPerByte per byte of its
 // length, and no LOD chunk may add more tets than kMaxNewTetsPerChunkByte per byte of its payload
@@ -40,6 +44,7 @@ constexpr uint32_t kMaxCount = 0x7FFFFFFFu;
 struct FieldInfo {
   std::string name;
   uint8_t components = 1;       // 1 or 3
+  uint8_t bits = 16;            // quantization bits per component, 1 .. 16
   std::vector<float> min, max;  // per component: the quantization range
 };
 
@@ -55,6 +60,20 @@ struct Header {
   double bboxMin[3] = {0, 0, 0}, bboxMax[3] = {0, 0, 0};
   std::vector<FieldInfo> fields;
 };
+
+// The header check (bytes 34..35, docs/FORMAT.md §3): CRC-16/CCITT-FALSE (polynomial 0x1021,
+// initial value 0xFFFF, no reflection) of the header's bytes 0 .. headerBytes - 1 with bytes
+// 34..35 taken as zero. Header bits steer everything after them (the grid, the walk order, the
+// field layout), yet many of their corruptions would still decode to a valid mesh; a CRC-16
+// catches every flip of up to 3 bits and every burst of up to 16.
+inline uint16_t headerCheck(const uint8_t* header, size_t headerBytes) {
+  uint16_t crc = 0xFFFF;
+  for (size_t i = 0; i < headerBytes; ++i) {
+    crc ^= uint16_t((i == 34 || i == 35 ? 0 : header[i]) << 8);
+    for (int b = 0; b < 8; ++b) crc = uint16_t(crc & 0x8000 ? (crc << 1) ^ 0x1021 : crc << 1);
+  }
+  return crc;
+}
 
 // Dequantization shared by both sides: q in [0, 2^bits - 1] over [lo, hi].
 inline double dequantize(uint32_t q, double lo, double hi, unsigned bits) {
