@@ -61,6 +61,8 @@ void simplifyMesh(const EncodeOptions& opt, Clock::time_point t0, stages::Encode
     so.progress = [&](uint32_t batch, uint32_t v, uint64_t t) {
       opt.progress(batch, v, t, since(t0));
     };
+  describeShapeAndFields(s.qm, s.header.bboxMin, s.header.bboxMax, opt.coordBits, s.qf,
+                         s.fieldComponents, s.fieldMax);
   s.simplified = simplify(s.qm, so);
 }
 

@@ -42,15 +42,19 @@ int orientExact(const std::array<int32_t, 3>& a, const std::array<int32_t, 3>& b
 
 namespace {
 
-// Default mode's base when none is asked for: as far as valid collapses go. The first level then
-// costs well under 5 % of the stream on every shared mesh, and every vertex the base keeps would
-// cost more there (a position and about five tets of full-width indices) than its split costs in
-// a LOD (issue 9; the figures are in the commit that set this).
-constexpr uint32_t kDefaultBaseVertices = 4;
+// Default mode's base when none is asked for: a 128th of the input's vertices, and at least 4.
+// Every level costs about 30 bytes of framing besides its content (docs/FORMAT.md §4.2: a chunk
+// header and six u32 counts), more than the coarsest levels hold, so folding them into the base
+// shrinks the stream; a base of V / 128 vertices still arrives within about 1-3 % of the bytes.
+// Measured on the shared meshes (issue 9; the figures are in the commit that set this) against a
+// base of 4 (as far as valid collapses go), 16, 32, 64 and 128 vertices.
+constexpr uint32_t kBaseShare = 128, kMinBaseVertices = 4;
 
 // Default mode: the share of a batch's possible collapses, cheapest first, that it takes at
-// least. Measured on the shared meshes (bytes until the boundary is within 1 % and 0.5 % of the
-// diagonal, and the total): 0.5 against 0.35, 0.6, 0.7 and 1.
+// least, at the input's size; it grows to 1 as the mesh shrinks (batchShare()), since a coarse
+// level costs more in framing than the order within it buys. Measured on the shared meshes
+// (bytes until the boundary is within 1 % and 0.5 % of the diagonal, and the total): 0.5 against
+// 0.35, 0.6, 0.7, 0.75 and 1, each with and without the growth.
 constexpr double kBatchShare = 0.5;
 
 glm::dvec3 toVec(const std::array<int32_t, 3>& q) {
@@ -95,6 +99,7 @@ class Simplifier {
       : opt_(o), mesh_(m), check_(mesh_, m.q) {
     const uint32_t nv = mesh_.vertexSlots();
     best_.assign(nv, INFINITY);
+    inputVertices_ = std::max<uint32_t>(2, mesh_.aliveVertices());
     dirty_.assign(nv, 1);
     std::vector<glm::dvec3> normals;
     std::vector<double> doubleAreas;
@@ -257,11 +262,17 @@ class Simplifier {
     return batch;
   }
 
+  // kBatchShare at the input's size, growing linearly in log(vertices) to 1 at a single vertex.
+  double batchShare() const {
+    const double t = std::log(double(mesh_.aliveVertices())) / std::log(double(inputVertices_));
+    return kBatchShare + (1 - kBatchShare) * std::max(0.0, 1 - t);
+  }
+
   // How many of the sorted choices the cap lets in, raising the cap where kBatchShare of them
   // bring in more visible error than it.
   size_t capped(const std::vector<Choice>& chosen) {
     if (chosen.empty()) return 0;
-    const size_t share = std::max<size_t>(1, size_t(std::ceil(kBatchShare * chosen.size())));
+    const size_t share = std::max<size_t>(1, size_t(std::ceil(batchShare() * chosen.size())));
     cap_ = std::max(cap_, chosen[share - 1].error);
     size_t take = share;
     while (take < chosen.size() && chosen[take].error <= cap_) ++take;
@@ -276,6 +287,7 @@ class Simplifier {
   std::unique_ptr<VisibleCost> visibleCost_;
   std::vector<double> best_;    // cheapest allowed collapse of each vertex
   std::vector<uint8_t> dirty_;  // best_ needs recomputing
+  uint32_t inputVertices_ = 2;  // at least 2, so that log(inputVertices_) > 0
   double cap_ = 0;              // default mode: the most visible error a collapse brought in
   // Scratch space, reused to keep allocation out of the inner loops.
   std::vector<uint32_t> nb_, n1_;
@@ -285,19 +297,19 @@ class Simplifier {
 }  // namespace
 
 uint32_t defaultBaseVertices(uint32_t vertices, bool paper) {
-  return paper ? std::max<uint32_t>(32, vertices / 16) : kDefaultBaseVertices;
+  return paper ? std::max<uint32_t>(32, vertices / 16)
+               : std::max<uint32_t>(kMinBaseVertices, vertices / kBaseShare);
 }
 
-QuantizedMesh simplifierMesh(const TetMesh& mesh, const Quantization& quant, unsigned coordBits,
-                             const std::vector<std::vector<uint16_t>>& fields, uint32_t fieldMax) {
-  QuantizedMesh m;
-  m.q = quant.q;
-  m.tets = mesh.tets;
+void describeShapeAndFields(QuantizedMesh& m, const double lo[3], const double hi[3],
+                            unsigned coordBits, const std::vector<std::vector<uint16_t>>& fields,
+                            const std::vector<uint8_t>& components,
+                            const std::vector<uint32_t>& fieldMax) {
   const double steps = double((uint64_t(1) << coordBits) - 1);
-  for (int k = 0; k < 3; ++k) m.step[k] = (quant.hi[k] - quant.lo[k]) / steps;
-  for (size_t i = 0; i < fields.size() && i < mesh.fields.size(); ++i)
-    m.fields.push_back({mesh.fields[i].components, fieldMax, fields[i]});
-  return m;
+  for (int k = 0; k < 3; ++k) m.step[k] = (hi[k] - lo[k]) / steps;
+  m.fields.clear();
+  for (size_t i = 0; i < fields.size(); ++i)
+    m.fields.push_back({components.at(i), fieldMax.at(i), fields[i]});
 }
 
 SimplifyResult simplify(const QuantizedMesh& mesh, const SimplifyOptions& options) {

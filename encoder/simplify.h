@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "decoder/mesh.h"
-#include "encoder/quantize.h"
 
 namespace tetspray {
 
@@ -34,13 +33,14 @@ struct QuantizedMesh {
   std::vector<QuantizedField> fields;
 };
 
-// The simplifier's mesh for `mesh` quantized as `quant` at `coordBits` per coordinate, with its
-// fields as the stream stores them (fields[i]: field i's values, 0 .. fieldMax): what the
-// encoder hands to simplify() so that default mode measures errors on the input's shape and in
-// its fields.
-QuantizedMesh simplifierMesh(const TetMesh& mesh, const Quantization& quant, unsigned coordBits,
-                             const std::vector<std::vector<uint16_t>>& fields,
-                             uint32_t fieldMax = 65535);
+// Fills m.step and m.fields (see QuantizedMesh) from the grid's corners lo, hi at `coordBits`
+// per coordinate and the fields as stored: fields[i] holds field i's values, components[i] per
+// vertex, each 0 .. fieldMax[i]. The encoder calls it before simplify() so that default mode
+// measures errors on the input's shape and in its fields.
+void describeShapeAndFields(QuantizedMesh& m, const double lo[3], const double hi[3],
+                            unsigned coordBits, const std::vector<std::vector<uint16_t>>& fields,
+                            const std::vector<uint8_t>& components,
+                            const std::vector<uint32_t>& fieldMax);
 
 // One half-edge collapse: `removed` merges into `keep`, which keeps its position. What the
 // inverse split needs, in input vertex numbers:
@@ -73,8 +73,8 @@ struct SimplifyResult {
 };
 
 // The base mesh size simplification stops at when none is asked for: in paper mode
-// max(32, V / 16), as the paper's experiments; in default mode kDefaultBaseVertices (see
-// simplify.cpp for why).
+// max(32, V / 16), as the paper's experiments; in default mode max(4, V / 128) (see simplify.cpp
+// for why).
 uint32_t defaultBaseVertices(uint32_t vertices, bool paper);
 
 SimplifyResult simplify(const QuantizedMesh& mesh, const SimplifyOptions& options);

@@ -545,13 +545,13 @@ TEST(CodecOptions, BaseVerticesUnreachableIsReported) {
 TEST(CodecOptions, FieldErrorOrdersCollapses) {
   TempDir dir;
   const TetMesh m = delaunay(dir, 2000, 17);
-  QuantizedMesh qm;
   const Quantization quant = quantizePositions(m, 16);
+  QuantizedMesh qm;
+  qm.q = quant.q;
+  qm.tets = m.tets;
   std::vector<uint16_t> step(m.vertexCount());
   for (size_t v = 0; v < m.vertexCount(); ++v) step[v] = m.positions[v][0] > 0.5 ? 65535 : 0;
-  TetMesh withField = m;
-  withField.fields.push_back({"step", 1, std::vector<float>(m.vertexCount())});
-  qm = simplifierMesh(withField, quant, 16, {step});
+  describeShapeAndFields(qm, quant.lo, quant.hi, 16, {step}, {1}, {65535});
   ASSERT_EQ(qm.fields.size(), 1u);
   auto crossings = [&](const SimplifyResult& r) {
     size_t n = 0;
