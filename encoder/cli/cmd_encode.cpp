@@ -27,7 +27,8 @@ const char* kEncodeHelp =
     "  --walk-order O     default mode: send each new vertex's position before its skirt walk\n"
     "                     (geometry), after it (walk), or try both and keep the smaller (auto,\n"
     "                     the default); --json reports both sizes\n"
-    "  --base-vertices N  stop simplifying at N vertices (default max(32, V/16))\n"
+    "  --base-vertices N  stop simplifying at N vertices, or where no valid collapse remains\n"
+    "                     (default: max(4, V/128) in default mode, max(32, V/16) in paper mode)\n"
     "  --keep-order       also store the vertex permutation, so decoding restores the input's\n"
     "                     vertex numbering (costs V * ceil(log2 V) bits)\n"
     "  --json             print the stream's figures (as 'tetspray info --json') on stdout\n"
@@ -97,6 +98,14 @@ int runEncode(Args& args) {
                  "keep every tet positive (more --bits avoids it)\n",
                  (unsigned long long)rep.degenerateAfterQuantization, opt.coordBits,
                  (unsigned long long)rep.verticesMovedByQuantization);
+  // Simplification stops above the base asked for only where no collapse that keeps every level
+  // valid and codable remains (encoder/simplify.h, SimplifyStop).
+  if (opt.baseVertices && rep.baseVertices > opt.baseVertices && !quiet)
+    std::fprintf(stderr,
+                 "tetspray: note: base of %u vertices not reached: at %u vertices no collapse "
+                 "remains that keeps every level valid (positive tets on the grid, manifold "
+                 "links and boundary)\n",
+                 opt.baseVertices, rep.baseVertices);
   io::writeFileAtomic(files[1], stream);
   if (!quiet)
     std::fprintf(stderr,
