@@ -42,13 +42,15 @@ int orientExact(const std::array<int32_t, 3>& a, const std::array<int32_t, 3>& b
 
 namespace {
 
-// Default mode's base when none is asked for: a 128th of the input's vertices, and at least 4.
+// Default mode's base when none is asked for: a 256th of the input's vertices, and at least 4.
 // Every level costs about 30 bytes of framing besides its content (docs/FORMAT.md §4.2: a chunk
 // header and six u32 counts), more than the coarsest levels hold, so folding them into the base
-// shrinks the stream; a base of V / 128 vertices still arrives within about 1-3 % of the bytes.
-// Measured on the shared meshes (issue 9; the figures are in the commit that set this) against a
-// base of 4 (as far as valid collapses go), 16, 32, 64 and 128 vertices.
-constexpr uint32_t kBaseShare = 128, kMinBaseVertices = 4;
+// shrinks the stream (a base of 16-128 vertices instead of 4 saves 1-6 % of the bytes on the
+// small shared meshes); a base of V / 256 vertices still arrives within 1-4 % of the bytes, and
+// costs at most 0.7 % more than V / 128 on the shared meshes while its first level comes sooner
+// and the base tets (which cost more than refinement tets) are fewer. Measured on the shared
+// meshes (issue 9; the figures are in the commits that set this).
+constexpr uint32_t kBaseShare = 256, kMinBaseVertices = 4;
 
 // Default mode: the share of a batch's possible collapses, cheapest first, that it takes at
 // least, at the input's size; it grows to 1 as the mesh shrinks (batchShare()), since a coarse

@@ -73,7 +73,7 @@ struct SimplifyResult {
 };
 
 // The base mesh size simplification stops at when none is asked for: in paper mode
-// max(32, V / 16), as the paper's experiments; in default mode max(4, V / 128) (see simplify.cpp
+// max(32, V / 16), as the paper's experiments; in default mode max(4, V / 256) (see simplify.cpp
 // for why).
 uint32_t defaultBaseVertices(uint32_t vertices, bool paper);
 

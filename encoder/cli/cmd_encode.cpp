@@ -28,7 +28,7 @@ const char* kEncodeHelp =
     "                     (geometry), after it (walk), or try both and keep the smaller (auto,\n"
     "                     the default); --json reports both sizes\n"
     "  --base-vertices N  stop simplifying at N vertices, or where no valid collapse remains\n"
-    "                     (default: max(4, V/128) in default mode, max(32, V/16) in paper mode)\n"
+    "                     (default: max(4, V/256) in default mode, max(32, V/16) in paper mode)\n"
     "  --keep-order       also store the vertex permutation, so decoding restores the input's\n"
     "                     vertex numbering (costs V * ceil(log2 V) bits)\n"
     "  --json             print the stream's figures (as 'tetspray info --json') on stdout\n"
