@@ -15,6 +15,7 @@
 #include "decoder/format.h"
 #include "encoder/bit_writer.h"
 #include "encoder/quantize.h"
+#include "encoder/region_interfaces.h"
 #include "encoder/simplify.h"
 #include "encoder/stages/stages.h"
 
@@ -48,6 +49,8 @@ void quantize(const TetMesh& mesh, const EncodeOptions& opt, stages::EncodeState
   }
   s.qm.q = quant.q;
   s.qm.tets = mesh.tets;
+  s.qm.tetClass =
+      regionClasses(mesh.regions, mesh.tetCount());  // interfaces kept like the boundary
   rep.degenerateAfterQuantization = quant.flatAfterRounding;
   rep.verticesMovedByQuantization = quant.verticesMoved;
 }

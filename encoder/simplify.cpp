@@ -32,6 +32,7 @@
 #include "encoder/collapse_cost.h"
 #include "encoder/collapse_mesh.h"
 #include "encoder/feature_edges.h"
+#include "encoder/region_interfaces.h"
 
 namespace tetspray {
 
@@ -98,7 +99,7 @@ struct Choice {
 class Simplifier {
  public:
   Simplifier(const QuantizedMesh& m, const SimplifyOptions& o)
-      : opt_(o), mesh_(m), check_(mesh_, m.q) {
+      : opt_(o), mesh_(m), check_(mesh_, m.q), interfaces_(mesh_, m.tetClass) {
     const uint32_t nv = mesh_.vertexSlots();
     best_.assign(nv, INFINITY);
     inputVertices_ = std::max<uint32_t>(2, mesh_.aliveVertices());
@@ -118,8 +119,12 @@ class Simplifier {
       faceNormals(mesh_.inputBoundary(), shape, normals, doubleAreas);
       features_ = std::make_unique<FeatureEdges>(nv, mesh_.inputBoundary(), toArrays(normals),
                                                  opt_.featureAngleDeg);
-      visibleCost_ = std::make_unique<VisibleCost>(m, std::move(shape), mesh_.inputBoundary(),
-                                                   normals, *features_);
+      // The error quadrics see the region interfaces as they see the boundary.
+      std::vector<Tri> seen = mesh_.inputBoundary();
+      const std::vector<Tri> inner = interfaceFaces(m.tets, m.tetClass);
+      seen.insert(seen.end(), inner.begin(), inner.end());
+      faceNormals(seen, shape, normals, doubleAreas);
+      visibleCost_ = std::make_unique<VisibleCost>(m, std::move(shape), seen, normals, *features_);
     }
   }
 
@@ -151,6 +156,7 @@ class Simplifier {
 
   // The boundary rules that need no link: which neighbours v1 may v2 collapse onto at all.
   bool allowedDirection(uint32_t v2, uint32_t v1) const {
+    if (!interfaces_.allows(v2, v1)) return false;  // along its region interface only
     if (opt_.paper && features_->isCorner(v2)) return false;
     if (!mesh_.onBoundary(v2)) return true;
     if (!mesh_.onBoundary(v1)) return false;  // a boundary vertex never moves inside
@@ -218,6 +224,7 @@ class Simplifier {
     for (uint32_t x : nb_) check_.forget(x), dirty_[x] = 1;
     for (uint32_t x : n1_) dirty_[x] = 1;
     check_.forget(v1);
+    interfaces_.collapsing(v2, v1);
     Collapse c = mesh_.collapse(v2, v1);
     if (opt_.paper)
       paperCost_->merge(v2, v1);
@@ -284,6 +291,7 @@ class Simplifier {
   SimplifyOptions opt_;
   CollapseMesh mesh_;
   CollapseCheck check_;
+  RegionInterfaces interfaces_;
   std::unique_ptr<FeatureEdges> features_;
   std::unique_ptr<PaperCost> paperCost_;
   std::unique_ptr<VisibleCost> visibleCost_;

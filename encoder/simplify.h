@@ -31,6 +31,9 @@ struct QuantizedMesh {
   // optional: without them the grid is taken as cubic and only the boundary surface counts.
   std::array<double, 3> step{1, 1, 1};
   std::vector<QuantizedField> fields;
+  // Optional: a region class per tet (regionClasses(), encoder/region_interfaces.h), whose
+  // interfaces the simplifier keeps like the boundary; empty when the mesh has one region.
+  std::vector<uint32_t> tetClass;
 };
 
 // Fills m.step and m.fields (see QuantizedMesh) from the grid's corners lo, hi at `coordBits`

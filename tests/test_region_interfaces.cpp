@@ -1,0 +1,182 @@
+// The simplifier keeps region interfaces like the boundary (encoder/region_interfaces.h): on a
+// tetgen mesh of two regions (a box split by an inner facet, each half with its own region
+// attribute), every level keeps both regions, and every vertex on a level's interface is a vertex
+// of the input's interface (half-edge collapses keep positions, so the interface never leaves the
+// inner facet). The same mesh simplified without its regions breaks that, so the test can fail.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "encoder/io/mesh_io.h"
+#include "encoder/quantize.h"
+#include "encoder/region_interfaces.h"
+#include "encoder/simplify.h"
+#include "tests/test_util.h"
+
+namespace tetspray {
+namespace {
+
+using test::TempDir;
+
+// A 2 x 1 x 1 box cut at x = 1 by an inner facet; region 1 on the left, 2 on the right.
+const char* kTwoRegions = R"(12 3 0 0
+1 0 0 0
+2 1 0 0
+3 2 0 0
+4 0 1 0
+5 1 1 0
+6 2 1 0
+7 0 0 1
+8 1 0 1
+9 2 0 1
+10 0 1 1
+11 1 1 1
+12 2 1 1
+11 0
+1
+4 1 4 10 7
+1
+4 3 6 12 9
+1
+4 2 5 11 8
+1
+4 1 2 5 4
+1
+4 2 3 6 5
+1
+4 7 8 11 10
+1
+4 8 9 12 11
+1
+4 1 2 8 7
+1
+4 2 3 9 8
+1
+4 4 5 11 10
+1
+4 5 6 12 11
+0
+2
+1 0.5 0.5 0.5 1 0.002
+2 1.5 0.5 0.5 2 0.002
+)";
+
+TetMesh twoRegionBox(const TempDir& dir) {
+  test::writeText(dir.file("two.poly"), kTwoRegions);
+  EXPECT_TRUE(test::runTetgen(dir.file("two.poly"), "pq1.3Aa")) << "tetgen failed on two.poly";
+  return io::readMesh(dir.file("two.1.node")).mesh;
+}
+
+// The vertices of the faces between tets of different classes.
+std::set<uint32_t> interfaceVertices(const std::vector<Tet>& tets,
+                                     const std::vector<uint32_t>& cls) {
+  std::set<uint32_t> out;
+  for (const Tri& f : interfaceFaces(tets, cls)) out.insert(f.begin(), f.end());
+  return out;
+}
+
+struct Level {
+  std::vector<Tet> tets;
+  std::vector<uint32_t> cls;
+};
+
+// Replays the collapses on the input, batch by batch: each level's tets with their classes.
+std::vector<Level> levels(const QuantizedMesh& m, const std::vector<uint32_t>& cls,
+                          const SimplifyResult& r) {
+  std::vector<Level> out;
+  Level now{m.tets, cls};
+  for (const std::vector<Collapse>& batch : r.batches) {
+    for (const Collapse& c : batch) {
+      Level next;
+      for (size_t t = 0; t < now.tets.size(); ++t) {
+        Tet k = now.tets[t];
+        const bool hasKeep = std::count(k.begin(), k.end(), c.keep) > 0;
+        const bool hasRemoved = std::count(k.begin(), k.end(), c.removed) > 0;
+        if (hasKeep && hasRemoved) continue;
+        std::replace(k.begin(), k.end(), c.removed, c.keep);
+        next.tets.push_back(k);
+        next.cls.push_back(now.cls[t]);
+      }
+      now = std::move(next);
+    }
+    out.push_back(now);
+  }
+  return out;
+}
+
+QuantizedMesh quantized(const TetMesh& mesh) {
+  const Quantization quant = quantizePositions(mesh, 16);
+  QuantizedMesh m;
+  m.q = quant.q;
+  m.tets = mesh.tets;
+  describeShapeAndFields(m, quant.lo, quant.hi, 16, {}, {}, {});
+  return m;
+}
+
+// How many levels lost a region, and how many moved their interface off the input's.
+struct Findings {
+  size_t lostRegion = 0, movedInterface = 0;
+};
+
+Findings check(const QuantizedMesh& m, const std::vector<uint32_t>& cls, const SimplifyResult& r) {
+  const std::set<uint32_t> input = interfaceVertices(m.tets, cls);
+  Findings f;
+  for (const Level& level : levels(m, cls, r)) {
+    if (std::set<uint32_t>(level.cls.begin(), level.cls.end()).size() < 2) ++f.lostRegion;
+    const std::set<uint32_t> now = interfaceVertices(level.tets, level.cls);
+    if (!std::includes(input.begin(), input.end(), now.begin(), now.end())) ++f.movedInterface;
+  }
+  return f;
+}
+
+TEST(RegionInterfaces, ClassesCombineEveryRegionSet) {
+  const std::vector<CellLabels> sets = {{"a", {1, 1, 2, 2}}, {"b", {7, 8, 7, 7}}};
+  EXPECT_EQ(regionClasses(sets, 4), (std::vector<uint32_t>{0, 1, 2, 2}));
+  EXPECT_TRUE(regionClasses({{"a", {3, 3, 3}}}, 3).empty()) << "one region: no interfaces";
+  EXPECT_TRUE(regionClasses({}, 3).empty());
+}
+
+TEST(RegionInterfaces, InterfaceFacesAreThoseBetweenClasses) {
+  // Two tets sharing face (1, 2, 3).
+  const std::vector<Tet> tets = {{0, 1, 2, 3}, {4, 1, 3, 2}};
+  EXPECT_EQ(interfaceFaces(tets, {0, 0}).size(), 0u);
+  const std::vector<Tri> f = interfaceFaces(tets, {0, 1});
+  ASSERT_EQ(f.size(), 1u);
+  Tri s = f[0];
+  std::sort(s.begin(), s.end());
+  EXPECT_EQ(s, (Tri{1, 2, 3}));
+}
+
+TEST(RegionInterfaces, EveryLevelKeepsBothRegionsAndTheirInterface) {
+  TempDir dir;
+  const TetMesh mesh = twoRegionBox(dir);
+  ASSERT_EQ(mesh.regions.size(), 1u);
+  ASSERT_GT(mesh.tetCount(), 1000u);
+  const std::vector<uint32_t> cls = regionClasses(mesh.regions, mesh.tetCount());
+  ASSERT_EQ(cls.size(), mesh.tetCount());
+  const size_t facetVertices = interfaceVertices(mesh.tets, cls).size();
+  ASSERT_GT(facetVertices, 20u);
+
+  for (bool paper : {false, true}) {
+    SCOPED_TRACE(paper ? "paper mode" : "default mode");
+    QuantizedMesh m = quantized(mesh);
+    m.tetClass = cls;
+    SimplifyOptions o;
+    o.paper = paper;
+    const SimplifyResult kept = simplify(m, o);
+    ASSERT_GE(kept.batches.size(), 3u);
+    const Findings f = check(m, cls, kept);
+    EXPECT_EQ(f.lostRegion, 0u);
+    EXPECT_EQ(f.movedInterface, 0u);
+
+    // Without its regions the simplifier moves the interface (it does not know of it).
+    m.tetClass.clear();
+    const Findings blind = check(m, cls, simplify(m, o));
+    EXPECT_GT(blind.movedInterface, 0u) << "the check cannot fail on this mesh";
+  }
+}
+
+}  // namespace
+}  // namespace tetspray
