@@ -93,6 +93,7 @@ bool Decoder::decodeLodPaper(const uint8_t* p, uint32_t size) {
   if (geomBytes != bytesForBits(uint64_t(splits) * 3 * header_.coordBits))
     return fail(DecodeError::BadChunk, "LOD geometry section size does not match its split count");
 
+  reserveBoundaryFaces(tAfter);
   const WalkCoding coding;  // fixed-length codes, the paper's candidate sets
   BitReader in(p + format::kLodFixedBytes, connBytes);
   std::vector<uint32_t> splitVertices;

@@ -123,6 +123,7 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
     return fail(DecodeError::BadChunk, "LOD chunk section sizes do not add up");
   if (uint64_t(connBytes) * format::kMarksPerByte < v0)
     return fail(DecodeError::BadChunk, "LOD chunk too short for its marking bits");
+  reserveBoundaryFaces(tAfter);
   const uint8_t* s = p + format::kLodFixedBytes;
   DecodingCoder conn(s, connBytes), geom(s + connBytes, geomBytes),
       fld(s + connBytes + geomBytes, fieldBytes);

@@ -223,7 +223,6 @@ bool Decoder::parseHeader() {
   // leaves no half-made header behind.
   qfields_.assign(h.fields.size(), {});
   fieldCache_.assign(h.fields.size(), {});
-  fieldCacheValid_.assign(h.fields.size(), 0);
   header_ = std::move(h);
   prepareModels();
   haveHeader_ = true;
@@ -301,7 +300,8 @@ bool Decoder::checkSplits(size_t tetsBefore) {
 // go back into the incidence lists they left, whose capacity still holds them.
 void Decoder::recoverFromAllocationFailure() {
   invalidateCaches();
-  if (!inChunk_) return;  // it failed before or after a chunk: the level is whole
+  stopTrackingBoundary();  // the flags may be half through a split
+  if (!inChunk_) return;   // it failed before or after a chunk: the level is whole
   inChunk_ = false;
   if (levels_ == 0) {
     mesh_.tets.clear();
@@ -340,6 +340,9 @@ void Decoder::recoverFromAllocationFailure() {
 }
 
 void Decoder::rollback(uint32_t vertices, size_t tets) {
+  // The splits made before the failure changed the boundary flags too; the next request for the
+  // boundary starts again from scratch (after an error, the level stays the last one).
+  stopTrackingBoundary();
   for (auto it = undo_.rbegin(); it != undo_.rend(); ++it) mesh_.tets[it->first] = it->second;
   mesh_.tets.resize(tets);
   qpos_.resize(vertices);
@@ -376,35 +379,64 @@ uint32_t Decoder::gridMax(int k) const {
   return uint32_t((uint64_t(1) << header_.coordBits) - 1);
 }
 
+// Vertices keep their positions and values from level to level, so the dequantized caches stay
+// valid for the vertices they hold and only the boundary is redone. (Vertices go only when a
+// failed chunk is rolled back, which ends the decoding; the accessors then cut their caches.)
 void Decoder::invalidateCaches() {
-  positionsValid_ = positionsF32Valid_ = boundaryValid_ = false;
-  std::fill(fieldCacheValid_.begin(), fieldCacheValid_.end(), 0);
+  boundaryValid_ = false;
+}
+
+void Decoder::stopTrackingBoundary() {
+  mesh_.trackBoundary = false;
+  std::vector<uint8_t>().swap(mesh_.boundaryFaces);  // frees without allocating
+}
+
+// Room for a LOD chunk's tets in the boundary flags before its splits, so that a split never
+// allocates for them. The capacity doubles, up to the header's final count, so that the flags are
+// copied a few times in all rather than once per level; tetsAfter was checked against the
+// chunk's size, so a hostile stream cannot make this allocate more than it could anyway.
+void Decoder::reserveBoundaryFaces(size_t tetsAfter) {
+  std::vector<uint8_t>& flags = mesh_.boundaryFaces;
+  if (!mesh_.trackBoundary || tetsAfter <= flags.capacity()) return;
+  const size_t doubled = std::min<size_t>(2 * flags.capacity(), header_.tets);
+  flags.reserve(std::max(tetsAfter, doubled));
 }
 
 const std::vector<double>& Decoder::positions() {
-  if (!positionsValid_) {
+  if (positions_.size() > qpos_.size() * 3) positions_.resize(qpos_.size() * 3);
+  const size_t done = positions_.size() / 3;
+  if (done < qpos_.size()) {
     positions_.resize(qpos_.size() * 3);
-    for (size_t v = 0; v < qpos_.size(); ++v)
+    for (size_t v = done; v < qpos_.size(); ++v)
       for (int k = 0; k < 3; ++k)
         positions_[v * 3 + k] = format::dequantize(qpos_[v][k], header_.bboxMin[k],
                                                    header_.bboxMax[k], header_.coordBits);
-    positionsValid_ = true;
   }
   return positions_;
 }
 
 const std::vector<float>& Decoder::positionsF32() {
-  if (!positionsF32Valid_) {
-    const std::vector<double>& d = positions();
-    positionsF32_.assign(d.begin(), d.end());
-    positionsF32Valid_ = true;
+  const std::vector<double>& d = positions();
+  if (positionsF32_.size() > d.size()) positionsF32_.resize(d.size());
+  if (positionsF32_.size() < d.size()) {
+    const size_t done = positionsF32_.size();
+    positionsF32_.resize(d.size());
+    for (size_t j = done; j < d.size(); ++j) positionsF32_[j] = float(d[j]);
   }
   return positionsF32_;
 }
 
 const std::vector<Tri>& Decoder::boundaryTriangles() {
   if (!boundaryValid_) {
-    boundary_ = tetspray::boundaryTriangles(mesh_.tets, mesh_.vertexCount());
+    if (levels_ > 0 && !mesh_.trackBoundary) {
+      // The first request: from scratch (a sort of all faces), then kept through the splits.
+      mesh_.boundaryFaces = boundaryFaceFlags(mesh_.tets, mesh_.vertexCount());
+      mesh_.trackBoundary = true;
+    }
+    if (mesh_.trackBoundary)
+      boundaryTrianglesFromFlags(mesh_.tets, mesh_.boundaryFaces, boundary_);
+    else
+      boundary_.clear();  // no level yet
     boundaryValid_ = true;
   }
   return boundary_;
@@ -412,18 +444,19 @@ const std::vector<Tri>& Decoder::boundaryTriangles() {
 
 const std::vector<float>& Decoder::fieldValues(size_t i) {
   static const std::vector<float> empty;
-  if (i >= qfields_.size()) return empty;
-  if (!fieldCacheValid_[i]) {
+  if (i >= qfields_.size() || i >= fieldCache_.size()) return empty;
+  std::vector<float>& out = fieldCache_[i];
+  if (out.size() > qfields_[i].size()) out.resize(qfields_[i].size());
+  if (out.size() < qfields_[i].size()) {
     const format::FieldInfo& f = header_.fields[i];
-    std::vector<float>& out = fieldCache_[i];
+    const size_t done = out.size();
     out.resize(qfields_[i].size());
-    for (size_t j = 0; j < out.size(); ++j) {
+    for (size_t j = done; j < out.size(); ++j) {
       const unsigned c = unsigned(j % f.components);
       out[j] = float(format::dequantize(qfields_[i][j], f.min[c], f.max[c], f.bits));
     }
-    fieldCacheValid_[i] = 1;
   }
-  return fieldCache_[i];
+  return out;
 }
 
 TetMesh Decoder::toMesh() {

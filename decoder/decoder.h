@@ -68,12 +68,16 @@ class Decoder {
   uint32_t tetCount() const { return static_cast<uint32_t>(mesh_.tets.size()); }
   const std::vector<Tet>& tets() const { return mesh_.tets; }
   const std::vector<std::array<uint32_t, 3>>& quantizedPositions() const { return qpos_; }
-  // Dequantized positions, x y z per vertex (computed on demand, cached until the next level).
+  // Dequantized positions, x y z per vertex. Computed on demand; a split never moves a vertex,
+  // so each level dequantizes only the vertices added since the last call.
   const std::vector<double>& positions();
   const std::vector<float>& positionsF32();
-  // Boundary triangles, oriented outward (computed on demand, cached).
+  // Boundary triangles, oriented outward, in tet order (and face order within a tet), as
+  // tetspray::boundaryTriangles() gives them. The first call computes them from scratch and from
+  // then on the decoder keeps the boundary through every split (RefineMesh::boundaryFaces, one
+  // byte a tet), so that reading each level costs a pass over those bytes, not a sort of all faces.
   const std::vector<Tri>& boundaryTriangles();
-  // Dequantized values of field i, components per vertex (computed on demand, cached).
+  // Dequantized values of field i, components per vertex (on demand, incremental as positions).
   const std::vector<float>& fieldValues(size_t i);
   // Decoded final vertex i came from input vertex permutation()[i] (empty unless the stream
   // carries one and the decoder has reached it).
@@ -106,6 +110,8 @@ class Decoder {
   bool fail(DecodeError e, const std::string& message);            // sets the error; returns false
   DecodeStatus failed(DecodeError e, const std::string& message);  // the same, returns status
   void invalidateCaches();
+  void stopTrackingBoundary();
+  void reserveBoundaryFaces(size_t tetsAfter);
   void rollback(uint32_t vertices, size_t tets);
 
   uint32_t stopAfter_;
@@ -139,12 +145,13 @@ class Decoder {
   std::vector<uint32_t> fieldMax_;        // per field: 2^bits - 1
   DecodeStats stats_;
 
-  bool positionsValid_ = false, positionsF32Valid_ = false, boundaryValid_ = false;
+  // The dequantized caches hold the first size() / components vertices (they only grow with the
+  // levels, and a rollback only truncates them); the boundary is redone at each level.
+  bool boundaryValid_ = false;
   std::vector<double> positions_;
   std::vector<float> positionsF32_;
   std::vector<Tri> boundary_;
   std::vector<std::vector<float>> fieldCache_;
-  std::vector<uint8_t> fieldCacheValid_;
 };
 
 const char* decodeErrorName(DecodeError e);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace tetspray {
@@ -315,16 +316,46 @@ std::vector<Tri> boundaryTriangles(const TetMesh& mesh) {
 }
 
 std::vector<Tri> boundaryTriangles(const std::vector<Tet>& tets, size_t vertexCount) {
-  std::vector<FaceRef> faces = sortedFaces(tets, vertexCount);
-  std::vector<std::pair<uint32_t, uint8_t>> bnd;  // (tet, face), emitted in tet order
-  forEachFaceRun(faces, [&](size_t b, size_t e) {
-    if (e - b == 1) bnd.push_back({faces[b].tet(), faces[b].face()});
-  });
-  std::sort(bnd.begin(), bnd.end());
   std::vector<Tri> out;
-  out.reserve(bnd.size());
-  for (auto [t, f] : bnd) out.push_back(tetFace(tets[t], f));
+  boundaryTrianglesFromFlags(tets, boundaryFaceFlags(tets, vertexCount), out);
   return out;
+}
+
+std::vector<uint8_t> boundaryFaceFlags(const std::vector<Tet>& tets, size_t vertexCount) {
+  std::vector<FaceRef> faces = sortedFaces(tets, vertexCount);
+  std::vector<uint8_t> flags(tets.size(), 0);
+  forEachFaceRun(faces, [&](size_t b, size_t e) {
+    if (e - b == 1) flags[faces[b].tet()] |= uint8_t(1u << faces[b].face());
+  });
+  return flags;
+}
+
+void boundaryTrianglesFromFlags(const std::vector<Tet>& tets, const std::vector<uint8_t>& flags,
+                                std::vector<Tri>& out) {
+  const size_t n = std::min(tets.size(), flags.size());
+  // Most tets of a large mesh have no boundary face: skip their flags eight at a time. The
+  // triangles are counted first so that `out` is allocated once, at its exact size.
+  auto forEachFlagged = [&](auto fn) {
+    size_t t = 0;
+    for (; t + 8 <= n; t += 8) {
+      uint64_t word;
+      std::memcpy(&word, flags.data() + t, 8);
+      if (word)
+        for (size_t k = t; k < t + 8; ++k)
+          if (flags[k]) fn(k, flags[k]);
+    }
+    for (; t < n; ++t)
+      if (flags[t]) fn(t, flags[t]);
+  };
+  size_t count = 0;
+  forEachFlagged(
+      [&](size_t, uint8_t f) { count += (f & 1) + (f >> 1 & 1) + (f >> 2 & 1) + (f >> 3 & 1); });
+  out.clear();
+  out.reserve(count);
+  forEachFlagged([&](size_t t, uint8_t f) {
+    for (int k = 0; k < 4; ++k)
+      if (f >> k & 1) out.push_back(tetFace(tets[t], k));
+  });
 }
 
 Incidence vertexTets(const TetMesh& mesh) {

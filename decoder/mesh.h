@@ -120,9 +120,15 @@ constexpr uint32_t kNone = 0xFFFFFFFFu;
 // Face f of tet t is the triangle opposite corner f, ordered so that its normal points out of t.
 Tri tetFace(const Tet& t, int f);
 
-// Boundary triangles (faces of exactly one tet), oriented outward, in tet order.
+// Boundary triangles (faces of exactly one tet), oriented outward, in tet order (and in face order
+// within a tet).
 std::vector<Tri> boundaryTriangles(const TetMesh& mesh);
 std::vector<Tri> boundaryTriangles(const std::vector<Tet>& tets, size_t vertexCount);
+// The same as flags, one per tet: bit f set when face f (tetFace) is a boundary triangle.
+std::vector<uint8_t> boundaryFaceFlags(const std::vector<Tet>& tets, size_t vertexCount);
+// The triangles the flags name, in the order of boundaryTriangles(), into `out` (replaced).
+void boundaryTrianglesFromFlags(const std::vector<Tet>& tets, const std::vector<uint8_t>& flags,
+                                std::vector<Tri>& out);
 
 // Vertex-to-tets incidence in compressed form: the tets of vertex v are
 // tetIds[offsets[v] .. offsets[v+1]), in increasing order.

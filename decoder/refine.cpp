@@ -248,6 +248,54 @@ bool readWalk(BitReader& in, const Link& link, const WalkCoding& coding, Walk& w
   return true;
 }
 
+namespace {
+
+// The index in `tet` of the corner of link triangle t that is not on the link edge a - b: the
+// face opposite it is the one through v (or the vertex that took v's place) and that edge.
+int cornerOffEdge(const RefineMesh& mesh, const Link& link, uint32_t t, uint32_t a, uint32_t b) {
+  const auto& tri = link.tris[t];
+  const uint32_t c = tri[0] != a && tri[0] != b   ? tri[0]
+                     : tri[1] != a && tri[1] != b ? tri[1]
+                                                  : tri[2];
+  const Tet& tet = mesh.tets[link.triTet[t]];
+  const uint32_t g = link.verts[c];
+  int k = 0;
+  while (k < 3 && tet[k] != g) ++k;
+  return k;
+}
+
+// Updates mesh.boundaryFaces after the split of v along `walk` that made the tets from firstNew
+// on (one per walk edge, in walk order). Only faces through a walk edge or through both v and the
+// new vertex change: across a link edge off the walk, both triangles lie on the same side of the
+// walk (the flood crossed that edge), so their tets still share the face through it, and faces
+// opposite v keep their vertices. Across walk edge x -> y, the triangle on the left (x -> y) went
+// to the new vertex and the one on the right (y -> x) stayed with v; each now shares its face
+// through x and y with the new tet (created, y, x, v) of that edge, which leaves that face a
+// boundary face only where the link had no triangle on that side. The new tets share their faces
+// through created and v with the new tets of the neighbouring walk edges, except at the ends of an
+// open walk.
+void updateBoundaryFaces(RefineMesh& mesh, const Link& link, const Walk& walk, size_t edgesInWalk,
+                         size_t firstNew) {
+  const size_t n = walk.verts.size();
+  for (size_t i = 0; i < edgesInWalk; ++i) {
+    const uint32_t x = walk.verts[i], y = walk.verts[(i + 1) % n];
+    const uint32_t left = link.triangleWith(x, y), right = link.triangleWith(y, x);
+    for (uint32_t t : {left, right})
+      if (t != kNone)
+        mesh.boundaryFaces[link.triTet[t]] &= uint8_t(~(1u << cornerOffEdge(mesh, link, t, x, y)));
+    // Faces of (created, y, x, v): 0 = (y, x, v), 1 = (created, x, v), 2 = (created, y, v),
+    // 3 = (created, y, x) (tetFace).
+    uint8_t flags = 0;
+    if (right == kNone) flags |= 1;
+    if (walk.open && i == 0) flags |= 2;
+    if (walk.open && i + 1 == edgesInWalk) flags |= 4;
+    if (left == kNone) flags |= 8;
+    mesh.boundaryFaces[firstNew + i] = flags;
+  }
+}
+
+}  // namespace
+
 bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk,
                 std::vector<std::pair<uint32_t, Tet>>* undo) {
   const size_t n = walk.verts.size();
@@ -328,6 +376,7 @@ bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk
                                return tet[0] != v && tet[1] != v && tet[2] != v && tet[3] != v;
                              }),
               vStar.end());
+  const size_t firstNew = mesh.tets.size();
   for (size_t i = 0; i < edgesInWalk; ++i) {
     const uint32_t x = link.verts[walk.verts[i]], y = link.verts[walk.verts[(i + 1) % n]];
     const uint32_t id = static_cast<uint32_t>(mesh.tets.size());
@@ -336,6 +385,10 @@ bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk
     mesh.vertexTets[v].push_back(id);
     mesh.vertexTets[x].push_back(id);
     mesh.vertexTets[y].push_back(id);
+  }
+  if (mesh.trackBoundary) {
+    mesh.boundaryFaces.resize(mesh.tets.size());
+    updateBoundaryFaces(mesh, link, walk, edgesInWalk, firstNew);
   }
   return true;
 }

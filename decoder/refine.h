@@ -19,6 +19,13 @@ namespace tetspray {
 struct RefineMesh {
   std::vector<Tet> tets;
   std::vector<std::vector<uint32_t>> vertexTets;
+  // The boundary, kept through the splits while trackBoundary is set: bit f of boundaryFaces[t]
+  // is set when face f of tet t (tetFace) belongs to no other tet. A split changes only faces at
+  // its walk, so this costs O(walk) per split, and the boundary of a level is read off in tet
+  // order without sorting its faces (Decoder::boundaryTriangles()). Off, and empty, unless a
+  // client asks for the boundary; the encoder's replay of the splits never turns it on.
+  std::vector<uint8_t> boundaryFaces;
+  bool trackBoundary = false;
 
   uint32_t vertexCount() const { return static_cast<uint32_t>(vertexTets.size()); }
   // Rebuilds vertexTets from tets (for `vertices` vertices). False if a tet names a vertex out
@@ -80,8 +87,8 @@ struct Link {
   std::vector<std::array<uint32_t, 2>> borderIn;
   std::vector<std::array<uint32_t, 3>> edgeScratch;
   mutable std::vector<uint32_t> walkPos, stack, choices;
-  mutable std::vector<uint64_t> scores;   // candidate ranking (decoder/model_walk.cpp)
-  mutable std::vector<uint32_t> turnPos;  // all kNone between uses (decoder/model_walk.cpp)
+  mutable std::vector<uint64_t> scores;      // candidate ranking (decoder/model_walk.cpp)
+  mutable std::vector<uint32_t> turnPos;     // all kNone between uses (decoder/model_walk.cpp)
   mutable std::vector<uint8_t> relabelMemo;  // per triangle, during one geometry-first walk
   mutable std::vector<uint8_t> side;
 };
@@ -142,7 +149,8 @@ bool readWalk(BitReader& in, const Link& link, const WalkCoding& coding, Walk& w
 // triangles left of the walk, and one new tet (created, y, x, v) is made for each walk edge x -> y.
 // Every tet stays positively oriented when v's tets were. False (mesh untouched) if the walk does
 // not cut the link in two.
-// `undo`, if given, receives each tet the split relabels as it was before.
+// `undo`, if given, receives each tet the split relabels as it was before. With
+// mesh.trackBoundary set, mesh.boundaryFaces follows the split (an entry for each new tet).
 bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk,
                 std::vector<std::pair<uint32_t, Tet>>* undo = nullptr);
 

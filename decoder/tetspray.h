@@ -103,7 +103,10 @@ const float* tetspray_decoder_positions_f32(tetspray_decoder* d);
 const double* tetspray_decoder_positions_f64(tetspray_decoder* d);
 /* 4 vertex indices per tet (4 * tet_count), positively oriented; NULL before the first level. */
 const uint32_t* tetspray_decoder_tets(const tetspray_decoder* d);
-/* 3 vertex indices per boundary triangle, oriented outward; count via *count (triangles). */
+/* 3 vertex indices per boundary triangle, oriented outward; count via *count (triangles). In tet
+ * order (and face order within a tet). The first call computes them from scratch; from then on the
+ * decoder keeps the boundary through every split (one byte a tet), so that reading it at every
+ * level costs little more than reading it at the last. */
 const uint32_t* tetspray_decoder_boundary_triangles(tetspray_decoder* d, uint32_t* count);
 
 /* Per-vertex fields. */

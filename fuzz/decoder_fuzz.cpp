@@ -6,10 +6,13 @@
 // sanitizers catch a short array) and checked against the others: status and error agree,
 // counts never exceed the header's, every tet index is below the vertex count and no tet
 // repeats a vertex, boundary triangles and the permutation are in range. The whole and the
-// split decode must end in the same status, error, error message and mesh. Every tet handed out
-// must be positively oriented: the decoder promises it on its integer grid, which the C API does
-// not show, so the test here is on the decoded positions and only fails where the floating-point
-// determinant is negative beyond its rounding error (the affine dequantization keeps the sign).
+// split decode must end in the same status, error, error message and mesh (boundary included:
+// the split decode keeps its boundary through the splits from its first look on, the whole one
+// computes it from scratch at the end, so this checks the one against the other). Every tet handed
+// out must be positively oriented: the decoder promises it on its integer grid, which the C API
+// does not show, so the test here is on the decoded positions and only fails where the
+// floating-point determinant is negative beyond its rounding error (the affine dequantization keeps
+// the sign).
 #include <cmath>
 #include <cstring>
 #include <string>

@@ -1,6 +1,7 @@
 // The WASM decoder against the native one: byte-identical positions, tets, boundary triangles and
 // fields at every level, whether the stream arrives whole or in random pieces; maxLod; copies vs
-// views; the module shared by decoders; dispose.
+// views; the module shared by decoders; dispose. And the boundary triangles the decoder keeps
+// through the splits against a from-scratch computation in JS, at every level.
 import assert from 'node:assert/strict';
 import { before, describe, test } from 'node:test';
 
@@ -8,6 +9,36 @@ import { api, levelHashes, makeFixtures, nativeHashes, rng, toolsMissing } from 
 import { skipReason } from './skip.js';
 
 const skip = skipReason(toolsMissing(), 'tetspray JS decode tests');
+
+// The faces of tet t opposite corners 0..3, oriented out of the tet (decoder/mesh.cpp tetFace).
+const TET_FACES = [
+  [1, 2, 3],
+  [0, 3, 2],
+  [0, 1, 3],
+  [0, 2, 1],
+];
+
+// Boundary triangles computed from scratch, independently of the decoder: the faces that belong
+// to exactly one tet, in tet order and face order within a tet, as the decoder hands them out.
+function boundaryFromScratch(tets, vertexCount) {
+  assert.ok(vertexCount < 1 << 17, 'the face keys below need vertexCount^3 < 2^53');
+  const n = vertexCount;
+  const key = (t, f) => {
+    const v = TET_FACES[f].map((k) => tets[4 * t + k]).sort((x, y) => x - y);
+    return (v[0] * n + v[1]) * n + v[2];
+  };
+  const tetCount = tets.length / 4;
+  const count = new Map();
+  for (let t = 0; t < tetCount; ++t)
+    for (let f = 0; f < 4; ++f) {
+      const k = key(t, f);
+      count.set(k, (count.get(k) ?? 0) + 1);
+    }
+  const out = [];
+  for (let t = 0; t < tetCount; ++t)
+    for (let f = 0; f < 4; ++f) if (count.get(key(t, f)) === 1) for (const k of TET_FACES[f]) out.push(tets[4 * t + k]);
+  return Uint32Array.from(out);
+}
 
 describe('WASM decoder matches the native decoder', { skip }, () => {
   let fixtures;
@@ -217,6 +248,22 @@ describe('WASM decoder matches the native decoder', { skip }, () => {
     assert.equal((await core.getModule({})).m, d1._m);
     d1.dispose();
     d2.dispose();
+  });
+
+  test('the boundary triangles of every level are those computed from scratch', async () => {
+    const { appendEachLevel } = await import('../../web/lib/core.js');
+    for (const f of fixtures) {
+      const d = await tetspray.createDecoder();
+      let levels = 0;
+      appendEachLevel(d, f.bytes, (level) => {
+        const what = `${f.name} lod ${level.lod}`;
+        // Same triangles in the same order (tet order, then face order within a tet).
+        assert.deepEqual(level.boundaryTriangles, boundaryFromScratch(level.tets, level.vertexCount), what);
+        ++levels;
+      });
+      assert.equal(levels, f.native.totalLods, f.name);
+      d.dispose();
+    }
   });
 
   test('append takes ArrayBuffer and other views too, and rejects non-bytes', async () => {

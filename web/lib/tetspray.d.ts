@@ -19,7 +19,11 @@ export interface Level {
   positions: Float32Array;
   /** 4 vertex indices per tet (4 * tetCount), positively oriented. */
   tets: Uint32Array;
-  /** 3 vertex indices per boundary triangle, oriented outward (boundaryTriangles.length / 3 of them). */
+  /**
+   * 3 vertex indices per boundary triangle, oriented outward (boundaryTriangles.length / 3 of
+   * them), in tet order. The decoder keeps the boundary through the splits, so each level's costs
+   * about a pass over one byte per tet, not a computation from scratch.
+   */
   boundaryTriangles: Uint32Array;
   /** Per-vertex fields: components * vertexCount values each (components: see Decoder.fieldInfo). */
   fields: { [name: string]: Float32Array };
