@@ -438,6 +438,9 @@ const std::vector<Tri>& Decoder::boundaryTriangles() {
     else
       boundary_.clear();  // no level yet
     boundaryValid_ = true;
+    // No split is to come once the stream is complete or has failed: the flags would only hold
+    // a byte a tet for nothing.
+    if (status_ != DecodeStatus::NeedMoreData) stopTrackingBoundary();
   }
   return boundary_;
 }
