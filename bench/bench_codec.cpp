@@ -166,6 +166,9 @@ constexpr int kDecodeRuns = 3;
 constexpr double kEncodeTarget = 100000;   // input tets per second, at least
 constexpr double kDecodeTarget = 2000000;  // final tets per second, at least
 constexpr double kMemoryTarget = 120;      // decoder peak heap bytes per final tet, at most
+// Simplifier v2, item 5: decoding every level with its boundary, at most this many times the
+// last level alone with its boundary.
+constexpr double kLevelsRatioTarget = 1.5;
 
 // ---- Issue 8 (stream version 2): compression against v1 and other formats, and its targets ----
 
@@ -336,6 +339,14 @@ struct Perf {
   double viewerBest = 0, viewerRate = 0;
   uint64_t viewerPeakBytes = 0;
   double viewerPeakPerTet = 0;
+  // Cheap levels (Simplifier v2, item 5), timed in the same runs, best of kDecodeRuns each: every
+  // level with its boundary triangles (appended level by level) against the last level alone
+  // with its boundary (appended in one piece); and the same with all a viewer reads (readLevel).
+  double boundaryEveryBest = 0, boundaryLastBest = 0, readEveryBest = 0, readLastBest = 0;
+  double boundaryRatio() const {
+    return boundaryLastBest > 0 ? boundaryEveryBest / boundaryLastBest : 0;
+  }
+  double readRatio() const { return readLastBest > 0 ? readEveryBest / readLastBest : 0; }
   // The targets are stated for 500,000 tets: a verdict only for a mesh at least that large.
   bool atTargetSize() const { return finalTets >= kLargeMinTets; }
   // The v2 stream (for bench/decode_time) and its field's bits per vertex.
@@ -441,6 +452,51 @@ void measureViewerDecode(const std::string& stream, Perf& p) {
   p.viewerPeakPerTet = p.finalTets ? double(p.viewerPeakBytes) / double(p.finalTets) : 0;
 }
 
+// Cheap levels (Perf::boundaryRatio): the four decodes alternate within each run, so that load
+// from other processes weighs on all of them alike.
+void measureLevelCosts(const std::string& stream, Perf& p) {
+  const uint8_t* bytes = reinterpret_cast<const uint8_t*>(stream.data());
+  const std::vector<size_t> ends = chunkEnds(stream);
+  uint64_t checksum = 0;
+  auto every = [&](auto read) {
+    const auto t = Clock::now();
+    tetspray::Decoder d;
+    size_t at = 0;
+    for (size_t end : ends) {
+      const uint32_t before = d.levelCount();
+      if (d.append(bytes + at, end - at) == tetspray::DecodeStatus::Error)
+        throw std::runtime_error("the stream of " + p.name + " does not decode level by level");
+      at = end;
+      if (d.levelCount() != before) checksum += read(d);
+    }
+    return since(t);
+  };
+  auto last = [&](auto read) {
+    const auto t = Clock::now();
+    tetspray::Decoder d;
+    if (d.append(bytes, stream.size()) != tetspray::DecodeStatus::Complete)
+      throw std::runtime_error("the stream of " + p.name + " does not decode");
+    checksum += read(d);
+    return since(t);
+  };
+  auto boundary = [](tetspray::Decoder& d) { return uint64_t(d.boundaryTriangles().size()); };
+  std::vector<double> be, bl, re, rl;
+  for (int run = 0; run < kDecodeRuns; ++run) {
+    bl.push_back(last(boundary));
+    be.push_back(every(boundary));
+    rl.push_back(last(readLevel));
+    re.push_back(every(readLevel));
+    note("levels run %d: boundary every level %.3f s, last alone %.3f s; all read %.3f s, %.3f s",
+         run + 1, be.back(), bl.back(), re.back(), rl.back());
+  }
+  if (checksum == 0) throw std::runtime_error("the level decodes read nothing");
+  auto best = [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); };
+  p.boundaryEveryBest = best(be);
+  p.boundaryLastBest = best(bl);
+  p.readEveryBest = best(re);
+  p.readLastBest = best(rl);
+}
+
 Perf measure(const std::string& name, uint32_t points, const tetspray::TetMesh& mesh,
              const Encoded* alreadyEncoded) {
   Perf p;
@@ -458,6 +514,7 @@ Perf measure(const std::string& name, uint32_t points, const tetspray::TetMesh& 
   p.encodeRate = e.seconds > 0 ? double(p.inputTets) / e.seconds : 0;
   measureDecode(e.stream, p);
   measureViewerDecode(e.stream, p);
+  measureLevelCosts(e.stream, p);
   return p;
 }
 
@@ -864,10 +921,23 @@ void printPerf(const std::vector<Perf>& perf) {
   line("viewer peak bytes per final tet", "<= " + fixed(kMemoryTarget, 0), [](const Perf& p) {
     return fixed(p.viewerPeakPerTet, 1) + " " + verdict(p, viewerMemoryPass(p));
   });
+  line("every level + boundary, seconds", "",
+       [](const Perf& p) { return fixed(p.boundaryEveryBest, 4); });
+  line("last level + boundary, seconds", "",
+       [](const Perf& p) { return fixed(p.boundaryLastBest, 4); });
+  line("every level / last, with boundary", "<= " + fixed(kLevelsRatioTarget, 1),
+       [](const Perf& p) {
+         return fixed(p.boundaryRatio(), 2) + " " +
+                verdict(p, p.boundaryRatio() <= kLevelsRatioTarget);
+       });
+  line("every level / last, all read", "", [](const Perf& p) { return fixed(p.readRatio(), 2); });
   std::printf(
       "\n  (the decoder's peak heap counts every byte it allocates, its copy of the stream "
       "included;\n  \"viewer\": the stream appended level by level, each level's float positions, "
-      "tets,\n  boundary triangles and fields read out, as the viewer does)\n");
+      "tets,\n  boundary triangles and fields read out, as the viewer does; \"every level / "
+      "last\": that\n  against one append of the whole stream and the last level read once, "
+      "timed in the same runs,\n  with the boundary triangles alone or with all the viewer "
+      "reads)\n");
   bool measured = false;
   for (const Perf& p : perf) measured = measured || p.atTargetSize();
   for (const Perf& p : perf)
@@ -1413,6 +1483,15 @@ void printJson(const Encoded& paper, const Encoded& def, const std::vector<Perf>
         .num("viewer_peak_bytes", p.viewerPeakBytes)
         .num("viewer_peak_bytes_per_tet", p.viewerPeakPerTet)
         .str("viewer_memory_verdict", verdictAtSize(p, viewerMemoryPass(p)))
+        .num("every_level_boundary_best_seconds", p.boundaryEveryBest)
+        .num("last_level_boundary_best_seconds", p.boundaryLastBest)
+        .num("every_level_boundary_ratio", p.boundaryRatio())
+        .num("every_level_boundary_ratio_target", kLevelsRatioTarget)
+        .str("every_level_boundary_verdict",
+             verdictAtSize(p, p.boundaryRatio() <= kLevelsRatioTarget))
+        .num("every_level_read_best_seconds", p.readEveryBest)
+        .num("last_level_read_best_seconds", p.readLastBest)
+        .num("every_level_read_ratio", p.readRatio())
         .num("field_bits_per_vertex", p.fieldBitsPerVertex)
         .num("decode_time_runs", uint64_t(p.decodeTimeRuns))
         .num("decode_time_rounds", uint64_t(kDecodeTimeRounds))
@@ -1446,7 +1525,9 @@ const char* kHelp =
     ">= 2,000,000) and decoder peak heap (bytes per final tet, target <= 120) on that mesh and on\n"
     "a Delaunay of 76,000 random points (about 510,000 tets); the same decode figures level by\n"
     "level with what a viewer reads of each level (float positions, tets, boundary, fields;\n"
-    "both meshes carry a scalar field there).\n"
+    "both meshes carry a scalar field there); and the cost of every level: decoding all levels\n"
+    "with their boundary triangles against the last level alone with its boundary, as a ratio\n"
+    "of the same run (target <= 1.5), and the same with all a viewer reads.\n"
     "Verdicts (PASS/MISS) only for a mesh of at least 500,000 tets, the size the targets name;\n"
     "smaller meshes report their figures with no verdict. Misses are reported, not fatal.\n"
     "\n"

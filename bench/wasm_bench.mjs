@@ -11,8 +11,11 @@
 // each, native and WASM runs alternating so that load from other processes weighs on both alike.
 // The ratio is WASM speed as a fraction of native speed (native time / WASM time), also for the
 // append alone (the refinement, without positions and boundary triangles). Also timed: WASM with
-// current() (copies), level by level as decodeStream does it (a copy of every level), and the
-// module's one-time instantiation. Also printed: the .wasm and .mjs sizes, raw and gzipped.
+// current() (copies), level by level as decodeStream does it (a copy of every level), level by
+// level with view(), and the module's one-time instantiation. The cost of every level (Simplifier
+// v2, item 5, target <= 1.5): every level against the last alone, with views and with copies, and
+// natively every level with its boundary triangles against the last alone with its boundary
+// (lod_hashes --time). Also printed: the .wasm and .mjs sizes, raw and gzipped.
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, renameSync, statSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
@@ -114,7 +117,7 @@ async function main() {
   const first = await createDecoder();
   const instantiateMs = performance.now() - t0;
   first.dispose();
-  const { appendEachLevel } = await import('../web/lib/core.js');
+  const { appendEachLevel, Framing } = await import('../web/lib/core.js');
 
   // One untimed run first: V8 compiles the module in tiers, and the optimizing tier is what a
   // long-lived page runs.
@@ -160,12 +163,31 @@ async function main() {
     levelTimes.push(performance.now() - start);
     d.dispose();
   }
+  // Every level with view(): what a caller that draws each level and copies nothing pays.
+  const levelViewTimes = [];
+  for (let i = 0; i < levelRuns; ++i) {
+    const start = performance.now();
+    const d = await createDecoder();
+    for (const piece of new Framing().split(bytes)) {
+      const before = d.lodCount;
+      if (!d.append(piece)) throw new Error(`the WASM decoder fails: ${d.error}`);
+      if (d.lodCount > before) d.view();
+    }
+    levelViewTimes.push(performance.now() - start);
+    d.dispose();
+  }
 
   const native = {
     ...nativeRuns[0],
     ...best(nativeRuns.map((r) => r.bestMs)),
     appendBestMs: Math.min(...nativeRuns.map((r) => r.appendBestMs)),
   };
+  log(`native every level against the last alone x${o.runs}`);
+  const nativeLevels = JSON.parse(
+    execFileSync(o.lodHashes, ['--time-levels', String(o.runs), file], { encoding: 'utf8' }),
+  );
+  native.lastLevelBoundaryBestMs = nativeLevels.lastLevelBoundaryBestMs;
+  native.everyLevelBoundaryBestMs = nativeLevels.everyLevelBoundaryBestMs;
   for (const k of ['vertexCount', 'tetCount', 'boundaryTriangleCount', 'lodCount'])
     if (counts[k] !== native[k])
       throw new Error(`WASM and native disagree on ${k}: ${counts[k]} vs ${native[k]}`);
@@ -182,10 +204,21 @@ async function main() {
       levels: counts.lodCount,
     },
     runs: o.runs,
-    nativeMs: { bestMs: native.bestMs, medianMs: native.medianMs, appendBestMs: native.appendBestMs },
+    nativeMs: {
+      bestMs: native.bestMs,
+      medianMs: native.medianMs,
+      appendBestMs: native.appendBestMs,
+      lastLevelBoundaryBestMs: native.lastLevelBoundaryBestMs,
+      everyLevelBoundaryBestMs: native.everyLevelBoundaryBestMs,
+    },
     wasmMs: { ...wasm, appendBestMs: best(appendTimes).bestMs },
     wasmCopiesMs: best(copyTimes),
     wasmEveryLevelMs: best(levelTimes),
+    wasmEveryLevelViewMs: best(levelViewTimes),
+    // Every level over the last level alone (Simplifier v2 item 5: at most 1.5).
+    nativeEveryLevelBoundaryRatio: native.everyLevelBoundaryBestMs / native.lastLevelBoundaryBestMs,
+    wasmEveryLevelViewRatio: best(levelViewTimes).bestMs / wasm.bestMs,
+    wasmEveryLevelCopiesRatio: best(levelTimes).bestMs / best(copyTimes).bestMs,
     wasmInstantiateMs: instantiateMs,
     wasmSpeedVsNative: native.bestMs / wasm.bestMs,
     wasmAppendSpeedVsNative: native.appendBestMs / best(appendTimes).bestMs,
@@ -215,6 +248,12 @@ async function main() {
   row('append alone: WASM', result.wasmMs.appendBestMs, pct(result.wasmAppendSpeedVsNative));
   row('WASM, current() (copies)', result.wasmCopiesMs.bestMs);
   row('WASM, every level copied', result.wasmEveryLevelMs.bestMs, `(${levels} levels, as decodeStream does)`);
+  row('WASM, every level, view()', result.wasmEveryLevelViewMs.bestMs);
+  const ratio = (label, x) => console.log(`  ${label.padEnd(30)} ${x.toFixed(2).padStart(8)}    (target <= 1.5)`);
+  console.log('  every level / last level alone, in the same run:');
+  ratio('  native, boundary', result.nativeEveryLevelBoundaryRatio);
+  ratio('  WASM, view()', result.wasmEveryLevelViewRatio);
+  ratio('  WASM, copies (decodeStream)', result.wasmEveryLevelCopiesRatio);
   row('WASM module instantiation', instantiateMs, '(once per page or process)');
   for (const [name, z] of Object.entries(result.sizes))
     console.log(`  web/dist/${name.padEnd(22)} ${n(z.bytes).padStart(8)} bytes, ${n(z.gzipBytes).padStart(7)} gz`);

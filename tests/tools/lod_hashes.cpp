@@ -12,6 +12,10 @@
 //     float32 positions and boundary triangles, which is what the JS wrapper reads) and prints the
 //     best and median wall times in milliseconds as JSON (appendBestMs: the best of the append
 //     alone). bench/wasm_bench.mjs compares them with the same work done by the WASM module.
+//   lod_hashes --time-levels N IN.spray
+//     Decodes the stream 2N times, alternating: in one append with the last level's boundary
+//     triangles read, and chunk by chunk with every level's boundary triangles read; prints both
+//     best wall times in milliseconds and their ratio as JSON (bench/wasm_bench.mjs).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -160,9 +164,49 @@ int timing(const std::vector<uint8_t>& s, int runs) {
   return 0;
 }
 
+// Every level with its boundary, as a viewer sees them (the stream appended chunk by chunk, the
+// boundary triangles read at each level), against the last level alone with its boundary (one
+// append, one read), alternating within each run.
+int timingLevels(const std::vector<uint8_t>& s, int runs) {
+  std::vector<double> lastMs, everyMs;
+  size_t sink = 0;
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    tetspray::Decoder last;
+    last.append(s.data(), s.size());
+    if (last.status() != tetspray::DecodeStatus::Complete) {
+      std::fprintf(stderr, "lod_hashes: the stream does not decode: %s\n",
+                   last.errorMessage().c_str());
+      return 1;
+    }
+    sink += last.boundaryTriangles().size();
+    const auto t1 = std::chrono::steady_clock::now();
+    tetspray::Decoder every;
+    for (size_t offset = 0; offset < s.size();) {
+      const size_t end = pieceEnd(s, offset);
+      const uint32_t before = every.levelCount();
+      every.append(s.data() + offset, end - offset);
+      offset = end;
+      if (every.levelCount() > before) sink += every.boundaryTriangles().size();
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    lastMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    everyMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+  }
+  std::sort(lastMs.begin(), lastMs.end());
+  std::sort(everyMs.begin(), everyMs.end());
+  std::printf(
+      "{\"runs\":%d,\"lastLevelBoundaryBestMs\":%.3f,\"everyLevelBoundaryBestMs\":%.3f,"
+      "\"ratio\":%.3f,\"boundaryTrianglesRead\":%zu}\n",
+      runs, lastMs.front(), everyMs.front(), everyMs.front() / lastMs.front(), sink);
+  return 0;
+}
+
 int usage() {
-  std::fputs("usage: lod_hashes IN.spray [--max-lod K]\n       lod_hashes --time N IN.spray\n",
-             stderr);
+  std::fputs(
+      "usage: lod_hashes IN.spray [--max-lod K]\n       lod_hashes --time N IN.spray\n"
+      "       lod_hashes --time-levels N IN.spray\n",
+      stderr);
   return 2;
 }
 
@@ -171,10 +215,12 @@ int usage() {
 int main(int argc, char** argv) {
   std::string path;
   int runs = 0;
+  bool levels = false;
   uint32_t maxLod = UINT32_MAX;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--time" && i + 1 < argc) {
+    if ((a == "--time" || a == "--time-levels") && i + 1 < argc) {
+      levels = a == "--time-levels";
       runs = std::atoi(argv[++i]);
       if (runs < 1) return usage();
     } else if (a == "--max-lod" && i + 1 < argc) {
@@ -193,5 +239,6 @@ int main(int argc, char** argv) {
   }
   const std::vector<uint8_t> s((std::istreambuf_iterator<char>(in)),
                                std::istreambuf_iterator<char>());
-  return runs ? timing(s, runs) : hashes(s, maxLod);
+  if (runs) return levels ? timingLevels(s, runs) : timing(s, runs);
+  return hashes(s, maxLod);
 }
