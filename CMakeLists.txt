@@ -43,7 +43,11 @@ if(EMSCRIPTEN)
       _tetspray_decoder_positions_f32 _tetspray_decoder_positions_f64 _tetspray_decoder_tets
       _tetspray_decoder_boundary_triangles _tetspray_decoder_field_count
       _tetspray_decoder_field_name _tetspray_decoder_field_components
-      _tetspray_decoder_field_values _tetspray_decoder_permutation)
+      _tetspray_decoder_field_values _tetspray_decoder_permutation
+      _tetspray_decoder_region_set_count _tetspray_decoder_region_set_name
+      _tetspray_decoder_region_labels _tetspray_decoder_cell_field_count
+      _tetspray_decoder_cell_field_name _tetspray_decoder_cell_field_components
+      _tetspray_decoder_cell_field_values)
   string(REPLACE ";" "," TETSPRAY_WASM_EXPORTS_CSV "${TETSPRAY_WASM_EXPORTS}")
   target_link_options(tetspray_wasm PRIVATE
     -O3 -fno-exceptions

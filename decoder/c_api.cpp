@@ -163,6 +163,45 @@ const float* tetspray_decoder_field_values(tetspray_decoder* d, uint32_t field) 
   return guarded(d, [&]() -> const float* { return d->d.fieldValues(field).data(); });
 }
 
+uint32_t tetspray_decoder_region_set_count(const tetspray_decoder* d) {
+  if (!d) return 0;
+  return d->d.hasHeader() ? static_cast<uint32_t>(d->d.header().regionSets.size()) : 0;
+}
+const char* tetspray_decoder_region_set_name(const tetspray_decoder* d, uint32_t set) {
+  if (set >= tetspray_decoder_region_set_count(d)) return nullptr;
+  return d->d.header().regionSets[set].c_str();
+}
+const int32_t* tetspray_decoder_region_labels(const tetspray_decoder* d, uint32_t set,
+                                              uint32_t* count) {
+  if (count) *count = 0;
+  if (set >= tetspray_decoder_region_set_count(d)) return nullptr;
+  const auto& l = d->d.regionLabels(set);
+  if (count) *count = static_cast<uint32_t>(l.size());
+  return l.empty() ? nullptr : l.data();
+}
+uint32_t tetspray_decoder_cell_field_count(const tetspray_decoder* d) {
+  if (!d) return 0;
+  return d->d.hasHeader() ? static_cast<uint32_t>(d->d.header().cellFields.size()) : 0;
+}
+const char* tetspray_decoder_cell_field_name(const tetspray_decoder* d, uint32_t field) {
+  if (field >= tetspray_decoder_cell_field_count(d)) return nullptr;
+  return d->d.header().cellFields[field].name.c_str();
+}
+uint32_t tetspray_decoder_cell_field_components(const tetspray_decoder* d, uint32_t field) {
+  if (field >= tetspray_decoder_cell_field_count(d)) return 0;
+  return d->d.header().cellFields[field].components;
+}
+const float* tetspray_decoder_cell_field_values(tetspray_decoder* d, uint32_t field,
+                                                uint32_t* count) {
+  if (count) *count = 0;
+  if (field >= tetspray_decoder_cell_field_count(d)) return nullptr;
+  return guarded(d, [&]() -> const float* {
+    const auto& v = d->d.cellFieldValues(field);
+    if (count) *count = static_cast<uint32_t>(v.size());
+    return v.empty() ? nullptr : v.data();
+  });
+}
+
 const uint32_t* tetspray_decoder_permutation(const tetspray_decoder* d, uint32_t* count) {
   if (!d) {
     if (count) *count = 0;

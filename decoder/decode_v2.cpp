@@ -63,18 +63,21 @@ void Decoder::prepareModels() {
 }
 
 bool Decoder::decodeBaseV2(const uint8_t* p, uint32_t size) {
-  if (size < format::kBaseFixedBytes) return fail(DecodeError::BadChunk, "base chunk too short");
+  const bool cells = header_.flags & format::kFlagCellData;
+  const size_t fixed = format::kBaseFixedBytes + (cells ? format::kCellCountBytes : 0);
+  if (size < fixed) return fail(DecodeError::BadChunk, "base chunk too short");
   const uint32_t nv = le32(p), nt = le32(p + 4);
   const uint32_t connBytes = le32(p + 8), geomBytes = le32(p + 12), fieldBytes = le32(p + 16);
+  const uint32_t cellBytes = cells ? le32(p + 20) : 0;
   if (nv < 4 || nt < 1 || nv > header_.vertices || nt > header_.tets)
     return fail(DecodeError::BadChunk, "base mesh counts out of range");
   if (nt > format::kMaxNewTetsPerChunkByte * size || nv > 4ull * nt)
     return fail(DecodeError::LimitExceeded, "a base chunk of " + std::to_string(size) +
                                                 " bytes cannot hold " + std::to_string(nt) +
                                                 " tets on " + std::to_string(nv) + " vertices");
-  if (uint64_t(connBytes) + geomBytes + fieldBytes + format::kBaseFixedBytes != size)
+  if (uint64_t(connBytes) + geomBytes + fieldBytes + cellBytes + fixed != size)
     return fail(DecodeError::BadChunk, "base chunk section sizes do not add up");
-  const uint8_t* s = p + format::kBaseFixedBytes;
+  const uint8_t* s = p + fixed;
   DecodingCoder conn(s, connBytes), geom(s + connBytes, geomBytes),
       fld(s + connBytes + geomBytes, fieldBytes);
   StreamSource src;
@@ -94,22 +97,33 @@ bool Decoder::decodeBaseV2(const uint8_t* p, uint32_t size) {
                                              : "base chunk section cut short");
   }
   if (!checkBase()) return false;
+  if (cells && !decodeCells(s + connBytes + geomBytes + fieldBytes, cellBytes, 0, true)) {
+    mesh_.tets.clear();
+    mesh_.vertexTets.clear();
+    qpos_.clear();
+    for (auto& v : qfields_) v.clear();
+    truncateCells(0);
+    return false;
+  }
   stats_.baseTetBits = stats_.baseCosts.connectivity >> kCostShift;
   stats_.baseVertices = nv;
   stats_.baseTets = nt;
   stats_.connectivityBytes += connBytes;
   stats_.geometryBytes += geomBytes;
   stats_.fieldBytes += fieldBytes;
-  stats_.framingBytes += format::kBaseFixedBytes;
+  stats_.framingBytes += fixed;
   levels_ = 1;
   invalidateCaches();
   return true;
 }
 
 bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
-  if (size < format::kLodFixedBytes) return fail(DecodeError::BadChunk, "LOD chunk too short");
+  const bool cells = header_.flags & format::kFlagCellData;
+  const size_t fixed = format::kLodFixedBytes + (cells ? format::kCellCountBytes : 0);
+  if (size < fixed) return fail(DecodeError::BadChunk, "LOD chunk too short");
   const uint32_t splits = le32(p), vAfter = le32(p + 4), tAfter = le32(p + 8);
   const uint32_t connBytes = le32(p + 12), geomBytes = le32(p + 16), fieldBytes = le32(p + 20);
+  const uint32_t cellBytes = cells ? le32(p + 24) : 0;
   const uint32_t v0 = mesh_.vertexCount();
   const size_t t0 = mesh_.tets.size();
   if (splits < 1 || splits > v0 || uint64_t(vAfter) != uint64_t(v0) + splits ||
@@ -119,11 +133,11 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
     return fail(DecodeError::LimitExceeded, "a LOD chunk of " + std::to_string(size) +
                                                 " bytes cannot add " + std::to_string(tAfter - t0) +
                                                 " tets");
-  if (uint64_t(connBytes) + geomBytes + fieldBytes + format::kLodFixedBytes != size)
+  if (uint64_t(connBytes) + geomBytes + fieldBytes + cellBytes + fixed != size)
     return fail(DecodeError::BadChunk, "LOD chunk section sizes do not add up");
   if (uint64_t(connBytes) * format::kMarksPerByte < v0)
     return fail(DecodeError::BadChunk, "LOD chunk too short for its marking bits");
-  const uint8_t* s = p + format::kLodFixedBytes;
+  const uint8_t* s = p + fixed;
   DecodingCoder conn(s, connBytes), geom(s + connBytes, geomBytes),
       fld(s + connBytes + geomBytes, fieldBytes);
   LodTarget t;
@@ -147,7 +161,9 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
     return fail(e, std::string(lodFailureMessage(o.failure)) + " (vertex " +
                        std::to_string(o.vertex) + ")");
   }
-  if (!checkSplits(t0)) {
+  if (!checkSplits(t0) ||
+      (cells && !decodeCells(s + connBytes + geomBytes + fieldBytes, cellBytes, uint32_t(t0),
+                             false))) {
     rollback(v0, t0);
     return false;
   }
@@ -160,7 +176,7 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
   stats_.connectivityBytes += connBytes;
   stats_.geometryBytes += geomBytes;
   stats_.fieldBytes += fieldBytes;
-  stats_.framingBytes += format::kLodFixedBytes;
+  stats_.framingBytes += fixed;
   ++levels_;
   invalidateCaches();
   return true;

@@ -160,10 +160,13 @@ bool Decoder::parseHeader() {
     h.bboxMin[k] = leDouble(p + 36 + 8 * k);
     h.bboxMax[k] = leDouble(p + 60 + 8 * k);
   }
-  if (h.flags & ~(format::kFlagPaperCodes | format::kFlagPermutation | format::kFlagGeometryFirst))
+  if (h.flags & ~(format::kFlagPaperCodes | format::kFlagPermutation | format::kFlagGeometryFirst |
+                  format::kFlagCellData))
     return fail(DecodeError::BadHeader, "unknown header flags");
   if ((h.flags & format::kFlagPaperCodes) && (h.flags & format::kFlagGeometryFirst))
     return fail(DecodeError::BadHeader, "paper codes have no geometry-first walks");
+  if ((h.flags & format::kFlagPaperCodes) && (h.flags & format::kFlagCellData))
+    return fail(DecodeError::BadHeader, "paper codes carry no per-tet data");
   if (h.streamBytes < headerBytes)
     return fail(DecodeError::BadHeader, "stream length shorter than its header");
   if (h.coordBits < format::kMinCoordBits || h.coordBits > format::kMaxCoordBits)
@@ -212,6 +215,8 @@ bool Decoder::parseHeader() {
     }
     h.fields.push_back(std::move(f));
   }
+  if ((h.flags & format::kFlagCellData) && !parseCellDescriptions(p, off, headerBytes, h))
+    return false;
   if (off != headerBytes)
     return fail(DecodeError::BadHeader, "header length does not match its contents");
   if (le16(p + 34) != format::headerCheck(p, headerBytes))
@@ -226,6 +231,7 @@ bool Decoder::parseHeader() {
   fieldCacheValid_.assign(h.fields.size(), 0);
   header_ = std::move(h);
   prepareModels();
+  prepareCells();
   haveHeader_ = true;
   bufferStart_ += headerBytes;
   consumed_ += headerBytes;
@@ -303,6 +309,7 @@ void Decoder::recoverFromAllocationFailure() {
   invalidateCaches();
   if (!inChunk_) return;  // it failed before or after a chunk: the level is whole
   inChunk_ = false;
+  truncateCells(chunkTets_);
   if (levels_ == 0) {
     mesh_.tets.clear();
     mesh_.vertexTets.clear();
@@ -346,6 +353,7 @@ void Decoder::rollback(uint32_t vertices, size_t tets) {
   for (size_t i = 0; i < qfields_.size(); ++i)
     qfields_[i].resize(size_t(vertices) * header_.fields[i].components);
   mesh_.rebuildIncidence(vertices);
+  truncateCells(tets);
   undo_.clear();
 }
 
@@ -379,6 +387,7 @@ uint32_t Decoder::gridMax(int k) const {
 void Decoder::invalidateCaches() {
   positionsValid_ = positionsF32Valid_ = boundaryValid_ = false;
   std::fill(fieldCacheValid_.begin(), fieldCacheValid_.end(), 0);
+  std::fill(cellCacheValid_.begin(), cellCacheValid_.end(), 0);
 }
 
 const std::vector<double>& Decoder::positions() {
@@ -434,6 +443,11 @@ TetMesh Decoder::toMesh() {
   m.tets = mesh_.tets;
   for (size_t i = 0; i < header_.fields.size(); ++i)
     m.fields.push_back({header_.fields[i].name, header_.fields[i].components, fieldValues(i)});
+  for (size_t i = 0; i < header_.regionSets.size(); ++i)
+    m.regions.push_back({header_.regionSets[i], regionLabels_[i]});
+  for (size_t i = 0; i < header_.cellFields.size(); ++i)
+    m.cellFields.push_back(
+        {header_.cellFields[i].name, header_.cellFields[i].components, cellFieldValues(i)});
   return m;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "decoder/base_stage.h"
+#include "decoder/cell_stage.h"
 #include "decoder/format.h"
 #include "decoder/lod_stage.h"
 #include "decoder/refine.h"
@@ -42,11 +43,13 @@ struct DecodeStats {
   uint64_t geometryBytes = 0;
   uint64_t fieldBytes = 0;
   uint64_t permutationBytes = 0;
+  uint64_t cellBytes = 0;  // cell sections (kFlagCellData), base included
   uint64_t framingBytes = 0;  // header, chunk prefixes and counts
   // Version-2 default mode: the information content of each kind of symbol, in 2^-16 bits
   // (decoder/symbol_coder.h); paper mode counts exact bits in the fields above instead.
   BaseCosts baseCosts;
   LodCosts lodCosts;
+  CellCosts cellCosts;  // per region set (its label table included) and per cell field
 };
 
 class Decoder {
@@ -78,6 +81,11 @@ class Decoder {
   // Decoded final vertex i came from input vertex permutation()[i] (empty unless the stream
   // carries one and the decoder has reached it).
   const std::vector<uint32_t>& permutation() const { return permutation_; }
+  // Per-tet data (kFlagCellData, decoder/decode_cells.cpp): the labels of region set i, one per
+  // tet of the current level, and the dequantized values of cell field i, components per tet
+  // (computed on demand, cached). Empty for a bad index.
+  const std::vector<int32_t>& regionLabels(size_t i) const;
+  const std::vector<float>& cellFieldValues(size_t i);
 
   DecodeError error() const { return error_; }
   const std::string& errorMessage() const { return message_; }
@@ -100,6 +108,12 @@ class Decoder {
   bool decodeLodV2(const uint8_t* p, uint32_t size);
   void prepareModels();
   bool decodePermutation(const uint8_t* p, uint32_t size);
+  // decoder/decode_cells.cpp
+  bool parseCellDescriptions(const uint8_t* p, size_t& off, uint32_t headerBytes,
+                             format::Header& h);
+  void prepareCells();
+  bool decodeCells(const uint8_t* s, uint32_t bytes, uint32_t from, bool base);
+  void truncateCells(size_t tets);  // shrinks only, so it never allocates
   bool checkBase();
   uint32_t gridMax(int axis) const;
   bool checkSplits(size_t tetsBefore);
@@ -145,6 +159,15 @@ class Decoder {
   std::vector<Tri> boundary_;
   std::vector<std::vector<float>> fieldCache_;
   std::vector<uint8_t> fieldCacheValid_;
+
+  // Per-tet data: label tables, labels and quantized cell values of every tet so far.
+  CellModels cellModels_;
+  std::vector<std::vector<int32_t>> regionTables_, regionLabels_;
+  std::vector<std::vector<uint16_t>> qcells_;
+  std::vector<uint8_t> cellComponents_;
+  std::vector<uint32_t> cellMax_;
+  std::vector<std::vector<float>> cellCache_;
+  std::vector<uint8_t> cellCacheValid_;
 };
 
 const char* decodeErrorName(DecodeError e);

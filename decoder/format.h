@@ -18,6 +18,9 @@ constexpr uint16_t kVersion = 2;
 constexpr uint16_t kFlagPaperCodes = 1;     // fixed-length codes and plain positions (--mode paper)
 constexpr uint16_t kFlagPermutation = 2;    // a PERMUTATION chunk follows the last LOD chunk
 constexpr uint16_t kFlagGeometryFirst = 4;  // default mode: positions before walks (§6)
+// Default mode: per-tet data (region label sets, cell fields). The header describes them after
+// the field descriptions, and every BASE and LOD payload gets a fourth section for them (§13).
+constexpr uint16_t kFlagCellData = 8;
 
 constexpr uint8_t kChunkBase = 1;
 constexpr uint8_t kChunkLod = 2;
@@ -27,6 +30,10 @@ constexpr size_t kFixedHeaderBytes = 84;  // up to the field descriptions
 constexpr size_t kChunkPrefixBytes = 5;   // u32 length + u8 type
 constexpr size_t kLodFixedBytes = 24;     // six u32 counts at the start of a LOD payload
 constexpr size_t kBaseFixedBytes = 20;    // five u32 counts at the start of a BASE payload
+constexpr size_t kCellCountBytes = 4;     // with kFlagCellData: the u32 length of the cell section
+// With kFlagCellData: at most this many region sets and cell fields (each), so that the per-tet
+// state a hostile stream can make the decoder keep stays a small multiple of its tets.
+constexpr unsigned kMaxRegionSets = 8, kMaxCellFields = 8;
 
 constexpr unsigned kMaxFieldBits = 16;  // per-vertex field values: 1 .. 16 bits (--field-bits)
 // A default-mode LOD chunk's connectivity section has at least one byte per kMarksPerByte
@@ -59,6 +66,9 @@ struct Header {
   uint8_t coordBits = 16;
   double bboxMin[3] = {0, 0, 0}, bboxMax[3] = {0, 0, 0};
   std::vector<FieldInfo> fields;
+  // kFlagCellData: the names of the region label sets and the cell fields (quantized per tet).
+  std::vector<std::string> regionSets;
+  std::vector<FieldInfo> cellFields;
 };
 
 // The header check (bytes 34..35, docs/FORMAT.md §3): CRC-16/CCITT-FALSE (polynomial 0x1021,

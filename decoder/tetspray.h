@@ -115,6 +115,27 @@ uint32_t tetspray_decoder_field_components(const tetspray_decoder* d,
 /* components * vertex_count values, dequantized; NULL for a bad index. */
 const float* tetspray_decoder_field_values(tetspray_decoder* d, uint32_t field);
 
+/* Per-tet data: region label sets (int32 labels: materials, subdomains, physical groups) and cell
+ * fields (1 or 3 floats per tet), as the header names them; 0 sets or fields in a stream without
+ * per-tet data (docs/FORMAT.md section 13). A tet keeps its data from the level that creates it to
+ * the last, so each level's arrays are the final arrays' first tet_count (times components)
+ * entries, and the last level's labels are the input's exactly (cell fields within half a
+ * quantization step). Names: NULL for a bad index, valid as long as the decoder. */
+uint32_t tetspray_decoder_region_set_count(const tetspray_decoder* d);
+const char* tetspray_decoder_region_set_name(const tetspray_decoder* d, uint32_t set);
+/* One label per tet of the current level; *count (if count is not NULL) receives tet_count, or 0
+ * with NULL for a bad index or before the first level. Owned by the decoder (see above). */
+const int32_t* tetspray_decoder_region_labels(const tetspray_decoder* d, uint32_t set,
+                                              uint32_t* count);
+uint32_t tetspray_decoder_cell_field_count(const tetspray_decoder* d);
+const char* tetspray_decoder_cell_field_name(const tetspray_decoder* d, uint32_t field);
+uint32_t tetspray_decoder_cell_field_components(const tetspray_decoder* d,
+                                                uint32_t field); /* 1 or 3; 0 bad */
+/* components * tet_count values, dequantized, tet-major; *count (if not NULL) receives their
+ * number, or 0 with NULL for a bad index or before the first level. Owned by the decoder. */
+const float* tetspray_decoder_cell_field_values(tetspray_decoder* d, uint32_t field,
+                                                uint32_t* count);
+
 /* For streams encoded with --keep-order, once complete: decoded vertex i was input vertex
  * permutation[i]. NULL (and *count = 0) otherwise. */
 const uint32_t* tetspray_decoder_permutation(const tetspray_decoder* d, uint32_t* count);

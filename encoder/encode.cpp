@@ -98,16 +98,20 @@ std::string encodeMesh(const TetMesh& mesh, const EncodeOptions& opt, EncodeRepo
   s.header.coordBits = uint8_t(opt.coordBits);
   quantize(mesh, opt, s, rep);
   stages::quantizeFields(mesh, opt.fieldBits, s);
+  stages::quantizeCells(mesh, opt, s);
   simplifyMesh(opt, t0, s);
   rep.simplifySeconds = since(t0);
   const auto t1 = Clock::now();
   stages::numberVertices(!opt.paper, s);
   stages::writeBase(opt.paper, s);
   std::vector<uint32_t> toInput;
-  const stages::LodsWritten lods = writeLodsInOrder(opt, s, toInput, rep);
-  s.header.flags = (opt.paper ? format::kFlagPaperCodes : 0) |
-                   (opt.keepOrder ? format::kFlagPermutation : 0) |
-                   (rep.geometryFirst ? format::kFlagGeometryFirst : 0);
+  // The walk order is chosen on the LOD chunks without their cell sections.
+  stages::LodsWritten lods = writeLodsInOrder(opt, s, toInput, rep);
+  if (s.cells) stages::writeCells(s, lods, toInput);
+  s.header.flags = uint16_t((opt.paper ? format::kFlagPaperCodes : 0) |
+                            (opt.keepOrder ? format::kFlagPermutation : 0) |
+                            (rep.geometryFirst ? format::kFlagGeometryFirst : 0) |
+                            (s.cells ? format::kFlagCellData : 0));
   s.header.vertices = uint32_t(mesh.vertexCount());
   s.header.tets = uint32_t(mesh.tets.size());
   s.header.lods = uint32_t(s.simplified.batches.size());

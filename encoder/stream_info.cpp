@@ -40,6 +40,10 @@ void symbolBits(const format::Header& h, const DecodeStats& s, StreamFigures& f)
   f.refinementGeometryBits = bits(l.geometry);
   for (size_t i = 0; i < h.fields.size(); ++i)
     f.fieldBits.push_back(bits(s.baseCosts.fields[i]) + bits(l.fields[i]));
+  f.regionSets = h.regionSets;
+  for (const auto& c : h.cellFields) f.cellFields.push_back(c.name);
+  for (uint64_t c : s.cellCosts.regions) f.regionBits.push_back(bits(c));
+  for (uint64_t c : s.cellCosts.fields) f.cellFieldBits.push_back(bits(c));
 }
 
 }  // namespace
@@ -93,6 +97,7 @@ StreamFigures analyzeStream(const std::string& bytes) {
   f.geometryBytes = s.geometryBytes;
   f.fieldBytes = s.fieldBytes;
   f.permutationBytes = s.permutationBytes;
+  f.cellBytes = s.cellBytes;
   f.framingBytes = s.framingBytes;
   f.totalBytes = bytes.size();
   for (const auto& fi : h.fields) f.fields.push_back(fi.name);

@@ -29,6 +29,11 @@ struct StreamFigures {
   double baseConnectivityBits = 0, baseGeometryBits = 0, refinementGeometryBits = 0;
   std::vector<double> fieldBits;     // per field, base and refinement
   double geometryBitsPerVertex = 0;  // geometry bytes * 8 / vertices
+  // Per-tet data (docs/FORMAT.md §13): the cell sections' bytes, and the bits of each region set
+  // (its label table included) and of each cell field, all levels.
+  uint64_t cellBytes = 0;
+  std::vector<std::string> regionSets, cellFields;
+  std::vector<double> regionBits, cellFieldBits;
 };
 
 // Throws std::runtime_error with the decoder's message on a malformed stream.

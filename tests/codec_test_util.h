@@ -120,8 +120,11 @@ struct Snapshot {
   std::vector<Tet> tets;
   std::vector<std::array<uint32_t, 3>> q;
   std::vector<std::vector<float>> fields;
+  std::vector<std::vector<int32_t>> regions;    // per region set: one label per tet
+  std::vector<std::vector<float>> cellFields;  // per cell field: components per tet
   bool operator==(const Snapshot& o) const {
-    return levels == o.levels && tets == o.tets && q == o.q && fields == o.fields;
+    return levels == o.levels && tets == o.tets && q == o.q && fields == o.fields &&
+           regions == o.regions && cellFields == o.cellFields;
   }
   bool operator!=(const Snapshot& o) const { return !(*this == o); }
 };
@@ -133,6 +136,12 @@ inline Snapshot snapshot(Decoder& d) {
   s.q = d.quantizedPositions();
   if (d.hasHeader())
     for (size_t i = 0; i < d.header().fields.size(); ++i) s.fields.push_back(d.fieldValues(i));
+  if (d.hasHeader()) {
+    for (size_t i = 0; i < d.header().regionSets.size(); ++i)
+      s.regions.push_back(d.regionLabels(i));
+    for (size_t i = 0; i < d.header().cellFields.size(); ++i)
+      s.cellFields.push_back(d.cellFieldValues(i));
+  }
   return s;
 }
 
@@ -149,6 +158,8 @@ inline std::string firstDifference(const Snapshot& a, const Snapshot& b) {
   for (size_t i = 0; i < a.q.size(); ++i)
     if (a.q[i] != b.q[i]) return "position of vertex " + std::to_string(i) + " differs";
   if (a.fields != b.fields) return "field values differ";
+  if (a.regions != b.regions) return "region labels differ";
+  if (a.cellFields != b.cellFields) return "cell field values differ";
   return "equal";
 }
 
@@ -306,6 +317,18 @@ inline uint64_t meshHash(const std::vector<Tet>& tets,
     for (uint32_t v : t) f.u32(v);
   for (const auto& p : q)
     for (uint32_t c : p) f.u32(c);
+  return f.h;
+}
+
+// Hash of per-tet data: every region set's labels (u32 of the int32, little-endian), then every
+// cell field's values (IEEE bits of each float), in header order, tet-major, FNV-1a 64.
+inline uint64_t cellHash(const std::vector<std::vector<int32_t>>& regions,
+                         const std::vector<std::vector<float>>& cellFields) {
+  Fnv1a64 f;
+  for (const auto& r : regions)
+    for (int32_t x : r) f.u32(uint32_t(x));
+  for (const auto& c : cellFields)
+    for (float x : c) f.f32(x);
   return f.h;
 }
 

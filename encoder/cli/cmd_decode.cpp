@@ -66,6 +66,9 @@ int runDecode(Args& args) {
           g.values[size_t(perm[i]) * f.components + c] = f.values[i * f.components + c];
       o.fields.push_back(std::move(g));
     }
+    // The tets keep their order, and so their per-tet data.
+    o.regions = std::move(m.regions);
+    o.cellFields = std::move(m.cellFields);
     m = std::move(o);
   }
   io::writeMesh(files[1], m);

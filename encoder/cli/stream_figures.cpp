@@ -7,6 +7,36 @@
 
 namespace tetspray::cli {
 
+namespace {
+
+// The per-tet data's keys (docs/FORMAT.md §11), after the others so that their order is kept.
+void perTetJson(Json& j, const StreamFigures& f) {
+  j.value("cell_bytes", f.cellBytes);
+  j.beginObject("region_bits");
+  for (size_t i = 0; i < f.regionSets.size(); ++i) j.value(f.regionSets[i].c_str(), f.regionBits[i]);
+  j.endObject().beginObject("cell_field_bits");
+  for (size_t i = 0; i < f.cellFields.size(); ++i)
+    j.value(f.cellFields[i].c_str(), f.cellFieldBits[i]);
+  j.endObject().beginArray("regions");
+  for (const auto& n : f.regionSets) j.value(nullptr, n);
+  j.endArray().beginArray("cell_fields");
+  for (const auto& n : f.cellFields) j.value(nullptr, n);
+  j.endArray();
+}
+
+void perTetText(const StreamFigures& f) {
+  for (size_t i = 0; i < f.regionSets.size(); ++i)
+    std::printf("region bits:                %s %.0f (%.3f per tet)\n", f.regionSets[i].c_str(),
+                f.regionBits[i], f.tets ? f.regionBits[i] / f.tets : 0.0);
+  for (size_t i = 0; i < f.cellFields.size(); ++i)
+    std::printf("cell field bits:            %s %.0f (%.2f per tet)\n", f.cellFields[i].c_str(),
+                f.cellFieldBits[i], f.tets ? f.cellFieldBits[i] / f.tets : 0.0);
+  if (!f.regionSets.empty() || !f.cellFields.empty())
+    std::printf("cell bytes:                 %llu\n", (unsigned long long)f.cellBytes);
+}
+
+}  // namespace
+
 // `encoded`: the encoder's report, for `encode --json` (the LOD bytes in each walk order tried).
 void printStreamFigures(const StreamFigures& f, const std::string& path, bool json,
                         const EncodeReport* encoded) {
@@ -58,7 +88,9 @@ void printStreamFigures(const StreamFigures& f, const std::string& path, bool js
     for (uint32_t v : f.lodVertices) j.value(nullptr, uint64_t(v));
     j.endArray().beginArray("lod_tets");
     for (uint32_t v : f.lodTets) j.value(nullptr, uint64_t(v));
-    j.endArray().endObject();
+    j.endArray();
+    perTetJson(j, f);
+    j.endObject();
     std::printf("%s\n", j.str().c_str());
     return;
   }
@@ -96,6 +128,7 @@ void printStreamFigures(const StreamFigures& f, const std::string& path, bool js
   for (size_t i = 0; i < f.fields.size(); ++i)
     std::printf("%s%s", i ? ", " : "", f.fields[i].c_str());
   std::printf("\n");
+  perTetText(f);
 }
 
 }  // namespace tetspray::cli

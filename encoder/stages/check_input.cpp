@@ -9,6 +9,25 @@
 
 namespace tetspray::stages {
 
+namespace {
+
+// The per-tet data a stream can describe (docs/FORMAT.md §13.1).
+void checkCellData(const TetMesh& mesh) {
+  if (mesh.regions.size() > format::kMaxRegionSets || mesh.cellFields.size() > format::kMaxCellFields)
+    throw std::runtime_error("at most " + std::to_string(format::kMaxRegionSets) +
+                             " region sets and " + std::to_string(format::kMaxCellFields) +
+                             " cell fields");
+  for (const CellLabels& r : mesh.regions)
+    if (r.name.empty() || r.name.size() > 255)
+      throw std::runtime_error("region set " + io::quoted(r.name) + ": names of 1..255 bytes");
+  for (const Field& f : mesh.cellFields)
+    if (f.name.empty() || f.name.size() > 255 || (f.components != 1 && f.components != 3))
+      throw std::runtime_error("cell field " + io::quoted(f.name) +
+                               ": only 1- or 3-component fields with 1..255 byte names");
+}
+
+}  // namespace
+
 void checkInput(const TetMesh& mesh, const EncodeOptions& opt) {
   if (opt.coordBits < format::kMinCoordBits || opt.coordBits > format::kMaxCoordBits)
     throw std::runtime_error("--bits must be between 8 and 24");
@@ -21,7 +40,8 @@ void checkInput(const TetMesh& mesh, const EncodeOptions& opt) {
   const ValidationReport vr = validate(mesh, 1);
   for (Problem p : {Problem::IndexOutOfRange, Problem::RepeatedVertex, Problem::NegativeOrientation,
                     Problem::UnreferencedVertex, Problem::NonFiniteCoordinate,
-                    Problem::FieldSizeMismatch, Problem::DuplicateTet, Problem::NonManifoldFace})
+                    Problem::FieldSizeMismatch, Problem::CellDataSizeMismatch,
+                    Problem::DuplicateTet, Problem::NonManifoldFace})
     if (vr.count(p)) {
       std::string where;
       for (const Finding& f : vr.findings)
@@ -38,6 +58,7 @@ void checkInput(const TetMesh& mesh, const EncodeOptions& opt) {
       throw std::runtime_error("field " + io::quoted(f.name) +
                                ": only 1- or 3-component fields with 1..255 byte names");
   if (mesh.fields.size() > 255) throw std::runtime_error("at most 255 fields");
+  checkCellData(mesh);
 }
 
 }  // namespace tetspray::stages

@@ -5,11 +5,14 @@
 //   simplify.cpp         batches of collapses (encoder/simplify.cpp)
 //   number_vertices.cpp  the decoder's numbering of the base mesh
 //   write_base.cpp       the BASE chunk
-//   write_lods.cpp       one LOD chunk per batch, coarsest first
+//   write_lods.cpp       one LOD chunk per batch, coarsest first (skirt_walk.cpp: its walks)
+//   write_cells.cpp      the per-tet data: a cell section added to every chunk (default mode)
 //   write_header.cpp     the header, the PERMUTATION chunk, and the stream put together
+// quantize_cells.cpp prepares the per-tet data next to quantize_fields.cpp.
 // The state they hand on is EncodeState.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,6 +25,12 @@
 #include "encoder/simplify.h"
 
 namespace tetspray::stages {
+
+// A BASE or LOD payload before it is put together: its counts and its sections.
+struct ChunkParts {
+  std::vector<uint32_t> counts;
+  std::vector<std::vector<uint8_t>> sections;
+};
 
 struct EncodeState {
   format::Header header;
@@ -36,21 +45,47 @@ struct EncodeState {
   RefineMesh base;
   std::vector<GridPoint> baseQ;
   std::vector<std::vector<uint16_t>> baseFields;
+  ChunkParts baseParts;
   std::string baseChunk;
+  // Per-tet data (default mode only), in input tet order.
+  bool cells = false;
+  std::vector<std::vector<int32_t>> regions;       // per region set: one label per tet
+  std::vector<std::vector<int32_t>> regionTables;  // per region set: its labels, ascending
+  std::vector<std::vector<uint16_t>> qcells;       // per cell field: components per tet
+  std::vector<uint8_t> cellComponents;             // per cell field
+  std::vector<uint32_t> cellMax;                   // per cell field: 2^bits - 1
 };
 
 void checkInput(const TetMesh& mesh, const EncodeOptions& opt);
 void quantizeFields(const TetMesh& mesh, unsigned bits, EncodeState& s);
+// One field's components quantized to 2^bits - 1 steps over their ranges, which `info` receives.
+void quantizeField(const Field& f, unsigned bits, format::FieldInfo& info,
+                   std::vector<uint16_t>& q);
+void quantizeCells(const TetMesh& mesh, const EncodeOptions& opt, EncodeState& s);
 void numberVertices(bool breadthFirst, EncodeState& s);
 void writeBase(bool paper, EncodeState& s);
 
 struct LodsWritten {
   std::string chunks;
   uint64_t splits = 0;
+  std::vector<ChunkParts> parts;  // of each LOD chunk, for write_cells.cpp
+  // With per-tet data: each tet's known face neighbours (decoder/cell_stage.h) on the level that
+  // made it (kept for the LOD tets only), the tets after each step and the final tets.
+  std::vector<std::array<uint32_t, 4>> neighbours;
+  std::vector<uint8_t> neighbourCount;
+  std::vector<uint32_t> tetsAfter;
+  std::vector<Tet> finalTets;
 };
 // The LOD chunks (the mesh after them must be the input). `geometryFirst` in default mode only.
 LodsWritten writeLods(bool paper, bool geometryFirst, const EncodeState& s,
                       std::vector<uint32_t>& toInput);
+
+// The walk that undoes collapse c on v's link (encoder/stages/skirt_walk.cpp).
+Walk walkFor(const Link& link, const Collapse& c, const std::vector<uint32_t>& toInput);
+
+// Codes the per-tet data into a cell section of the BASE chunk and of each LOD chunk, and puts
+// those chunks together again (s.baseChunk, lods.chunks). toInput: the decoder's final numbering.
+void writeCells(EncodeState& s, LodsWritten& lods, const std::vector<uint32_t>& toInput);
 
 std::string writeStream(const EncodeState& s, const std::string& body,
                         const std::vector<uint32_t>& toInput, bool keepOrder);
@@ -59,5 +94,6 @@ std::string writeStream(const EncodeState& s, const std::string& body,
 void putChunk(std::string& out, uint8_t type, const std::string& payload);
 std::string sectionsPayload(const std::vector<uint32_t>& counts,
                             const std::vector<const std::vector<uint8_t>*>& sections);
+std::string partsPayload(const ChunkParts& parts);
 
 }  // namespace tetspray::stages

@@ -83,7 +83,8 @@ std::string modelledBase(EncodeState& s) {
       (s.base.tets.size() + format::kMaxNewTetsPerChunkByte - 1) / format::kMaxNewTetsPerChunkByte;
   const size_t other = format::kBaseFixedBytes + geomBytes.size() + fieldBytes.size();
   if (payload > other + connBytes.size()) connBytes.resize(payload - other, 0);
-  return sectionsPayload({bv, uint32_t(s.base.tets.size())}, {&connBytes, &geomBytes, &fieldBytes});
+  s.baseParts = {{bv, uint32_t(s.base.tets.size())}, {connBytes, geomBytes, fieldBytes}};
+  return partsPayload(s.baseParts);
 }
 
 }  // namespace

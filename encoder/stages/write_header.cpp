@@ -21,20 +21,37 @@ std::string sectionsPayload(const std::vector<uint32_t>& counts,
   return payload;
 }
 
+std::string partsPayload(const ChunkParts& parts) {
+  std::vector<const std::vector<uint8_t>*> sections;
+  for (const auto& x : parts.sections) sections.push_back(&x);
+  return sectionsPayload(parts.counts, sections);
+}
+
 namespace {
 
+void fieldDescription(std::string& out, const format::FieldInfo& f) {
+  putU8(out, uint8_t(f.name.size()));
+  out += f.name;
+  putU8(out, f.components);
+  putU8(out, f.bits);
+  for (unsigned c = 0; c < f.components; ++c) {
+    putF32(out, f.min[c]);
+    putF32(out, f.max[c]);
+  }
+}
+
+// The field descriptions, then with kFlagCellData the cell descriptions (docs/FORMAT.md §13.1).
 std::string fieldDescriptions(const format::Header& h) {
   std::string out;
-  for (const auto& f : h.fields) {
-    putU8(out, uint8_t(f.name.size()));
-    out += f.name;
-    putU8(out, f.components);
-    putU8(out, f.bits);
-    for (unsigned c = 0; c < f.components; ++c) {
-      putF32(out, f.min[c]);
-      putF32(out, f.max[c]);
-    }
+  for (const auto& f : h.fields) fieldDescription(out, f);
+  if (!(h.flags & format::kFlagCellData)) return out;
+  putU8(out, uint8_t(h.regionSets.size()));
+  putU8(out, uint8_t(h.cellFields.size()));
+  for (const std::string& name : h.regionSets) {
+    putU8(out, uint8_t(name.size()));
+    out += name;
   }
+  for (const auto& f : h.cellFields) fieldDescription(out, f);
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "decoder/cell_stage.h"
 #include "decoder/lod_stage.h"
 #include "encoder/bit_writer.h"
 #include "encoder/encoding_coder.h"
@@ -15,63 +16,6 @@
 namespace tetspray::stages {
 
 namespace {
-
-// The walk for a collapse: the link's cut edges, directed so that the removed vertex's side is on
-// their left (see Walk in decoder/refine.h), chained from start to end.
-Walk walkFor(const Link& link, const Collapse& c, const std::vector<uint32_t>& toInput) {
-  const uint32_t d = link.size();
-  std::vector<uint32_t> orig(d);
-  for (uint32_t i = 0; i < d; ++i) orig[i] = toInput[link.verts[i]];
-  std::vector<uint8_t> removedSide(link.tris.size(), 0);
-  for (size_t t = 0; t < link.tris.size(); ++t) {
-    Tri k{orig[link.tris[t][0]], orig[link.tris[t][1]], orig[link.tris[t][2]]};
-    std::sort(k.begin(), k.end());
-    removedSide[t] = std::binary_search(c.removedSide.begin(), c.removedSide.end(), k);
-  }
-  std::vector<uint32_t> next(d, kNone), prev(d, kNone);
-  size_t found = 0;
-  for (uint32_t a = 0; a < d; ++a)
-    for (uint32_t i = link.nbrStart[a]; i < link.nbrStart[a + 1]; ++i) {
-      const uint32_t b = link.nbrs[i];
-      if (b < a) continue;
-      Edge e{std::min(orig[a], orig[b]), std::max(orig[a], orig[b])};
-      if (!std::binary_search(c.cut.begin(), c.cut.end(), e)) continue;
-      ++found;
-      const uint32_t left = link.triangleWith(a, b), right = link.triangleWith(b, a);
-      bool forward;
-      if (left != kNone && removedSide[left])
-        forward = true;
-      else if (right != kNone && removedSide[right])
-        forward = false;
-      else
-        forward = left == kNone;  // the removed side is empty: leave the outside on the left
-      const uint32_t x = forward ? a : b, y = forward ? b : a;
-      if (next[x] != kNone || prev[y] != kNone)
-        throw std::logic_error("tetspray encoder: the skirt is not a simple walk");
-      next[x] = y;
-      prev[y] = x;
-    }
-  if (found != c.cut.size() || found == 0)
-    throw std::logic_error("tetspray encoder: skirt edges missing from the link");
-  Walk w;
-  w.onWalk.assign(d, 0);
-  uint32_t start = kNone;
-  for (uint32_t i = 0; i < d && start == kNone; ++i)
-    if (next[i] != kNone && prev[i] == kNone) start = i;
-  w.open = start != kNone;
-  if (!w.open)
-    for (uint32_t i = 0; i < d && start == kNone; ++i)
-      if (next[i] != kNone) start = i;
-  for (uint32_t x = start;;) {
-    w.push(x);
-    x = next[x];
-    if (x == kNone || x == start) break;
-    if (w.verts.size() > d) throw std::logic_error("tetspray encoder: skirt walk loops");
-  }
-  if ((w.open ? w.verts.size() - 1 : w.verts.size()) != found)
-    throw std::logic_error("tetspray encoder: the skirt is not one walk");
-  return w;
-}
 
 // The replay's state: the decoder's mesh, positions and fields, growing split by split.
 struct Replay {
@@ -130,7 +74,7 @@ void padToLimits(std::vector<uint8_t>& conn, uint32_t visited, uint64_t newTets,
   if (conn.size() < minimum) conn.resize(minimum, 0);
 }
 
-std::string modelledLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,
+ChunkParts modelledLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,
                         LodModels& models, uint32_t step, bool geometryFirst, LodCosts& costs,
                         Link& link, Walk& walk, lod_detail::Scratch& scratch) {
   BatchSource src{s, batch, r, {}, kNone, {}};
@@ -161,12 +105,20 @@ std::string modelledLod(const EncodeState& s, const std::vector<Collapse>& batch
   const std::vector<uint8_t>& fieldBytes = fld.finish();
   padToLimits(connBytes, v0, r.mesh.tets.size() - tetsBefore,
               format::kLodFixedBytes + geomBytes.size() + fieldBytes.size());
-  return sectionsPayload(
-      {uint32_t(batch.size()), r.mesh.vertexCount(), uint32_t(r.mesh.tets.size())},
-      {&connBytes, &geomBytes, &fieldBytes});
+  return {{uint32_t(batch.size()), r.mesh.vertexCount(), uint32_t(r.mesh.tets.size())},
+          {connBytes, geomBytes, fieldBytes}};
 }
 
-std::string paperLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,
+// The known face neighbours of the step's new tets on the level it completes, which is where the
+// decoder looks for them (decoder/cell_stage.h).
+void recordNeighbours(const RefineMesh& mesh, size_t from, LodsWritten& out) {
+  out.neighbours.resize(mesh.tets.size());
+  out.neighbourCount.resize(mesh.tets.size());
+  for (size_t t = from; t < mesh.tets.size(); ++t)
+    out.neighbourCount[t] = uint8_t(knownFaceNeighbours(mesh, uint32_t(t), out.neighbours[t].data()));
+}
+
+ChunkParts paperLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,
                      Link& link) {
   std::unordered_map<uint32_t, uint32_t> byKeep;
   for (uint32_t i = 0; i < batch.size(); ++i) byKeep[r.toDecoder[batch[i].keep]] = i;
@@ -200,9 +152,8 @@ std::string paperLod(const EncodeState& s, const std::vector<Collapse>& batch, R
                  s.header.fields[f].bits);
   if (r.mesh.vertexCount() - v0 != batch.size())
     throw std::logic_error("tetspray encoder: lost a split");
-  return sectionsPayload(
-      {uint32_t(batch.size()), r.mesh.vertexCount(), uint32_t(r.mesh.tets.size())},
-      {&conn.bytes(), &geom.bytes(), &fld.bytes()});
+  return {{uint32_t(batch.size()), r.mesh.vertexCount(), uint32_t(r.mesh.tets.size())},
+          {conn.bytes(), geom.bytes(), fld.bytes()}};
 }
 
 }  // namespace
@@ -228,14 +179,19 @@ LodsWritten writeLods(bool paper, bool geometryFirst, const EncodeState& s,
   LodsWritten out;
   const auto& batches = s.simplified.batches;
   for (size_t b = batches.size(), step = 1; b-- > 0; ++step) {
-    const std::string payload = paper ? paperLod(s, batches[b], r, link)
-                                      : modelledLod(s, batches[b], r, models, uint32_t(step),
-                                                    geometryFirst, costs, link, walk, scratch);
-    putChunk(out.chunks, format::kChunkLod, payload);
+    const size_t tetsBefore = r.mesh.tets.size();
+    ChunkParts parts = paper ? paperLod(s, batches[b], r, link)
+                             : modelledLod(s, batches[b], r, models, uint32_t(step),
+                                           geometryFirst, costs, link, walk, scratch);
+    putChunk(out.chunks, format::kChunkLod, partsPayload(parts));
+    out.parts.push_back(std::move(parts));
     out.splits += batches[b].size();
+    if (s.cells) recordNeighbours(r.mesh, tetsBefore, out);
+    out.tetsAfter.push_back(uint32_t(r.mesh.tets.size()));
   }
   if (r.mesh.vertexCount() != s.qm.q.size() || r.mesh.tets.size() != s.qm.tets.size())
     throw std::logic_error("tetspray encoder: the replay does not end at the input mesh");
+  if (s.cells) out.finalTets = r.mesh.tets;
   return out;
 }
 
