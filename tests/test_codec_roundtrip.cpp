@@ -139,10 +139,15 @@ void checkFigures(const std::string& stream, const TetMesh& input, const EncodeO
   EXPECT_EQ(fig.collapses + fig.baseVertices, input.vertexCount());
   EXPECT_EQ(fig.permutation, opt.keepOrder);
   EXPECT_EQ(fig.totalBytes, stream.size());
-  EXPECT_EQ(fig.connectivityBytes + fig.geometryBytes + fig.fieldBytes + fig.permutationBytes +
-                fig.framingBytes,
+  EXPECT_EQ(fig.connectivityBytes + fig.geometryBytes + fig.fieldBytes + fig.cellBytes +
+                fig.permutationBytes + fig.framingBytes,
             fig.totalBytes)
       << "the byte budget by kind does not add up to the stream";
+  // Per-tet data is coded in default mode only (docs/FORMAT.md §13).
+  const bool cells = !opt.paper && (!input.regions.empty() || !input.cellFields.empty());
+  EXPECT_EQ(fig.cellBytes > 0, cells);
+  EXPECT_EQ(fig.regionSets.size(), cells ? input.regions.size() : 0u);
+  EXPECT_EQ(fig.cellFields.size(), cells ? input.cellFields.size() : 0u);
   EXPECT_EQ(fig.permutationBytes > 0, opt.keepOrder);
   EXPECT_EQ(fig.fieldBytes > 0, !input.fields.empty());
   ASSERT_EQ(fig.fields.size(), input.fields.size());

@@ -1,11 +1,13 @@
-// The golden streams of format version 2: tests/golden/v2_small.spray (default mode) and
-// v2_small_paper.spray (paper mode), checked in and never regenerated (tests/golden/README.md says
-// how they were made). Every later decoder that reads version 2 must decode them to exactly the
-// figures and hashes of the .json beside each, so a change that breaks version 2 streams fails
-// here, not in the field. The version 1 golden stream stays too: this decoder must refuse it with
-// a message that says why, and a copy claiming version 3 must be refused as well.
+// The golden streams of format version 2: tests/golden/v2_small.spray (default mode),
+// v2_small_paper.spray (paper mode) and v2_cells.spray (default mode with per-tet data), checked
+// in and never regenerated (tests/golden/README.md says how they were made). Every later decoder
+// that reads version 2 must decode them to exactly the figures and hashes of the .json beside
+// each, so a change that breaks version 2 streams fails here, not in the field. The version 1
+// golden stream stays too: this decoder must refuse it with a message that says why, and a copy
+// claiming version 3 must be refused as well.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -54,6 +56,37 @@ std::vector<std::string> jsonStrings(const Json& j, const std::string& key) {
   std::vector<std::string> out;
   for (const Json& x : j[key].items) out.push_back(x.str);
   return out;
+}
+
+// Per-tet data (docs/FORMAT.md §13), for the golden streams that carry it: names, components,
+// the distinct labels and the hash of the last level's labels and cell values. A stream without
+// it must not claim any.
+void expectRecordedCells(Decoder& d, const Json& e) {
+  const format::Header& h = d.header();
+  if (!e.has("regions")) {
+    EXPECT_FALSE(h.flags & format::kFlagCellData);
+    EXPECT_TRUE(h.regionSets.empty() && h.cellFields.empty());
+    return;
+  }
+  EXPECT_TRUE(h.flags & format::kFlagCellData);
+  EXPECT_EQ(h.regionSets, jsonStrings(e, "regions"));
+  const std::vector<std::string> names = jsonStrings(e, "cell_fields");
+  const std::vector<uint64_t> comps = jsonArray(e, "cell_field_components");
+  ASSERT_EQ(h.cellFields.size(), names.size());
+  for (size_t i = 0; i < names.size(); ++i) {
+    EXPECT_EQ(h.cellFields[i].name, names[i]);
+    EXPECT_EQ(h.cellFields[i].components, comps[i]);
+  }
+  std::vector<int32_t> labels = d.regionLabels(0);
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  std::vector<int32_t> recorded;
+  for (const Json& x : e["region_labels"].items) recorded.push_back(int32_t(x.num));
+  EXPECT_EQ(labels, recorded);
+  const Snapshot snap = snapshot(d);
+  EXPECT_EQ(hex64(cellHash(snap.regions, snap.cellFields)), e["final_cells_fnv1a64"].str)
+      << "the decoded labels or cell values changed";
+  EXPECT_EQ(d.stats().cellBytes, jsonU64(e, "cell_bytes"));
 }
 
 }  // namespace
@@ -112,6 +145,7 @@ TEST_P(GoldenV2, DecodesToTheRecordedMesh) {
   const ValidationReport r = validate(m);
   EXPECT_TRUE(r.ok()) << firstFinding(r);
   EXPECT_EQ(connectedComponents(m), 1u);
+  expectRecordedCells(d, e);
 }
 
 TEST_P(GoldenV2, EveryLevelAsRecorded) {
@@ -131,6 +165,13 @@ TEST_P(GoldenV2, EveryLevelAsRecorded) {
     EXPECT_EQ(levels[k].q.size(), nv[k]) << "level " << k;
     EXPECT_EQ(levels[k].tets.size(), nt[k]) << "level " << k;
     EXPECT_EQ(hex64(meshHash(levels[k].tets, levels[k].q)), hashes[k]) << "level " << k;
+  }
+  if (g.expect.has("lod_cells_fnv1a64")) {
+    const std::vector<std::string> cells = jsonStrings(g.expect, "lod_cells_fnv1a64");
+    ASSERT_EQ(cells.size(), levels.size());
+    for (size_t k = 0; k < levels.size(); ++k)
+      EXPECT_EQ(hex64(cellHash(levels[k].regions, levels[k].cellFields)), cells[k])
+          << "per-tet data of level " << k;
   }
   EXPECT_EQ(levels.front().q.size(), jsonU64(g.expect, "base_vertices"));
   EXPECT_EQ(levels.front().tets.size(), jsonU64(g.expect, "base_tets"));
@@ -186,7 +227,8 @@ TEST_P(GoldenV2, Version3IsRefused) {
   EXPECT_THROW(analyzeStream(v3), std::runtime_error);
 }
 
-INSTANTIATE_TEST_SUITE_P(Streams, GoldenV2, ::testing::Values("v2_small", "v2_small_paper"));
+INSTANTIATE_TEST_SUITE_P(Streams, GoldenV2,
+                         ::testing::Values("v2_small", "v2_small_paper", "v2_cells"));
 
 // The version 1 golden stream is refused as soon as its version arrives, with a message that says
 // which version this decoder reads and what to do.
