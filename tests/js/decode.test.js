@@ -32,6 +32,33 @@ describe('WASM decoder matches the native decoder', { skip }, () => {
     ]);
   });
 
+  test('per-tet data: regions and cell fields at every level, each a prefix of the last', async () => {
+    const f = fixtures.find((x) => x.name === 'slabs-cells');
+    assert.deepEqual(f.native.regionSets, ['tetgen:region']);
+    assert.deepEqual(f.native.cellFields, [{ name: 'tetgen:attribute_1', components: 1 }]);
+    const d = await tetspray.createDecoder();
+    const { appendEachLevel } = await import('../../web/lib/core.js');
+    const levels = [];
+    assert.equal(appendEachLevel(d, f.bytes, (level) => levels.push(level)), true);
+    assert.deepEqual(d.regionSets, f.native.regionSets);
+    assert.deepEqual(d.cellFieldInfo, f.native.cellFields);
+    const last = levels.at(-1);
+    const labels = last.regions['tetgen:region'];
+    assert.ok(labels instanceof Int32Array);
+    assert.deepEqual([...new Set(labels)].sort((a, b) => a - b), [-5, 7, 42]);
+    for (const level of levels) {
+      const l = level.regions['tetgen:region'];
+      const c = level.cellFields['tetgen:attribute_1'];
+      assert.equal(l.length, level.tetCount);
+      assert.equal(c.length, level.tetCount);
+      assert.deepEqual(l, labels.subarray(0, level.tetCount), `level ${level.lod}`);
+      assert.deepEqual(c, last.cellFields['tetgen:attribute_1'].subarray(0, level.tetCount));
+    }
+    const view = d.view();
+    assert.deepEqual(view.regions['tetgen:region'], labels);
+    d.dispose();
+  });
+
   test('every level, appended chunk by chunk', async () => {
     const { createDecoder } = tetspray;
     const { appendEachLevel } = await import('../../web/lib/core.js');

@@ -92,6 +92,9 @@ export function levelHashes(level, fieldInfo) {
     tets: fnv1a64(level.tets),
     boundaryTriangles: fnv1a64(level.boundaryTriangles),
     fields: fieldInfo.map((f) => fnv1a64(level.fields[f.name])),
+    // Per-tet data in the level's key order, which is the stream's (the names are not numbers).
+    regions: Object.values(level.regions).map(fnv1a64),
+    cellFields: Object.values(level.cellFields).map(fnv1a64),
   };
 }
 
@@ -139,8 +142,44 @@ export function tetgenRandom(dir, stem, count, seed, { fields = false } = {}) {
 }
 
 /**
+ * The box [0, 3] x [0, 1] x [0, 1] as three slabs, regions 7, 42 and -5 (tetgen -A), each tet with
+ * a second .ele attribute that the TetGen reader takes as a cell field. Returns the .1.node path.
+ */
+export function tetgenSlabs(dir, stem) {
+  const k = 3;
+  const lines = [`${4 * (k + 1)} 3 0 0`];
+  for (let i = 0; i <= k; ++i)
+    for (const [y, z] of [[0, 0], [1, 0], [1, 1], [0, 1]]) lines.push(`${lines.length} ${i} ${y} ${z}`);
+  const quads = [];
+  for (let i = 0; i <= k; ++i) quads.push([1, 2, 3, 4].map((c) => 4 * i + c));
+  for (let i = 0; i < k; ++i) {
+    const [a, b] = [4 * i, 4 * (i + 1)];
+    quads.push([a + 1, b + 1, b + 4, a + 4], [a + 2, b + 2, b + 3, a + 3], [a + 1, a + 2, b + 2, b + 1], [a + 4, a + 3, b + 3, b + 4]);
+  }
+  lines.push(`${quads.length} 0`);
+  for (const q of quads) lines.push('1', `4 ${q.join(' ')}`);
+  lines.push('0', `${k}`);
+  [7, 42, -5].forEach((label, i) => lines.push(`${i + 1} ${i + 0.5} 0.5 0.5 ${label}`));
+  const poly = path.join(dir, `${stem}.poly`);
+  writeFileSync(poly, lines.join('\n') + '\n');
+  execFileSync('tetgen', ['-QpqAa0.005', poly], { stdio: 'ignore' });
+  const node = path.join(dir, `${stem}.1.node`);
+  const ele = path.join(dir, `${stem}.1.ele`);
+  const rows = (f) => readFileSync(f, 'utf8').split('\n').filter((l) => l.trim() && !l.startsWith('#')).map((l) => l.trim().split(/\s+/));
+  const p = new Map(rows(node).slice(1).map((r) => [r[0], r.slice(1, 4).map(Number)]));
+  const e = rows(ele);
+  const out = [`${e[0][0]} 4 2`];
+  for (const r of e.slice(1)) {
+    const x = r.slice(1, 5).reduce((s, v) => s + p.get(v)[0], 0) / 4;
+    out.push(`${r.slice(0, 6).join(' ')} ${(Math.sin(3 * x) * 10).toFixed(4)}`);
+  }
+  writeFileSync(ele, out.join('\n') + '\n');
+  return node;
+}
+
+/**
  * The fixture streams: tetgen meshes in both modes (one with a scalar and a vector field, one with
- * the permutation chunk), and the shared meshes when ../shared/data exists. Each has its bytes and
+ * the permutation chunk, one with a region set and a cell field), and the shared meshes when ../shared/data exists. Each has its bytes and
  * the native decoder's hashes. `small` keeps only the synthetic ones (for the slower suites).
  */
 export function makeFixtures({ small = false } = {}) {
@@ -155,6 +194,7 @@ export function makeFixtures({ small = false } = {}) {
   add('random-paper', tetgenRandom(dir, 'rp', 1500, 2), ['--mode', 'paper']);
   add('random-fields', tetgenRandom(dir, 'rf', 1200, 3, { fields: true }), ['--keep-order']);
   add('random-fields-paper', tetgenRandom(dir, 'rfp', 600, 4, { fields: true }), ['--mode', 'paper', '--bits', '20']);
+  add('slabs-cells', tetgenSlabs(dir, 'sc'), []);
   if (!small && !skipReason(!existsSync(sharedDataDir) && `${sharedDataDir} is absent`, 'the shared-mesh fixtures', {
       sharedData: true,
     })) {

@@ -131,6 +131,8 @@ describe('worker protocol', { skip }, () => {
       finalTetCount: f.native.levels.at(-1).tetCount,
       streamBytes: f.bytes.length,
       fields: f.native.fields,
+      regionSets: f.native.regionSets,
+      cellFields: f.native.cellFields,
     });
     assert.ok(types.indexOf('header') < types.indexOf('level'));
     const levels = messages.filter((m) => m.type === 'level').map((m) => levelHashes(m.level, f.native.fields));
@@ -139,7 +141,7 @@ describe('worker protocol', { skip }, () => {
     const checks = messages.filter((m) => m.type === 'transferCheck');
     assert.equal(checks.length, f.native.levels.length);
     for (const c of checks) {
-      assert.equal(c.count, 3 + f.native.fields.length);
+      assert.equal(c.count, 3 + f.native.fields.length + f.native.regionSets.length + f.native.cellFields.length);
       assert.equal(c.detached, true, 'level arrays are transferred, not copied');
     }
     const progress = messages.filter((m) => m.type === 'progress');

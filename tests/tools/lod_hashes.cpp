@@ -4,8 +4,9 @@
 //     Decodes IN.spray with tetspray::Decoder, feeding it one chunk at a time so that every level
 //     of detail is seen, and prints one JSON object: the final status and error message, and per
 //     level the vertex, tet and boundary triangle counts and FNV-1a 64 hashes (16 hex digits) of
-//     the bytes of the float32 positions, the tets, the boundary triangles and each field's float32
-//     values, in memory order (little-endian). tests/js compares these with the WASM decoder's
+//     the bytes of the float32 positions, the tets, the boundary triangles, each field's float32
+//     values, each region set's int32 labels and each cell field's float32 values, in memory order
+//     (little-endian). tests/js compares these with the WASM decoder's
 //     arrays, hashed the same way in JS.
 //   lod_hashes --time N IN.spray
 //     Decodes the whole stream N times (one append of all bytes into a fresh decoder, then the
@@ -95,6 +96,12 @@ std::string levelJson(tetspray::Decoder& d) {
                   hex64(fnv1a64(tris.data(), tris.size() * sizeof(tris[0]))) + "\",\"fields\":[";
   for (size_t i = 0; i < d.header().fields.size(); ++i)
     s += (i ? ",\"" : "\"") + hashOf(d.fieldValues(i)) + "\"";
+  s += "],\"regions\":[";
+  for (size_t i = 0; i < d.header().regionSets.size(); ++i)
+    s += (i ? ",\"" : "\"") + hashOf(d.regionLabels(i)) + "\"";
+  s += "],\"cellFields\":[";
+  for (size_t i = 0; i < d.header().cellFields.size(); ++i)
+    s += (i ? ",\"" : "\"") + hashOf(d.cellFieldValues(i)) + "\"";
   return s + "]}";
 }
 
@@ -120,6 +127,15 @@ int hashes(const std::vector<uint8_t>& s, uint32_t maxLod) {
     for (size_t i = 0; i < d.header().fields.size(); ++i)
       out += std::string(i ? "," : "") + "{\"name\":" + jsonString(d.header().fields[i].name) +
              ",\"components\":" + std::to_string(d.header().fields[i].components) + "}";
+  out += "],\"regionSets\":[";
+  if (d.hasHeader())
+    for (size_t i = 0; i < d.header().regionSets.size(); ++i)
+      out += std::string(i ? "," : "") + jsonString(d.header().regionSets[i]);
+  out += "],\"cellFields\":[";
+  if (d.hasHeader())
+    for (size_t i = 0; i < d.header().cellFields.size(); ++i)
+      out += std::string(i ? "," : "") + "{\"name\":" + jsonString(d.header().cellFields[i].name) +
+             ",\"components\":" + std::to_string(d.header().cellFields[i].components) + "}";
   out += "],\"levels\":[";
   for (size_t i = 0; i < levels.size(); ++i) out += (i ? "," : "") + levels[i];
   out += "]}\n";

@@ -168,6 +168,7 @@ export class Decoder {
     this._framing = new Framing();
     this._jsError = null; // an error raised on the JS side (out of memory, a module abort)
     this._fieldInfo = null;
+    this._cellInfo = null;
     this._bounds = null;
     this._disposed = false;
     // The counts after the last good call, reported once the module is not trusted any more.
@@ -218,6 +219,7 @@ export class Decoder {
       return false;
     }
     this._fieldInfo = null;
+    this._cellInfo = null;
     this._bounds = null;
     this._counts = {
       lods: m._tetspray_decoder_lod_count(this._d) >>> 0,
@@ -289,6 +291,35 @@ export class Decoder {
     return this._fieldInfo.map((f) => ({ ...f }));
   }
 
+  // The per-tet data the header names: region set names and cell field descriptions.
+  _cells() {
+    if (!this._cellInfo) {
+      const m = this._m;
+      const d = this._d;
+      const regions = [];
+      const fields = [];
+      for (let i = 0, n = m._tetspray_decoder_region_set_count(d) >>> 0; i < n; ++i)
+        regions.push(m.UTF8ToString(m._tetspray_decoder_region_set_name(d, i) >>> 0));
+      for (let i = 0, n = m._tetspray_decoder_cell_field_count(d) >>> 0; i < n; ++i)
+        fields.push({
+          name: m.UTF8ToString(m._tetspray_decoder_cell_field_name(d, i) >>> 0),
+          components: m._tetspray_decoder_cell_field_components(d, i) >>> 0,
+        });
+      this._cellInfo = { regions, fields };
+    }
+    return this._cellInfo;
+  }
+
+  /** @returns {string[]} the region label sets, in stream order (a new array each call) */
+  get regionSets() {
+    return this._live() ? this._cells().regions.slice() : [];
+  }
+
+  /** @returns {{name: string, components: 1 | 3}[]} the cell fields (a new array each call) */
+  get cellFieldInfo() {
+    return this._live() ? this._cells().fields.map((f) => ({ ...f })) : [];
+  }
+
   _boundsArray() {
     if (!this._bounds) {
       this._m._tetspray_decoder_bounds(this._d, this._scratch);
@@ -324,6 +355,9 @@ export class Decoder {
     const fieldPtrs = [];
     const info = this.fieldInfo;
     for (let i = 0; i < info.length; ++i) fieldPtrs.push(m._tetspray_decoder_field_values(d, i) >>> 0);
+    const { regions: regionNames, fields: cellInfo } = this._cells();
+    const regionPtrs = regionNames.map((_, i) => m._tetspray_decoder_region_labels(d, i, this._scratch + 48) >>> 0);
+    const cellPtrs = cellInfo.map((_, i) => m._tetspray_decoder_cell_field_values(d, i, this._scratch + 48) >>> 0);
     const triPtr = m._tetspray_decoder_boundary_triangles(d, this._scratch + 48) >>> 0;
     const triCount = m.HEAPU32[(this._scratch + 48) >>> 2];
     const posPtr = m._tetspray_decoder_positions_f32(d) >>> 0;
@@ -332,6 +366,17 @@ export class Decoder {
     // The decoder caches what the accessors return, so a later accessor never frees an earlier one's.
     const fields = {};
     for (let i = 0; i < info.length; ++i) fields[info[i].name] = f32(fieldPtrs[i], info[i].components * vertexCount);
+    // Labels are int32: views of the same memory as HEAPU32 (the module exports no HEAP32).
+    const i32 = (ptr, n) => {
+      if (!ptr || n === 0) return new Int32Array(0);
+      const view = new Int32Array(m.HEAPU32.buffer, ptr, n);
+      return copy ? view.slice() : view;
+    };
+    const regions = {};
+    for (let i = 0; i < regionNames.length; ++i) regions[regionNames[i]] = i32(regionPtrs[i], tetCount);
+    const cellFields = {};
+    for (let i = 0; i < cellInfo.length; ++i)
+      cellFields[cellInfo[i].name] = f32(cellPtrs[i], cellInfo[i].components * tetCount);
     return {
       lod: lodCount - 1,
       vertexCount,
@@ -340,6 +385,8 @@ export class Decoder {
       tets: u32(tetPtr, 4 * tetCount),
       boundaryTriangles: u32(triPtr, 3 * triCount),
       fields,
+      regions,
+      cellFields,
       bounds,
     };
   }

@@ -23,6 +23,14 @@ export interface Level {
   boundaryTriangles: Uint32Array;
   /** Per-vertex fields: components * vertexCount values each (components: see Decoder.fieldInfo). */
   fields: { [name: string]: Float32Array };
+  /**
+   * Region label sets (materials, subdomains, physical groups): one int32 label per tet. A tet keeps
+   * its label from the level that creates it to the last (the label of the input tet it becomes),
+   * so each level's array is the first tetCount labels of the last level's. Names: Decoder.regionSets.
+   */
+  regions: { [name: string]: Int32Array };
+  /** Cell fields: components * tetCount values each, tet-major, kept per tet like regions. */
+  cellFields: { [name: string]: Float32Array };
   /** Bounding box of the final mesh: [minX, minY, minZ, maxX, maxY, maxZ]. */
   bounds: [number, number, number, number, number, number];
 }
@@ -96,6 +104,10 @@ export interface Decoder {
   readonly streamBytes: number;
   /** The per-vertex fields, in stream order (a new array on each read; empty before the header). */
   readonly fieldInfo: FieldInfo[];
+  /** The region label sets, in stream order (a new array on each read; empty before the header). */
+  readonly regionSets: string[];
+  /** The cell fields, in stream order (a new array on each read; empty before the header). */
+  readonly cellFieldInfo: FieldInfo[];
   /**
    * The mesh at the last complete level, as copies that stay valid forever. Throws if no level
    * is complete yet. `level(k)` is the same for k === lodCount - 1 and throws for other k: the
@@ -107,7 +119,8 @@ export interface Decoder {
    * The same arrays as views into the module's memory, without copying: valid only until the next
    * call on this or any other decoder (append(), current(), view(), dispose(), createDecoder(): they
    * share the memory, which can grow and so detach older views, and append() replaces the level).
-   * Only `bounds` and the `fields` object itself are plain JS values. Throws like current().
+   * Only `bounds` and the `fields`, `regions` and `cellFields` objects themselves are plain JS values.
+   * Throws like current().
    */
   view(): Level;
   /**
@@ -171,7 +184,16 @@ export type WorkerRequest =
   | { type: 'end'; error?: string }
   | { type: 'cancel' };
 export type WorkerMessage =
-  | { type: 'header'; totalLods: number; finalVertexCount: number; finalTetCount: number; streamBytes: number; fields: FieldInfo[] }
+  | {
+      type: 'header';
+      totalLods: number;
+      finalVertexCount: number;
+      finalTetCount: number;
+      streamBytes: number;
+      fields: FieldInfo[];
+      regionSets: string[];
+      cellFields: FieldInfo[];
+    }
   | {
       type: 'progress';
       bytesReceived: number;

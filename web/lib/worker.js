@@ -16,6 +16,8 @@ let job = null;
 function transferList(level) {
   const list = [level.positions.buffer, level.tets.buffer, level.boundaryTriangles.buffer];
   for (const name of Object.keys(level.fields)) list.push(level.fields[name].buffer);
+  for (const name of Object.keys(level.regions)) list.push(level.regions[name].buffer);
+  for (const name of Object.keys(level.cellFields)) list.push(level.cellFields[name].buffer);
   return list;
 }
 
@@ -39,6 +41,8 @@ async function run(current, request) {
       finalTetCount: decoder.finalTetCount,
       streamBytes: decoder.streamBytes,
       fields: decoder.fieldInfo,
+      regionSets: decoder.regionSets,
+      cellFields: decoder.cellFieldInfo,
     });
   };
   let received = 0;
