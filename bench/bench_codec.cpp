@@ -549,8 +549,10 @@ struct CompressionRow {
   uint32_t vertices = 0;
   uint64_t tets = 0;
   std::vector<std::string> fields;
-  Encoded asRead, plain16, plain12;  // streams dropped once measured
-  std::string plain12Error;          // why the encoder refused 12 bits (then no plain12)
+  Encoded asRead, plain16, plain12;  // streams dropped once measured (no per-tet data)
+  Encoded cells;                     // with the per-tet data too (when the mesh has any)
+  bool hasCells = false;
+  std::string plain12Error;  // why the encoder refused 12 bits (then no plain12)
   uint64_t vtuBytes = 0, binaryBytes = 0, xzBytes = 0, zstdBytes = 0;
   std::string v1Source;  // "measured", "recorded", or empty: no v1 figures
   uint64_t v1TotalBytes = 0;
@@ -568,6 +570,15 @@ struct CompressionRow {
     const tetspray::StreamFigures& f = asRead.figures;
     for (size_t i = 0; i < f.fields.size() && i < f.fieldBits.size(); ++i)
       if (f.fields[i] == name) return vertices ? f.fieldBits[i] / vertices : 0;
+    return -1;
+  }
+  // Bits per tet of the region set or cell field called `name`; negative when the mesh has none.
+  double cellBitsPerTet(const std::string& name, bool region) const {
+    const tetspray::StreamFigures& f = cells.figures;
+    const auto& names = region ? f.regionSets : f.cellFields;
+    const auto& bits = region ? f.regionBits : f.cellFieldBits;
+    for (size_t i = 0; i < names.size() && i < bits.size(); ++i)
+      if (hasCells && names[i] == name) return tets ? bits[i] / double(tets) : 0;
     return -1;
   }
 };
@@ -595,10 +606,20 @@ CompressionRow compressionRow(const TempDir& dir, const std::string& name, const
   note("== %s: %u vertices, %llu tets, %zu field(s)", name.c_str(), r.vertices,
        (unsigned long long)r.tets, r.fields.size());
   tetspray::EncodeOptions o;
-  r.asRead = def16 ? *def16 : encodeWith(mesh, o);
+  // The figures of before per-tet data (and v1's) are of the mesh without it; the per-tet data's
+  // own figures come from a stream with it.
+  tetspray::TetMesh noCells = mesh;
+  noCells.regions.clear();
+  noCells.cellFields.clear();
+  r.hasCells = !mesh.regions.empty() || !mesh.cellFields.empty();
+  if (r.hasCells) {
+    r.cells = encodeWith(mesh, o);
+    r.cells.stream.clear();
+  }
+  r.asRead = def16 ? *def16 : encodeWith(noCells, o);
   r.asRead.stream.clear();
   tetspray::TetMesh stripped;
-  const tetspray::TetMesh* plain = &mesh;
+  const tetspray::TetMesh* plain = &noCells;
   if (!mesh.fields.empty()) {
     stripped.positions = mesh.positions;
     stripped.tets = mesh.tets;
@@ -1006,6 +1027,30 @@ std::string ratioText(double r) {
   return r > 0 ? fixed(r, 3) + " (1/" + fixed(1 / r, 1) + ")" : "-";
 }
 
+// The per-tet data's lines: bits per tet of each region set and cell field (by name, over the
+// meshes), and the cell sections' bytes; "-" for a mesh without it.
+template <class Line>
+void printCellLines(const std::vector<CompressionRow>& rows, Line& line) {
+  using R = const CompressionRow&;
+  for (bool region : {true, false}) {
+    std::vector<std::string> names;
+    for (const CompressionRow& r : rows)
+      for (const std::string& n : region ? r.cells.figures.regionSets : r.cells.figures.cellFields)
+        if (r.hasCells && std::find(names.begin(), names.end(), n) == names.end())
+          names.push_back(n);
+    for (const std::string& n : names) {
+      const std::string label =
+          (region ? "regions " : "cell field ") + n.substr(0, 24) + " bits/tet";
+      line(label.c_str(), [&](R r) {
+        const double b = r.cellBitsPerTet(n, region);
+        return b < 0 ? std::string("-") : fixed(b, 3);
+      });
+    }
+  }
+  line("cell section bytes (per-tet data)",
+       [](R r) { return r.hasCells ? grouped(r.cells.figures.cellBytes) : std::string("-"); });
+}
+
 void printCompression(const std::vector<CompressionRow>& rows) {
   std::printf(
       "Compression, default mode (issue 8): the shared meshes (%s) and the random meshes;\n"
@@ -1069,6 +1114,7 @@ void printCompression(const std::vector<CompressionRow>& rows) {
       return b < 0 ? std::string("-") : fixed(b, 2);
     });
   }
+  printCellLines(rows, line);
   line("total bytes, fields as read", [](R r) { return grouped(r.asRead.figures.totalBytes); });
   line("whole stream bytes, no fields", [](R r) { return grouped(r.plain16.figures.totalBytes); });
   line("whole stream bits/vertex, no fields",
@@ -1247,6 +1293,13 @@ void figuresJson(Json& j, const char* key, const Encoded& e) {
   for (size_t i = 0; i < f.fields.size() && i < f.fieldBits.size(); ++i)
     j.num(f.fields[i].c_str(), f.fieldBits[i]);
   j.close('}');
+  j.num("cell_bytes", f.cellBytes).open("region_bits", '{');
+  for (size_t i = 0; i < f.regionSets.size() && i < f.regionBits.size(); ++i)
+    j.num(f.regionSets[i].c_str(), f.regionBits[i]);
+  j.close('}').open("cell_field_bits", '{');
+  for (size_t i = 0; i < f.cellFields.size() && i < f.cellFieldBits.size(); ++i)
+    j.num(f.cellFields[i].c_str(), f.cellFieldBits[i]);
+  j.close('}');
   j.open("lod_vertices", '[');
   for (uint32_t v : f.lodVertices) j.num(nullptr, uint64_t(v));
   j.close(']');
@@ -1325,6 +1378,14 @@ void compressionJson(Json& j, const std::vector<CompressionRow>& rows) {
           .num("v1_over_v2_connectivity",
                a.connectivityBitsPerTet > 0 ? r.v1ConnBitsPerTet / a.connectivityBitsPerTet : 0.0);
     }
+    j.open("region_bits_per_tet", '{');
+    for (const std::string& n : r.cells.figures.regionSets)
+      j.num(n.c_str(), r.cellBitsPerTet(n, true));
+    j.close('}').open("cell_field_bits_per_tet", '{');
+    for (const std::string& n : r.cells.figures.cellFields)
+      j.num(n.c_str(), r.cellBitsPerTet(n, false));
+    j.close('}');
+    if (r.hasCells) figuresJson(j, "v2_16bit_with_per_tet_data", r.cells);
     figuresJson(j, "v2_16bit_fields_as_read", r.asRead);
     figuresJson(j, "v2_16bit_no_fields", r.plain16);
     if (r.plain12Error.empty()) figuresJson(j, "v2_12bit_no_fields", r.plain12);

@@ -56,8 +56,7 @@ bool Decoder::parseCellDescriptions(const uint8_t* p, size_t& off, uint32_t head
                                     format::Header& h) {
   if (off + 2 > headerBytes) return fail(DecodeError::BadHeader, "cell descriptions cut short");
   const unsigned regions = p[off++], fields = p[off++];
-  if (regions > format::kMaxRegionSets || fields > format::kMaxCellFields ||
-      regions + fields == 0)
+  if (regions > format::kMaxRegionSets || fields > format::kMaxCellFields || regions + fields == 0)
     return fail(DecodeError::BadHeader, std::to_string(regions) + " region sets and " +
                                             std::to_string(fields) +
                                             " cell fields: 1 to 8 of each, and not none");

@@ -161,9 +161,8 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
     return fail(e, std::string(lodFailureMessage(o.failure)) + " (vertex " +
                        std::to_string(o.vertex) + ")");
   }
-  if (!checkSplits(t0) ||
-      (cells && !decodeCells(s + connBytes + geomBytes + fieldBytes, cellBytes, uint32_t(t0),
-                             false))) {
+  if (!checkSplits(t0) || (cells && !decodeCells(s + connBytes + geomBytes + fieldBytes, cellBytes,
+                                                 uint32_t(t0), false))) {
     rollback(v0, t0);
     return false;
   }

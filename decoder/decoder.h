@@ -43,7 +43,7 @@ struct DecodeStats {
   uint64_t geometryBytes = 0;
   uint64_t fieldBytes = 0;
   uint64_t permutationBytes = 0;
-  uint64_t cellBytes = 0;  // cell sections (kFlagCellData), base included
+  uint64_t cellBytes = 0;     // cell sections (kFlagCellData), base included
   uint64_t framingBytes = 0;  // header, chunk prefixes and counts
   // Version-2 default mode: the information content of each kind of symbol, in 2^-16 bits
   // (decoder/symbol_coder.h); paper mode counts exact bits in the fields above instead.

@@ -17,9 +17,11 @@
  *    stays available.
  *  - Memory: counts are checked before anything is allocated. The base mesh costs at least one
  *    byte a tet and a LOD chunk may add at most 32 tets a byte of its payload, and the decoder
- *    keeps at most about 256 bytes a tet (plus 4 bytes a field component a vertex), so its memory
- *    stays below about 8 KB per byte received, plus twice the bytes buffered (at most one partial
- *    chunk and the last piece). Encoded streams need 80 to 90 bytes per final tet (bench/run).
+ *    keeps at most about 256 bytes a tet (plus 4 bytes a field component a vertex, and per tet 4
+ *    bytes a region set and 6 a cell field component, at most 8 of each), so its memory stays
+ *    below about 8 KB per byte received (14 KB with the most per-tet data), plus twice the bytes
+ *    buffered (at most one partial chunk and the last piece). Encoded streams need 80 to 90 bytes
+ * per final tet (bench/run).
  *  - Time: a LOD chunk costs time linear in the size of the mesh it hands out (a split, linear in
  *    the tets around the vertex it splits and the length of its walk), and a call to append() is
  *    linear in the bytes it is given plus the levels it completes.

@@ -108,10 +108,9 @@ std::string encodeMesh(const TetMesh& mesh, const EncodeOptions& opt, EncodeRepo
   // The walk order is chosen on the LOD chunks without their cell sections.
   stages::LodsWritten lods = writeLodsInOrder(opt, s, toInput, rep);
   if (s.cells) stages::writeCells(s, lods, toInput);
-  s.header.flags = uint16_t((opt.paper ? format::kFlagPaperCodes : 0) |
-                            (opt.keepOrder ? format::kFlagPermutation : 0) |
-                            (rep.geometryFirst ? format::kFlagGeometryFirst : 0) |
-                            (s.cells ? format::kFlagCellData : 0));
+  s.header.flags = uint16_t(
+      (opt.paper ? format::kFlagPaperCodes : 0) | (opt.keepOrder ? format::kFlagPermutation : 0) |
+      (rep.geometryFirst ? format::kFlagGeometryFirst : 0) | (s.cells ? format::kFlagCellData : 0));
   s.header.vertices = uint32_t(mesh.vertexCount());
   s.header.tets = uint32_t(mesh.tets.size());
   s.header.lods = uint32_t(s.simplified.batches.size());

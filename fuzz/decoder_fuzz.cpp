@@ -34,12 +34,14 @@ struct Seen {
   std::vector<float> positionsF32;
   std::vector<std::vector<float>> fields;
   std::vector<std::string> fieldNames;
+  std::vector<std::vector<int32_t>> regions;   // per region set: a label per tet
+  std::vector<std::vector<float>> cellFields;  // per cell field: components per tet
 
   bool sameMesh(const Seen& o) const {
     return lods == o.lods && vertices == o.vertices && tets == o.tets &&
            tetIndices == o.tetIndices && boundary == o.boundary && permutation == o.permutation &&
-           fieldNames == o.fieldNames && fields == o.fields &&
-           positions.size() == o.positions.size() &&
+           fieldNames == o.fieldNames && fields == o.fields && regions == o.regions &&
+           cellFields == o.cellFields && positions.size() == o.positions.size() &&
            (positions.empty() || std::memcmp(positions.data(), o.positions.data(),
                                              positions.size() * sizeof(double)) == 0);
   }
@@ -60,6 +62,37 @@ bool certainlyInverted(const double* p, const uint32_t* t) {
                            std::fabs(by) * (std::fabs(cz * dx) + std::fabs(cx * dz)) +
                            std::fabs(bz) * (std::fabs(cx * dy) + std::fabs(cy * dx));
   return det < -1e-12 * permanent;
+}
+
+// The per-tet data (docs/FORMAT.md §13): one label per tet of each region set, components values
+// per tet of each cell field, NULL with a count of 0 for an index past the last.
+void readCells(tetspray_decoder* d, Seen& s) {
+  const uint32_t nr = tetspray_decoder_region_set_count(d);
+  const uint32_t nc = tetspray_decoder_cell_field_count(d);
+  FUZZ_CHECK(nr <= 8 && nc <= 8, "%u region sets, %u cell fields", nr, nc);
+  uint32_t n = 1;
+  FUZZ_CHECK(tetspray_decoder_region_labels(d, nr, &n) == nullptr && n == 0, "labels of set %u",
+             nr);
+  FUZZ_CHECK(tetspray_decoder_region_set_name(d, nr) == nullptr, "a name for set %u", nr);
+  n = 1;
+  FUZZ_CHECK(tetspray_decoder_cell_field_values(d, nc, &n) == nullptr && n == 0,
+             "values of cell field %u", nc);
+  FUZZ_CHECK(tetspray_decoder_cell_field_components(d, nc) == 0, "components of cell field %u", nc);
+  for (uint32_t r = 0; r < nr; ++r) {
+    FUZZ_CHECK(tetspray_decoder_region_set_name(d, r) != nullptr, "set %u has no name", r);
+    const int32_t* l = tetspray_decoder_region_labels(d, r, &n);
+    FUZZ_CHECK(n == s.tets && (n == 0 || l != nullptr), "%u labels for %u tets", n, s.tets);
+    s.regions.emplace_back(l, l + n);
+  }
+  for (uint32_t f = 0; f < nc; ++f) {
+    FUZZ_CHECK(tetspray_decoder_cell_field_name(d, f) != nullptr, "cell field %u has no name", f);
+    const uint32_t c = tetspray_decoder_cell_field_components(d, f);
+    FUZZ_CHECK(c == 1 || c == 3, "cell field %u has %u components", f, c);
+    const float* v = tetspray_decoder_cell_field_values(d, f, &n);
+    FUZZ_CHECK(n == c * s.tets && (n == 0 || v != nullptr), "%u cell values for %u tets", n,
+               s.tets);
+    s.cellFields.emplace_back(v, v + n);
+  }
 }
 
 // Reads every accessor of `d` after an append that returned `status`, checking each.
@@ -148,6 +181,8 @@ Seen look(tetspray_decoder* d, int status) {
     if (nv > 0) FUZZ_CHECK(v != nullptr, "field %u has no values", f);
     s.fields.emplace_back(v, v + (nv > 0 ? size_t(c) * nv : 0));
   }
+
+  readCells(d, s);
 
   uint32_t np = 0;
   const uint32_t* perm = tetspray_decoder_permutation(d, &np);

@@ -4,9 +4,10 @@
 // mesh can be several pieces, or cubes touching only at an edge or a corner: pinched vertices),
 // each cube cut into six tets, vertices moved by small offsets (which may turn tets over; the
 // reader's repair flips them back, giving overlapping tets, as broken input files do), an
-// optional scalar field, and the encoder's options. A mesh that validate() accepts must encode
-// (unless it has overlapping tets or slivers no grid keeps positive, which the encoder must
-// refuse), and the stream must decode completely to the input's tets on the encoder's grid.
+// optional scalar field, optional region labels (flag bit 5), and the encoder's options. A mesh
+// that validate() accepts must encode (unless it has overlapping tets or slivers no grid keeps
+// positive, which the encoder must refuse), and the stream must decode completely to the input's
+// tets on the encoder's grid, each with its labels.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -116,6 +117,35 @@ TetMesh gridMesh(Bytes& in, uint32_t n[3], bool withField) {
   return m;
 }
 
+// Per-tet data from the input (flag bit 5): a region label per cube (a few large regions, as
+// materials are) and, per tet, a label from the input (noise), as two region sets.
+void addRegions(Bytes& in, TetMesh& m) {
+  CellLabels cubes{"cube", {}}, noise{"noise", {}};
+  int32_t label = 0;
+  for (size_t t = 0; t < m.tets.size(); ++t) {
+    if (t % 6 == 0) label = int32_t(in.next() % 3) - 1;
+    cubes.labels.push_back(label);
+    noise.labels.push_back(int32_t(uint32_t(in.next()) << 24) ^ int32_t(t % 5));
+  }
+  m.regions = {std::move(cubes), std::move(noise)};
+}
+
+// The tets with their labels, as sorted (position quadruple, labels) pairs, so that they can be
+// compared whatever the tet order.
+std::vector<std::pair<std::array<Q, 4>, std::vector<int32_t>>> labelledTets(
+    const std::vector<Tet>& tets, const std::vector<Q>& q, const std::vector<CellLabels>& regions) {
+  std::vector<std::pair<std::array<Q, 4>, std::vector<int32_t>>> out;
+  for (size_t i = 0; i < tets.size(); ++i) {
+    const Tet& t = tets[i];
+    std::vector<int32_t> labels;
+    for (const CellLabels& r : regions) labels.push_back(r.labels[i]);
+    out.push_back(
+        {canonicalOriented(std::array<Q, 4>{q[t[0]], q[t[1]], q[t[2]], q[t[3]]}), labels});
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -134,6 +164,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   io::ReadResult r;
   r.mesh = gridMesh(in, n, withField);
   if (r.mesh.tets.empty()) return 0;
+  if (flags & 32) addRegions(in, r.mesh);
   try {
     io::finishMesh("fuzz-input", r);  // drops the vertices of absent cubes, flips inverted tets
   } catch (const io::MeshIoError&) {
@@ -180,5 +211,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   FUZZ_CHECK(positionTets(d.tets(), qout) == positionTets(m.tets, qin),
              "the decoded tets are not the input's");
+  // Per-tet data goes with its tet (default mode; paper mode leaves it out).
+  const TetMesh out = d.toMesh();
+  FUZZ_CHECK(out.regions.size() == (opt.paper ? 0 : m.regions.size()), "%zu region sets decoded",
+             out.regions.size());
+  if (!opt.paper && !m.regions.empty())
+    FUZZ_CHECK(labelledTets(out.tets, qout, out.regions) == labelledTets(m.tets, qin, m.regions),
+               "the decoded labels are not the input's");
   return 0;
 }

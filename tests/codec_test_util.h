@@ -120,7 +120,7 @@ struct Snapshot {
   std::vector<Tet> tets;
   std::vector<std::array<uint32_t, 3>> q;
   std::vector<std::vector<float>> fields;
-  std::vector<std::vector<int32_t>> regions;    // per region set: one label per tet
+  std::vector<std::vector<int32_t>> regions;   // per region set: one label per tet
   std::vector<std::vector<float>> cellFields;  // per cell field: components per tet
   bool operator==(const Snapshot& o) const {
     return levels == o.levels && tets == o.tets && q == o.q && fields == o.fields &&

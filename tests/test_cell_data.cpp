@@ -34,8 +34,7 @@ TetMesh slabs(const TempDir& dir, int k, const std::string& flags) {
     const std::string x = std::to_string(i);
     const int n = 4 * i + 1;
     poly += std::to_string(n) + " " + x + " 0 0\n" + std::to_string(n + 1) + " " + x + " 1 0\n" +
-            std::to_string(n + 2) + " " + x + " 1 1\n" + std::to_string(n + 3) + " " + x +
-            " 0 1\n";
+            std::to_string(n + 2) + " " + x + " 1 1\n" + std::to_string(n + 3) + " " + x + " 0 1\n";
   }
   poly += std::to_string(k + 1 + 4 * k) + " 0\n";
   auto quad = [&](int a, int b, int c, int d) {
@@ -261,7 +260,8 @@ TEST(CellData, DecodesByteByByte) {
   DecodeStatus st = DecodeStatus::NeedMoreData;
   for (size_t i = 0; i < s.size(); ++i) st = bytes.append(bytesOf(s) + i, 1);
   EXPECT_EQ(st, DecodeStatus::Complete) << bytes.errorMessage();
-  EXPECT_TRUE(snapshot(whole) == snapshot(bytes)) << firstDifference(snapshot(whole), snapshot(bytes));
+  EXPECT_TRUE(snapshot(whole) == snapshot(bytes))
+      << firstDifference(snapshot(whole), snapshot(bytes));
 }
 
 // Damaged cell sections and counts: an error naming a byte offset, the last good level kept with
@@ -290,8 +290,8 @@ TEST(CellData, HostileCellSections) {
     const size_t p = c.payloadOffset();
     const bool base = c.type == format::kChunkBase;
     const size_t fixed = base ? 24 : 28;
-    const size_t sections = getU32(s, p + fixed - 16) + getU32(s, p + fixed - 12) +
-                            getU32(s, p + fixed - 8);
+    const size_t sections =
+        getU32(s, p + fixed - 16) + getU32(s, p + fixed - 12) + getU32(s, p + fixed - 8);
     const uint32_t cells = getU32(s, p + fixed - 4);
     if (cells == 0) continue;
     for (int trial = 0; trial < 4; ++trial) {

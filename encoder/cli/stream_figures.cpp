@@ -13,7 +13,8 @@ namespace {
 void perTetJson(Json& j, const StreamFigures& f) {
   j.value("cell_bytes", f.cellBytes);
   j.beginObject("region_bits");
-  for (size_t i = 0; i < f.regionSets.size(); ++i) j.value(f.regionSets[i].c_str(), f.regionBits[i]);
+  for (size_t i = 0; i < f.regionSets.size(); ++i)
+    j.value(f.regionSets[i].c_str(), f.regionBits[i]);
   j.endObject().beginObject("cell_field_bits");
   for (size_t i = 0; i < f.cellFields.size(); ++i)
     j.value(f.cellFields[i].c_str(), f.cellFieldBits[i]);

@@ -13,7 +13,8 @@ namespace {
 
 // The per-tet data a stream can describe (docs/FORMAT.md §13.1).
 void checkCellData(const TetMesh& mesh) {
-  if (mesh.regions.size() > format::kMaxRegionSets || mesh.cellFields.size() > format::kMaxCellFields)
+  if (mesh.regions.size() > format::kMaxRegionSets ||
+      mesh.cellFields.size() > format::kMaxCellFields)
     throw std::runtime_error("at most " + std::to_string(format::kMaxRegionSets) +
                              " region sets and " + std::to_string(format::kMaxCellFields) +
                              " cell fields");
@@ -38,10 +39,10 @@ void checkInput(const TetMesh& mesh, const EncodeOptions& opt) {
   if (mesh.vertexCount() >= (1u << 31) || mesh.tets.size() >= (1u << 31))
     throw std::runtime_error("the mesh is too large for a tetspray stream (2^31 vertices or tets)");
   const ValidationReport vr = validate(mesh, 1);
-  for (Problem p : {Problem::IndexOutOfRange, Problem::RepeatedVertex, Problem::NegativeOrientation,
-                    Problem::UnreferencedVertex, Problem::NonFiniteCoordinate,
-                    Problem::FieldSizeMismatch, Problem::CellDataSizeMismatch,
-                    Problem::DuplicateTet, Problem::NonManifoldFace})
+  for (Problem p :
+       {Problem::IndexOutOfRange, Problem::RepeatedVertex, Problem::NegativeOrientation,
+        Problem::UnreferencedVertex, Problem::NonFiniteCoordinate, Problem::FieldSizeMismatch,
+        Problem::CellDataSizeMismatch, Problem::DuplicateTet, Problem::NonManifoldFace})
     if (vr.count(p)) {
       std::string where;
       for (const Finding& f : vr.findings)

@@ -1,5 +1,5 @@
-// Stage 3: each field component (of a vertex field, or a cell field) quantized to 2^bits - 1 steps over its exact range in the input
-// (docs/FORMAT.md §7).
+// Stage 3: each field component (of a vertex field, or a cell field) quantized to 2^bits - 1 steps
+// over its exact range in the input (docs/FORMAT.md §7).
 #include <cmath>
 #include <stdexcept>
 
@@ -27,8 +27,8 @@ void quantizeField(const Field& f, unsigned bits, format::FieldInfo& info,
   for (size_t j = 0; j < f.values.size(); ++j) {
     const int c = int(j % f.components);
     const double range = double(info.max[c]) - info.min[c];
-    q[j] = range > 0 ? uint16_t(std::lround((double(f.values[j]) - info.min[c]) / range * steps))
-                     : 0;
+    q[j] =
+        range > 0 ? uint16_t(std::lround((double(f.values[j]) - info.min[c]) / range * steps)) : 0;
   }
 }
 

@@ -75,8 +75,8 @@ void padToLimits(std::vector<uint8_t>& conn, uint32_t visited, uint64_t newTets,
 }
 
 ChunkParts modelledLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,
-                        LodModels& models, uint32_t step, bool geometryFirst, LodCosts& costs,
-                        Link& link, Walk& walk, lod_detail::Scratch& scratch) {
+                       LodModels& models, uint32_t step, bool geometryFirst, LodCosts& costs,
+                       Link& link, Walk& walk, lod_detail::Scratch& scratch) {
   BatchSource src{s, batch, r, {}, kNone, {}};
   for (uint32_t i = 0; i < batch.size(); ++i) src.byKeep[r.toDecoder[batch[i].keep]] = i;
   LodTarget t;
@@ -115,11 +115,12 @@ void recordNeighbours(const RefineMesh& mesh, size_t from, LodsWritten& out) {
   out.neighbours.resize(mesh.tets.size());
   out.neighbourCount.resize(mesh.tets.size());
   for (size_t t = from; t < mesh.tets.size(); ++t)
-    out.neighbourCount[t] = uint8_t(knownFaceNeighbours(mesh, uint32_t(t), out.neighbours[t].data()));
+    out.neighbourCount[t] =
+        uint8_t(knownFaceNeighbours(mesh, uint32_t(t), out.neighbours[t].data()));
 }
 
 ChunkParts paperLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,
-                     Link& link) {
+                    Link& link) {
   std::unordered_map<uint32_t, uint32_t> byKeep;
   for (uint32_t i = 0; i < batch.size(); ++i) byKeep[r.toDecoder[batch[i].keep]] = i;
   const WalkCoding coding;  // fixed-length codes, the paper's candidate sets
@@ -181,8 +182,8 @@ LodsWritten writeLods(bool paper, bool geometryFirst, const EncodeState& s,
   for (size_t b = batches.size(), step = 1; b-- > 0; ++step) {
     const size_t tetsBefore = r.mesh.tets.size();
     ChunkParts parts = paper ? paperLod(s, batches[b], r, link)
-                             : modelledLod(s, batches[b], r, models, uint32_t(step),
-                                           geometryFirst, costs, link, walk, scratch);
+                             : modelledLod(s, batches[b], r, models, uint32_t(step), geometryFirst,
+                                           costs, link, walk, scratch);
     putChunk(out.chunks, format::kChunkLod, partsPayload(parts));
     out.parts.push_back(std::move(parts));
     out.splits += batches[b].size();
