@@ -121,8 +121,10 @@ bool Decoder::decodeCells(const uint8_t* s, uint32_t bytes, uint32_t from, bool 
 void Decoder::truncateCells(size_t tets) {
   for (auto& l : regionLabels_)
     if (l.size() > tets) l.resize(tets);
-  for (size_t f = 0; f < qcells_.size(); ++f)
-    if (qcells_[f].size() > tets * cellComponents_[f]) qcells_[f].resize(tets * cellComponents_[f]);
+  for (size_t f = 0; f < qcells_.size(); ++f) {
+    const uint64_t keep = uint64_t(tets) * cellComponents_[f];  // 64 bits: size_t may have 32
+    if (qcells_[f].size() > keep) qcells_[f].resize(size_t(keep));
+  }
 }
 
 const std::vector<int32_t>& Decoder::regionLabels(size_t i) const {
