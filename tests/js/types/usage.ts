@@ -12,6 +12,17 @@ function describe(level: Level, info: FieldInfo[]): string {
   return `${level.lod} ${level.vertexCount}/${level.tetCount} ${positions.length} ${tets.length} ${triangles.length} ${maxX - minX} ${fieldLengths.join(',')}`;
 }
 
+// Per-tet data: int32 labels per region set, float cell fields, named by the decoder.
+function materials(level: Level, decoder: Decoder): string {
+  const sets: string[] = decoder.regionSets;
+  const cellInfo: FieldInfo[] = decoder.cellFieldInfo;
+  const labels: Int32Array | undefined = level.regions[sets[0] ?? ''];
+  const cells = cellInfo.map((f) => `${f.name}:${level.cellFields[f.name]?.length ?? 0}`);
+  // @ts-expect-error labels are Int32Array, not Float32Array
+  const wrong: Float32Array = level.regions['x'] as Int32Array;
+  return `${labels?.length ?? 0} ${cells.join(',')} ${wrong.length}`;
+}
+
 async function incremental(chunks: Uint8Array[], wasm: ArrayBuffer): Promise<Level | null> {
   const decoder: Decoder = await createDecoder({ maxLod: 4, wasmBinary: wasm });
   let last: Level | null = null;
@@ -29,6 +40,7 @@ async function incremental(chunks: Uint8Array[], wasm: ArrayBuffer): Promise<Lev
   const facts: number[] = [decoder.totalLods, decoder.finalVertexCount, decoder.finalTetCount, decoder.streamBytes];
   const done: boolean = decoder.complete;
   if (done && facts.length === 4 && last) describe(decoder.current(), decoder.fieldInfo);
+  if (done && last) materials(decoder.current(), decoder);
   decoder.dispose();
   // @ts-expect-error: append takes bytes, not a string
   decoder.append('bytes');
@@ -56,7 +68,7 @@ function inWorker(url: string): () => void {
     (message: WorkerMessage) => {
       switch (message.type) {
         case 'header':
-          console.log(message.totalLods, message.finalVertexCount, message.finalTetCount, message.streamBytes, message.fields);
+          console.log(message.totalLods, message.finalVertexCount, message.finalTetCount, message.streamBytes, message.fields, message.regionSets, message.cellFields);
           break;
         case 'progress':
           console.log(message.bytesReceived / message.totalBytes, message.contentLength ?? 'no length');
