@@ -134,20 +134,9 @@ const std::vector<int32_t>& Decoder::regionLabels(size_t i) const {
 const std::vector<float>& Decoder::cellFieldValues(size_t i) {
   static const std::vector<float> empty;
   if (i >= qcells_.size() || i >= cellCache_.size()) return empty;
-  // Tets keep their values from level to level: only the new tets' are dequantized (and a
-  // rollback only truncates, see truncateCells).
-  std::vector<float>& out = cellCache_[i];
-  if (out.size() > qcells_[i].size()) out.resize(qcells_[i].size());
-  if (out.size() < qcells_[i].size()) {
-    const format::FieldInfo& f = header_.cellFields[i];
-    const size_t done = out.size();
-    out.resize(qcells_[i].size());
-    for (size_t j = done; j < out.size(); ++j) {
-      const unsigned c = unsigned(j % f.components);
-      out[j] = float(format::dequantize(qcells_[i][j], f.min[c], f.max[c], f.bits));
-    }
-  }
-  return out;
+  // Tets keep their values from level to level: only the new tets' are dequantized.
+  format::extendDequantized(cellCache_[i], qcells_[i], header_.cellFields[i]);
+  return cellCache_[i];
 }
 
 }  // namespace tetspray

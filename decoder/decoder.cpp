@@ -456,18 +456,8 @@ const std::vector<Tri>& Decoder::boundaryTriangles() {
 const std::vector<float>& Decoder::fieldValues(size_t i) {
   static const std::vector<float> empty;
   if (i >= qfields_.size() || i >= fieldCache_.size()) return empty;
-  std::vector<float>& out = fieldCache_[i];
-  if (out.size() > qfields_[i].size()) out.resize(qfields_[i].size());
-  if (out.size() < qfields_[i].size()) {
-    const format::FieldInfo& f = header_.fields[i];
-    const size_t done = out.size();
-    out.resize(qfields_[i].size());
-    for (size_t j = done; j < out.size(); ++j) {
-      const unsigned c = unsigned(j % f.components);
-      out[j] = float(format::dequantize(qfields_[i][j], f.min[c], f.max[c], f.bits));
-    }
-  }
-  return out;
+  format::extendDequantized(fieldCache_[i], qfields_[i], header_.fields[i]);
+  return fieldCache_[i];
 }
 
 TetMesh Decoder::toMesh() {

@@ -91,4 +91,18 @@ inline double dequantize(uint32_t q, double lo, double hi, unsigned bits) {
   return hi > lo ? lo + (hi - lo) * (double(q) / steps) : lo;
 }
 
+// A cache of dequantized values that only grows with the levels (vertices and tets keep their
+// values): cut to q's length when a rollback shortened q, then extended with the values of the
+// entries it does not hold yet. q holds f.components values per vertex or tet.
+inline void extendDequantized(std::vector<float>& out, const std::vector<uint16_t>& q,
+                              const FieldInfo& f) {
+  if (out.size() > q.size()) out.resize(q.size());
+  const size_t done = out.size();
+  out.resize(q.size());
+  for (size_t j = done; j < out.size(); ++j) {
+    const unsigned c = unsigned(j % f.components);
+    out[j] = float(dequantize(q[j], f.min[c], f.max[c], f.bits));
+  }
+}
+
 }  // namespace tetspray::format
