@@ -253,9 +253,12 @@ describe('worker protocol', { skip }, () => {
       // The second decode's messages start at its header (a 1 MiB first piece holds the header).
       const start = w.messages.findLastIndex((m) => m.type === 'header');
       checkDecode(w.messages.slice(start), g);
+      // Before it was replaced the first decode may have shown levels (its first level comes
+      // within the first per cent of the bytes), but it never finished or failed.
+      const early = ['header', 'progress', 'level', 'transferCheck'];
       assert.ok(
-        w.messages.slice(0, start).every((m) => m.type === 'header' || m.type === 'progress'),
-        'the first decode said no more than its start before it was replaced',
+        w.messages.slice(0, start).every((m) => early.includes(m.type)),
+        'the first decode said no more than its start and levels before it was replaced',
       );
       assert.equal(w.messages.filter((m) => m.type === 'done').length, 1);
     } finally {
