@@ -1,5 +1,8 @@
-// Default-mode chunks of stream version 2 (docs/FORMAT.md §4 – §7): the byte framing and the checks
-// around the stages that decoder/base_stage.h and decoder/lod_stage.h share with the encoder.
+// Default-mode chunks of stream versions 2 and 3 (docs/FORMAT.md §4 – §7): the payload layouts and
+// the checks around the stages that decoder/base_stage.h and decoder/lod_stage.h share with the
+// encoder. The two versions code the same symbols with the same models; version 3 packs a
+// payload's counts as varints and its connectivity, geometry and fields into one range-coded
+// section, where version 2 has u32 counts and a section for each.
 #include <algorithm>
 
 #include "decoder/decoder.h"
@@ -8,6 +11,18 @@
 #include "decoder/symbol_coder.h"
 
 namespace tetspray {
+
+// A default-mode BASE or LOD payload taken apart: its counts, its sections, its cell section.
+struct Payload {
+  uint32_t counts[3] = {0, 0, 0};
+  // Version 2: connectivity, geometry, fields. Version 3: section 0 holds all three.
+  const uint8_t* section[3] = {nullptr, nullptr, nullptr};
+  uint32_t sectionBytes[3] = {0, 0, 0};
+  const uint8_t* cells = nullptr;
+  uint32_t cellBytes = 0;
+  size_t fixed = 0;     // bytes of counts and section lengths
+  bool shared = false;  // version 3: one coder for connectivity, geometry and fields
+};
 
 namespace {
 
@@ -44,7 +59,87 @@ const char* lodFailureMessage(LodFailure f) {
   return "invalid split";
 }
 
+// The coders of a payload's connectivity, geometry and fields: one for each (version 2), or one
+// that all three share (version 3).
+struct SectionCoders {
+  DecodingCoder own[3];
+  DecodingCoder &conn, &geom, &fld;
+  explicit SectionCoders(const Payload& pl)
+      : own{{pl.section[0], pl.sectionBytes[0]},
+            {pl.section[1], pl.sectionBytes[1]},
+            {pl.section[2], pl.sectionBytes[2]}},
+        conn(own[0]),
+        geom(pl.shared ? own[0] : own[1]),
+        fld(pl.shared ? own[0] : own[2]) {}
+};
+
+// Version 2 (§4.1, §4.2 of version 2): `n` u32 counts, then the u32 lengths of three sections (and
+// of the cell section), then the sections, which must fill the payload exactly.
+const char* parseFixed(const uint8_t* p, uint32_t size, unsigned n, bool cells, Payload& out) {
+  out.fixed = 4 * (n + 3) + (cells ? format::kCellCountBytes : 0);
+  if (size < out.fixed) return "too short";
+  for (unsigned i = 0; i < n; ++i) out.counts[i] = le32(p + 4 * i);
+  uint64_t sum = out.fixed;
+  for (unsigned k = 0; k < 3; ++k) sum += out.sectionBytes[k] = le32(p + 4 * (n + k));
+  out.cellBytes = cells ? le32(p + 4 * (n + 3)) : 0;
+  if (sum + out.cellBytes != size) return "section sizes do not add up";
+  const uint8_t* at = p + out.fixed;
+  for (unsigned k = 0; k < 3; ++k) out.section[k] = at, at += out.sectionBytes[k];
+  out.cells = at;
+  return nullptr;
+}
+
+// Version 3 (§4.1, §4.2): `n` varint counts, with per-tet data the varint length of the shared
+// section, then the shared section (the rest of the payload without per-tet data) and the cell
+// section (the rest).
+const char* parseCompact(const uint8_t* p, uint32_t size, unsigned n, bool cells, Payload& out) {
+  size_t pos = 0;
+  for (unsigned i = 0; i < n; ++i)
+    if (!readVarint(p, size, pos, out.counts[i])) return "counts cut short or malformed";
+  uint32_t shared = 0;
+  if (cells && !readVarint(p, size, pos, shared)) return "section length cut short or malformed";
+  const uint32_t rest = uint32_t(size - pos);
+  if (!cells) shared = rest;
+  if (shared > rest) return "section sizes do not add up";
+  out.fixed = pos;
+  out.shared = true;
+  out.section[0] = p + pos;
+  out.sectionBytes[0] = shared;
+  out.cells = p + pos + shared;
+  out.cellBytes = rest - shared;
+  return nullptr;
+}
+
+// Version 3 attributes the shared section's bytes to connectivity, geometry and fields in
+// proportion to the bits each coded there (statistics only: no decision reads them).
+void attributeShared(uint32_t bytes, uint64_t conn, uint64_t geom, uint64_t fld, DecodeStats& st) {
+  const double total = double(conn) + double(geom) + double(fld);
+  auto share = [&](uint64_t part) {
+    return total > 0 ? uint64_t(double(bytes) * (double(part) / total) + 0.5) : 0;
+  };
+  const uint64_t f = std::min<uint64_t>(bytes, share(fld));
+  const uint64_t g = std::min<uint64_t>(bytes - f, share(geom));
+  st.connectivityBytes += bytes - f - g;  // the rest: marks and walks are never absent
+  st.geometryBytes += g;
+  st.fieldBytes += f;
+}
+
+uint64_t sum(const std::vector<uint64_t>& v) {
+  uint64_t s = 0;
+  for (uint64_t x : v) s += x;
+  return s;
+}
+
 }  // namespace
+
+bool Decoder::parsePayload(const uint8_t* p, uint32_t size, unsigned counts, bool base,
+                           Payload& out) {
+  const bool cells = header_.flags & format::kFlagCellData;
+  const char* e = header_.version >= 3 ? parseCompact(p, size, counts, cells, out)
+                                       : parseFixed(p, size, counts, cells, out);
+  if (!e) return true;
+  return fail(DecodeError::BadChunk, std::string(base ? "base" : "LOD") + " chunk " + e);
+}
 
 // The adaptive models and cost counters, sized once the header is known.
 void Decoder::prepareModels() {
@@ -64,22 +159,17 @@ void Decoder::prepareModels() {
 
 bool Decoder::decodeBaseV2(const uint8_t* p, uint32_t size) {
   const bool cells = header_.flags & format::kFlagCellData;
-  const size_t fixed = format::kBaseFixedBytes + (cells ? format::kCellCountBytes : 0);
-  if (size < fixed) return fail(DecodeError::BadChunk, "base chunk too short");
-  const uint32_t nv = le32(p), nt = le32(p + 4);
-  const uint32_t connBytes = le32(p + 8), geomBytes = le32(p + 12), fieldBytes = le32(p + 16);
-  const uint32_t cellBytes = cells ? le32(p + 20) : 0;
+  Payload pl;
+  if (!parsePayload(p, size, 2, true, pl)) return false;
+  const uint32_t nv = pl.counts[0], nt = pl.counts[1];
   if (nv < 4 || nt < 1 || nv > header_.vertices || nt > header_.tets)
     return fail(DecodeError::BadChunk, "base mesh counts out of range");
   if (nt > format::kMaxNewTetsPerChunkByte * size || nv > 4ull * nt)
     return fail(DecodeError::LimitExceeded, "a base chunk of " + std::to_string(size) +
                                                 " bytes cannot hold " + std::to_string(nt) +
                                                 " tets on " + std::to_string(nv) + " vertices");
-  if (uint64_t(connBytes) + geomBytes + fieldBytes + cellBytes + fixed != size)
-    return fail(DecodeError::BadChunk, "base chunk section sizes do not add up");
-  const uint8_t* s = p + fixed;
-  DecodingCoder conn(s, connBytes), geom(s + connBytes, geomBytes),
-      fld(s + connBytes + geomBytes, fieldBytes);
+  SectionCoders coders(pl);
+  DecodingCoder &conn = coders.conn, &geom = coders.geom, &fld = coders.fld;
   StreamSource src;
   const uint32_t grid[3] = {gridMax(0), gridMax(1), gridMax(2)};
   const BaseFailure f = codeBase(conn, geom, fld, baseModels_, stats_.baseCosts, nv, nt, mesh_.tets,
@@ -97,7 +187,7 @@ bool Decoder::decodeBaseV2(const uint8_t* p, uint32_t size) {
                                              : "base chunk section cut short");
   }
   if (!checkBase()) return false;
-  if (cells && !decodeCells(s + connBytes + geomBytes + fieldBytes, cellBytes, 0, true)) {
+  if (cells && !decodeCells(pl.cells, pl.cellBytes, 0, true)) {
     mesh_.tets.clear();
     mesh_.vertexTets.clear();
     qpos_.clear();
@@ -108,10 +198,8 @@ bool Decoder::decodeBaseV2(const uint8_t* p, uint32_t size) {
   stats_.baseTetBits = stats_.baseCosts.connectivity >> kCostShift;
   stats_.baseVertices = nv;
   stats_.baseTets = nt;
-  stats_.connectivityBytes += connBytes;
-  stats_.geometryBytes += geomBytes;
-  stats_.fieldBytes += fieldBytes;
-  stats_.framingBytes += fixed;
+  countSections(pl, stats_.baseCosts.connectivity, stats_.baseCosts.geometry,
+                sum(stats_.baseCosts.fields));
   levels_ = 1;
   invalidateCaches();
   return true;
@@ -119,28 +207,28 @@ bool Decoder::decodeBaseV2(const uint8_t* p, uint32_t size) {
 
 bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
   const bool cells = header_.flags & format::kFlagCellData;
-  const size_t fixed = format::kLodFixedBytes + (cells ? format::kCellCountBytes : 0);
-  if (size < fixed) return fail(DecodeError::BadChunk, "LOD chunk too short");
-  const uint32_t splits = le32(p), vAfter = le32(p + 4), tAfter = le32(p + 8);
-  const uint32_t connBytes = le32(p + 12), geomBytes = le32(p + 16), fieldBytes = le32(p + 20);
-  const uint32_t cellBytes = cells ? le32(p + 24) : 0;
+  Payload pl;
+  if (!parsePayload(p, size, header_.version >= 3 ? 2 : 3, false, pl)) return false;
   const uint32_t v0 = mesh_.vertexCount();
   const size_t t0 = mesh_.tets.size();
-  if (splits < 1 || splits > v0 || uint64_t(vAfter) != uint64_t(v0) + splits ||
-      vAfter > header_.vertices || tAfter > header_.tets || tAfter <= t0)
+  const uint32_t splits = pl.counts[0];
+  // Version 2 sends the counts after the step, version 3 what the step adds to the tets (the
+  // vertices it adds are the splits).
+  const uint64_t vAfter = pl.shared ? uint64_t(v0) + splits : pl.counts[1];
+  const uint64_t tAfter = pl.shared ? uint64_t(t0) + pl.counts[1] : pl.counts[2];
+  if (splits < 1 || splits > v0 || vAfter != uint64_t(v0) + splits || vAfter > header_.vertices ||
+      tAfter > header_.tets || tAfter <= t0)
     return fail(DecodeError::BadChunk, "LOD chunk counts out of range");
   if (tAfter - t0 > format::kMaxNewTetsPerChunkByte * size)
     return fail(DecodeError::LimitExceeded, "a LOD chunk of " + std::to_string(size) +
                                                 " bytes cannot add " + std::to_string(tAfter - t0) +
                                                 " tets");
-  if (uint64_t(connBytes) + geomBytes + fieldBytes + cellBytes + fixed != size)
-    return fail(DecodeError::BadChunk, "LOD chunk section sizes do not add up");
-  if (uint64_t(connBytes) * format::kMarksPerByte < v0)
+  if (uint64_t(pl.sectionBytes[0]) * format::kMarksPerByte < v0)
     return fail(DecodeError::BadChunk, "LOD chunk too short for its marking bits");
-  reserveBoundaryFaces(tAfter);
-  const uint8_t* s = p + fixed;
-  DecodingCoder conn(s, connBytes), geom(s + connBytes, geomBytes),
-      fld(s + connBytes + geomBytes, fieldBytes);
+  reserveBoundaryFaces(size_t(tAfter));
+  SectionCoders coders(pl);
+  DecodingCoder &conn = coders.conn, &geom = coders.geom, &fld = coders.fld;
+  const LodCosts before = stats_.lodCosts;
   LodTarget t;
   t.mesh = &mesh_;
   t.q = &qpos_;
@@ -162,8 +250,7 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
     return fail(e, std::string(lodFailureMessage(o.failure)) + " (vertex " +
                        std::to_string(o.vertex) + ")");
   }
-  if (!checkSplits(t0) || (cells && !decodeCells(s + connBytes + geomBytes + fieldBytes, cellBytes,
-                                                 uint32_t(t0), false))) {
+  if (!checkSplits(t0) || (cells && !decodeCells(pl.cells, pl.cellBytes, uint32_t(t0), false))) {
     rollback(v0, t0);
     return false;
   }
@@ -173,13 +260,25 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
   stats_.startBits = (c.open + c.start) >> kCostShift;
   stats_.loopBits = (c.step + c.stop) >> kCostShift;
   stats_.splits += splits;
-  stats_.connectivityBytes += connBytes;
-  stats_.geometryBytes += geomBytes;
-  stats_.fieldBytes += fieldBytes;
-  stats_.framingBytes += fixed;
+  countSections(pl,
+                (c.marks + c.open + c.start + c.step + c.stop) -
+                    (before.marks + before.open + before.start + before.step + before.stop),
+                c.geometry - before.geometry, sum(c.fields) - sum(before.fields));
   ++levels_;
   invalidateCaches();
   return true;
+}
+
+// The payload's bytes in the statistics; conn, geom and fld are the costs the chunk coded.
+void Decoder::countSections(const Payload& pl, uint64_t conn, uint64_t geom, uint64_t fld) {
+  if (pl.shared) {
+    attributeShared(pl.sectionBytes[0], conn, geom, fld, stats_);
+  } else {
+    stats_.connectivityBytes += pl.sectionBytes[0];
+    stats_.geometryBytes += pl.sectionBytes[1];
+    stats_.fieldBytes += pl.sectionBytes[2];
+  }
+  stats_.framingBytes += pl.fixed;
 }
 
 }  // namespace tetspray

@@ -129,16 +129,17 @@ bool Decoder::parseHeader() {
       return fail(DecodeError::BadMagic, "not a tetspray stream (bad magic)");
   if (avail < 8) return false;
   const uint16_t version = le16(p + 4);
-  if (version != format::kVersion)
+  if (version < format::kOldestVersion || version > format::kVersion)
     return fail(
         DecodeError::UnsupportedVersion,
         "stream format version " + std::to_string(version) +
-            " is not supported by this decoder (it reads version " +
-            std::to_string(format::kVersion) +
-            (version < format::kVersion ? "; encode the mesh again with this tetspray)" : ")"));
+            " is not supported by this decoder (it reads versions " +
+            std::to_string(format::kOldestVersion) + " to " + std::to_string(format::kVersion) +
+            (version < format::kOldestVersion ? "; encode the mesh again with this tetspray)"
+                                              : ")"));
   if (avail < 12) return false;
   const uint32_t headerBytes = le32(p + 8);
-  if (headerBytes < format::kFixedHeaderBytes || headerBytes > 65536)
+  if (headerBytes < format::fixedHeaderBytes(version) || headerBytes > 65536)
     return fail(DecodeError::BadHeader,
                 "header length " + std::to_string(headerBytes) + " out of range");
   if (avail >= 20 && headerBytes > le64(p + 12))
@@ -157,8 +158,13 @@ bool Decoder::parseHeader() {
   h.coordBits = p[32];
   const uint8_t fieldCount = p[33];
   for (int k = 0; k < 3; ++k) {
-    h.bboxMin[k] = leDouble(p + 36 + 8 * k);
-    h.bboxMax[k] = leDouble(p + 60 + 8 * k);
+    if (version >= 3) {
+      h.bboxMin[k] = double(leFloat(p + 36 + 4 * k));
+      h.bboxMax[k] = double(leFloat(p + 48 + 4 * k));
+    } else {
+      h.bboxMin[k] = leDouble(p + 36 + 8 * k);
+      h.bboxMax[k] = leDouble(p + 60 + 8 * k);
+    }
   }
   if (h.flags & ~(format::kFlagPaperCodes | format::kFlagPermutation | format::kFlagGeometryFirst |
                   format::kFlagCellData))
@@ -189,7 +195,7 @@ bool Decoder::parseHeader() {
         !(h.bboxMin[k] <= h.bboxMax[k]) || !std::isfinite(h.bboxMax[k] - h.bboxMin[k]))
       return fail(DecodeError::BadHeader, "bad bounding box");
 
-  size_t off = format::kFixedHeaderBytes;
+  size_t off = format::fixedHeaderBytes(version);
   for (unsigned i = 0; i < fieldCount; ++i) {
     if (off + 1 > headerBytes) return fail(DecodeError::BadHeader, "field descriptions cut short");
     const size_t nameLen = p[off++];

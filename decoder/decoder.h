@@ -52,6 +52,8 @@ struct DecodeStats {
   CellCosts cellCosts;  // per region set (its label table included) and per cell field
 };
 
+struct Payload;  // a default-mode payload taken apart (decoder/decode_v2.cpp)
+
 class Decoder {
  public:
   // stopAfterLevel: decode levels 0..stopAfterLevel only and ignore the rest of the stream.
@@ -108,8 +110,10 @@ class Decoder {
   bool decodeChunkBody(uint8_t type, const uint8_t* p, uint32_t size);
   bool decodeBasePaper(const uint8_t* p, uint32_t size);  // decoder/decode_paper.cpp
   bool decodeLodPaper(const uint8_t* p, uint32_t size);
-  bool decodeBaseV2(const uint8_t* p, uint32_t size);  // decoder/decode_v2.cpp
+  bool decodeBaseV2(const uint8_t* p, uint32_t size);  // decoder/decode_v2.cpp (versions 2, 3)
   bool decodeLodV2(const uint8_t* p, uint32_t size);
+  bool parsePayload(const uint8_t* p, uint32_t size, unsigned counts, bool base, Payload& out);
+  void countSections(const Payload& pl, uint64_t conn, uint64_t geom, uint64_t fld);
   void prepareModels();
   bool decodePermutation(const uint8_t* p, uint32_t size);
   // decoder/decode_cells.cpp

@@ -1,8 +1,16 @@
-// The .spray stream format, version 2 (docs/FORMAT.md is the full description).
+// The .spray stream format, version 3, and the version 2 it grew from (docs/FORMAT.md is the full
+// description).
 //
 // Little-endian throughout. A fixed header (magic, version, counts, bounding box, quantization,
 // field descriptions), then chunks, each [u32 payload bytes][u8 type][payload]: one BASE chunk
 // (LOD 0), one LOD chunk per level of detail, and an optional PERMUTATION chunk last.
+//
+// Versions 2 and 3 code the same symbols with the same models; they differ only in how a
+// default-mode BASE or LOD payload is laid out. Version 2 gives every payload fixed u32 counts and
+// three (four with per-tet data) range-coded sections, about 45 bytes a level before any content;
+// version 3 gives varint counts and one range-coded section (two with per-tet data), about 10. A
+// deep simplification makes dozens of levels, some of a few splits, so that overhead was up to a
+// third of a small mesh's stream.
 #pragma once
 
 #include <cstdint>
@@ -12,7 +20,10 @@
 namespace tetspray::format {
 
 constexpr uint8_t kMagic[4] = {'T', 'S', 'P', 'R'};
-constexpr uint16_t kVersion = 2;
+constexpr uint16_t kVersion = 3;        // what the encoder writes
+constexpr uint16_t kOldestVersion = 2;  // the oldest the decoder reads
+// Version 3's default-mode payload counts: LEB128 varints, at most 5 bytes, minimal (§4).
+constexpr size_t kMaxVarintBytes = 5;
 
 // Header flags.
 constexpr uint16_t kFlagPaperCodes = 1;     // fixed-length codes and plain positions (--mode paper)
@@ -26,11 +37,18 @@ constexpr uint8_t kChunkBase = 1;
 constexpr uint8_t kChunkLod = 2;
 constexpr uint8_t kChunkPermutation = 3;
 
-constexpr size_t kFixedHeaderBytes = 84;  // up to the field descriptions
-constexpr size_t kChunkPrefixBytes = 5;   // u32 length + u8 type
-constexpr size_t kLodFixedBytes = 24;     // six u32 counts at the start of a LOD payload
-constexpr size_t kBaseFixedBytes = 20;    // five u32 counts at the start of a BASE payload
-constexpr size_t kCellCountBytes = 4;     // with kFlagCellData: the u32 length of the cell section
+// The header up to the field descriptions: version 3 stores the bounding box as f32 (the encoder
+// puts the grid's corners on float values), version 2 as f64.
+constexpr size_t kFixedHeaderBytes = 60;
+constexpr size_t kFixedHeaderBytesV2 = 84;
+inline size_t fixedHeaderBytes(uint16_t version) {
+  return version >= 3 ? kFixedHeaderBytes : kFixedHeaderBytesV2;
+}
+constexpr size_t kChunkPrefixBytes = 5;  // u32 length + u8 type
+// Version 2 payloads and paper-mode payloads of either version:
+constexpr size_t kLodFixedBytes = 24;   // six u32 counts at the start of a LOD payload
+constexpr size_t kBaseFixedBytes = 20;  // five u32 counts at the start of a BASE payload
+constexpr size_t kCellCountBytes = 4;   // with kFlagCellData: the u32 length of the cell section
 // With kFlagCellData: at most this many region sets and cell fields (each), so that the per-tet
 // state a hostile stream can make the decoder keep stays a small multiple of its tets.
 constexpr unsigned kMaxRegionSets = 8, kMaxCellFields = 8;

@@ -27,6 +27,26 @@ inline float leFloat(const uint8_t* p) {
   std::memcpy(&f, &u, 4);
   return f;
 }
+// An unsigned LEB128 varint (7 bits a byte, least significant first, the top bit set on every
+// byte but the last) of a value < 2^32 at p[pos], at most 5 bytes and minimal: a last byte of 0
+// after others is refused, so that every value has one encoding. Advances pos; false (pos
+// unchanged) if it runs past `size`, is longer than 5 bytes, is not minimal or exceeds 2^32 - 1.
+inline bool readVarint(const uint8_t* p, size_t size, size_t& pos, uint32_t& out) {
+  uint64_t v = 0;
+  for (size_t i = 0; i < 5; ++i) {
+    if (pos + i >= size) return false;
+    const uint8_t b = p[pos + i];
+    v |= uint64_t(b & 0x7F) << (7 * i);
+    if (!(b & 0x80)) {
+      if ((b == 0 && i > 0) || v > 0xFFFFFFFFu) return false;
+      pos += i + 1;
+      out = uint32_t(v);
+      return true;
+    }
+  }
+  return false;
+}
+
 inline uint64_t bytesForBits(uint64_t bits) {
   return (bits + 7) / 8;
 }

@@ -56,6 +56,16 @@ inline void putU64(std::string& s, uint64_t v) {
 }
 void putF32(std::string& s, float v);
 void putF64(std::string& s, double v);
+// An unsigned LEB128 varint, minimal (decoder/stream_bytes.h readVarint is the other direction).
+inline void putVarint(std::string& s, uint32_t v) {
+  for (; v >= 0x80; v >>= 7) s.push_back(char(0x80 | (v & 0x7F)));
+  s.push_back(char(v));
+}
+inline size_t varintBytes(uint32_t v) {
+  size_t n = 1;
+  for (; v >= 0x80; v >>= 7) ++n;
+  return n;
+}
 inline void putBytes(std::string& s, const std::vector<uint8_t>& b) {
   s.append(b.begin(), b.end());
 }

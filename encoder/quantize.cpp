@@ -74,6 +74,22 @@ bool improve(Grid& g, uint32_t v, uint32_t target, const G& nearest, int32_t qma
   return true;
 }
 
+// The stream stores the grid's corners as f32 (docs/FORMAT.md §3): each moves outwards to the
+// nearest float, so that the grid still holds every input position (a relative move of 2^-24,
+// far below a 2^-16 grid step). A flat axis stays flat. checkInput refused coordinates no float
+// can hold.
+void floatCorners(double& lo, double& hi) {
+  if (!(hi > lo)) {
+    lo = hi = double(float(lo));
+    return;
+  }
+  float l = float(lo), h = float(hi);
+  if (double(l) > lo) l = std::nextafter(l, -INFINITY);
+  if (double(h) < hi) h = std::nextafter(h, INFINITY);
+  lo = l;
+  hi = h;
+}
+
 // One try on a grid whose corners lie `margin` steps outside the bounding box (0: on it). False,
 // with `failed` set to a bad tet, if some tet stays flat or inverted.
 bool attempt(const TetMesh& mesh, unsigned bits, int margin, Quantization& out, uint32_t& failed) {
@@ -93,6 +109,7 @@ bool attempt(const TetMesh& mesh, unsigned bits, int margin, Quantization& out, 
     out.lo[k] -= pad;
     out.hi[k] += pad;
   }
+  for (int k = 0; k < 3; ++k) floatCorners(out.lo[k], out.hi[k]);
   out.margin = margin;
   Grid g{mesh, vertexTets(mesh), out.q, {}};
   out.q.resize(mesh.vertexCount());

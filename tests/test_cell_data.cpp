@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "decoder/decoder.h"
+#include "decoder/stream_bytes.h"
 #include "decoder/tetspray.h"
 #include "encoder/encode.h"
 #include "encoder/stream_info.h"
@@ -143,11 +144,47 @@ std::string roundTrip(const TetMesh& m, EncodeOptions opt = {}) {
   return s;
 }
 
-uint32_t cellSectionOffsetOfBase(const std::string& s) {
-  const Framing f = parseFraming(s);
-  const ChunkInfo& base = f.chunks.at(0);
-  const size_t p = base.payloadOffset();
-  return uint32_t(p + 24 + getU32(s, p + 8) + getU32(s, p + 12) + getU32(s, p + 16));
+// Where a version 3 payload with per-tet data keeps its parts (docs/FORMAT.md §4): the varint
+// counts, the varint length of the shared section, the shared section, the cell section (the rest).
+struct CellLayout {
+  size_t lengthAt = 0, lengthBytes = 0;  // the shared section's length varint
+  uint32_t shared = 0;
+  size_t cellsAt = 0;
+  uint32_t cells = 0;
+};
+
+CellLayout cellLayout(const std::string& s, const ChunkInfo& c) {
+  const uint8_t* p = reinterpret_cast<const uint8_t*>(s.data());
+  size_t pos = c.payloadOffset();
+  uint32_t v = 0;
+  for (int k = 0; k < 2; ++k)
+    if (!readVarint(p, c.end(), pos, v)) throw std::runtime_error("bad varint count");
+  CellLayout l;
+  l.lengthAt = pos;
+  if (!readVarint(p, c.end(), pos, l.shared)) throw std::runtime_error("bad varint length");
+  l.lengthBytes = pos - l.lengthAt;
+  l.cellsAt = pos + l.shared;
+  l.cells = uint32_t(c.end() - l.cellsAt);
+  return l;
+}
+
+// The stream with bytes [at, at + n) of chunk c replaced by `with`, its lengths made to add up
+// again (the chunk's and the header's) and its header check resealed.
+std::string splice(const std::string& s, const ChunkInfo& c, size_t at, size_t n,
+                   const std::string& with) {
+  std::string out = s;
+  out.replace(at, n, with);
+  putU32At(out, c.offset, uint32_t(c.payload - n + with.size()));
+  putU64At(out, 12, out.size());
+  resealHeader(out);
+  return out;
+}
+
+std::string varint(uint32_t v) {
+  std::string out;
+  for (; v >= 0x80; v >>= 7) out.push_back(char(0x80 | (v & 0x7F)));
+  out.push_back(char(v));
+  return out;
 }
 
 }  // namespace
@@ -287,32 +324,23 @@ TEST(CellData, HostileCellSections) {
   };
   // Flipped bytes inside every chunk's cell section.
   for (const ChunkInfo& c : f.chunks) {
-    const size_t p = c.payloadOffset();
-    const bool base = c.type == format::kChunkBase;
-    const size_t fixed = base ? 24 : 28;
-    const size_t sections =
-        getU32(s, p + fixed - 16) + getU32(s, p + fixed - 12) + getU32(s, p + fixed - 8);
-    const uint32_t cells = getU32(s, p + fixed - 4);
-    if (cells == 0) continue;
+    if (c.type == format::kChunkPermutation) continue;
+    const CellLayout l = cellLayout(s, c);
+    if (l.cells == 0) continue;
     for (int trial = 0; trial < 4; ++trial) {
       std::string bad = s;
-      bad[p + fixed + sections + rng() % cells] ^= char(1 + rng() % 255);
+      bad[l.cellsAt + rng() % l.cells] ^= char(1 + rng() % 255);
       check(bad);
     }
-    std::string shorter = s;  // a cell length that no longer adds up
-    putU32At(shorter, p + fixed - 4, cells - 1);
-    EXPECT_EQ(check(shorter), DecodeStatus::Error);
+    // A shared section longer than the payload.
+    const std::string longer =
+        splice(s, c, l.lengthAt, l.lengthBytes, varint(l.shared + l.cells + 1));
+    EXPECT_EQ(check(longer), DecodeStatus::Error);
   }
   // The base's cell section emptied: its label table is cut short.
-  std::string empty = s;
-  const size_t p = f.chunks[0].payloadOffset();
-  const uint32_t cells = getU32(s, p + 20);
-  const size_t at = cellSectionOffsetOfBase(s);
-  empty.erase(at, cells);
-  putU32At(empty, p + 20, 0);
-  putU32At(empty, f.chunks[0].offset, f.chunks[0].payload - cells);
-  putU64At(empty, 12, empty.size());
-  resealHeader(empty);
+  const CellLayout base = cellLayout(s, f.chunks[0]);
+  ASSERT_GT(base.cells, 0u);
+  std::string empty = splice(s, f.chunks[0], base.cellsAt, base.cells, "");
   Decoder d;
   EXPECT_EQ(appendAll(d, empty), DecodeStatus::Error);
   EXPECT_EQ(d.levelCount(), 0u);

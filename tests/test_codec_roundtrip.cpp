@@ -206,9 +206,20 @@ void checkFinal(const std::string& stream, const TetMesh& input, const EncodeOpt
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(h.bboxMin[k], qz.lo[k]);
     EXPECT_EQ(h.bboxMax[k], qz.hi[k]);
+    // The stream stores the corners as f32 (version 3): floats, outside the box or on it.
+    EXPECT_EQ(double(float(h.bboxMin[k])), h.bboxMin[k]);
+    EXPECT_EQ(double(float(h.bboxMax[k])), h.bboxMax[k]);
     if (qz.margin == 0) {
-      EXPECT_EQ(h.bboxMin[k], lo[k]);
-      EXPECT_EQ(h.bboxMax[k], hi[k]);
+      // The box's corners moved outwards to the nearest float: the next float inwards would
+      // cut off input positions.
+      EXPECT_LE(h.bboxMin[k], lo[k]);
+      EXPECT_GE(h.bboxMax[k], hi[k]);
+      if (h.bboxMin[k] < lo[k]) {
+        EXPECT_GT(double(std::nextafter(float(h.bboxMin[k]), INFINITY)), lo[k]);
+      }
+      if (h.bboxMax[k] > hi[k]) {
+        EXPECT_LT(double(std::nextafter(float(h.bboxMax[k]), -INFINITY)), hi[k]);
+      }
     } else {
       EXPECT_LT(h.bboxMin[k], lo[k]);
       EXPECT_GT(h.bboxMax[k], hi[k]);
@@ -427,8 +438,8 @@ void expectWithinTolerance(double measured, double pinned, const char* what) {
 
 // The paper's random case (Table 1): 10,000 random points, simplified to 928 vertices. Paper mode
 // lands within 15% of the paper's 5.78 refinement bits per tet, default mode (stream version 2:
-// context-modelled arithmetic coding, geometry-first walks) far below it; both reach the requested base and stay within 2 % of the figures
-// measured above.
+// context-modelled arithmetic coding, geometry-first walks) far below it; both reach the requested
+// base and stay within 2 % of the figures measured above.
 TEST(CodecRoundTrip, Delaunay10000Figures) {
   TempDir dir;
   const TetMesh m = delaunay(dir, 10000, 1);

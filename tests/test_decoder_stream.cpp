@@ -19,6 +19,7 @@
 #include "decoder/decoder.h"
 #include "decoder/format.h"
 #include "decoder/mesh.h"
+#include "decoder/stream_bytes.h"
 #include "decoder/tetspray.h"
 #include "encoder/encode.h"
 #include "tests/codec_test_util.h"
@@ -130,6 +131,7 @@ enum class Region {
   Connectivity,
   Geometry,
   Fields,
+  Shared,  // version 3, default mode: connectivity, geometry and fields in one range-coded section
   Permutation,
 };
 const char* regionName(Region r) {
@@ -156,6 +158,8 @@ const char* regionName(Region r) {
       return "geometry";
     case Region::Fields:
       return "fields";
+    case Region::Shared:
+      return "shared section";
     case Region::Permutation:
       return "permutation";
   }
@@ -184,6 +188,18 @@ std::vector<Region> regions(const TestStream& t) {
     size_t p = c.payloadOffset();
     if (c.type == format::kChunkPermutation) {
       for (size_t i = p; i < c.end(); ++i) r[i] = Region::Permutation;
+      continue;
+    }
+    if (!(uint8_t(s[6]) & format::kFlagPaperCodes)) {
+      // Version 3's compact payload: two varint counts, then the shared section (these streams
+      // carry no per-tet data, so no section length).
+      size_t at = p;
+      uint32_t count = 0;
+      for (int k = 0; k < 2; ++k)
+        if (!readVarint(reinterpret_cast<const uint8_t*>(s.data()), c.end(), at, count))
+          throw std::runtime_error("malformed varint count at " + std::to_string(at));
+      for (size_t i = p; i < at; ++i) r[i] = Region::ChunkCounts;
+      for (size_t i = at; i < c.end(); ++i) r[i] = Region::Shared;
       continue;
     }
     const size_t fixed = c.type == format::kChunkBase ? 20 : format::kLodFixedBytes;
@@ -354,7 +370,9 @@ void checkFlip(const TestStream& t, const std::vector<Region>& reg, size_t bit, 
       ADD_FAILURE() << what << ": a non-zero reserved field was accepted";
       break;
     case Region::Connectivity:
-      // A different walk may be accepted (or a padding bit), but only if it gives a valid mesh.
+    case Region::Shared:
+      // A different walk may be accepted (or a padding bit), or other positions and field values,
+      // but only if they give a valid mesh.
       tallyIfInvalid(o.last, r, what, tally);
       break;
     case Region::Permutation:
@@ -602,7 +620,7 @@ TEST(DecoderHostile, WrongMagic) {
 
 TEST(DecoderHostile, UnsupportedVersions) {
   const TestStream& t = defaultStream();
-  for (uint16_t v : {uint16_t(0), uint16_t(1), uint16_t(3), uint16_t(0x0100), uint16_t(0xFFFF)}) {
+  for (uint16_t v : {uint16_t(0), uint16_t(1), uint16_t(4), uint16_t(0x0100), uint16_t(0xFFFF)}) {
     std::string bad = t.bytes;
     putU16At(bad, 4, v);
     Decoder d;
@@ -952,11 +970,11 @@ TEST(DecoderCApi, BadStreams) {
   }
   {
     std::string bad = t.bytes;
-    putU16At(bad, 4, 3);
+    putU16At(bad, 4, 4);
     tetspray_decoder* d = tetspray_decoder_create(UINT32_MAX);
     EXPECT_EQ(tetspray_decoder_append(d, bytesOf(bad), bad.size()), TETSPRAY_ERROR);
     EXPECT_EQ(tetspray_decoder_error(d), TETSPRAY_E_UNSUPPORTED_VERSION);
-    EXPECT_NE(std::string(tetspray_decoder_error_message(d)).find("version 3"), std::string::npos);
+    EXPECT_NE(std::string(tetspray_decoder_error_message(d)).find("version 4"), std::string::npos);
     tetspray_decoder_destroy(d);
   }
   {

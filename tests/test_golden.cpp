@@ -1,10 +1,10 @@
-// The golden streams of format version 2: tests/golden/v2_small.spray (default mode),
-// v2_small_paper.spray (paper mode) and v2_cells.spray (default mode with per-tet data), checked
+// The golden streams of format versions 2 and 3: tests/golden/vN_small.spray (default mode),
+// vN_small_paper.spray (paper mode) and vN_cells.spray (default mode with per-tet data), checked
 // in and never regenerated (tests/golden/README.md says how they were made). Every later decoder
-// that reads version 2 must decode them to exactly the figures and hashes of the .json beside
-// each, so a change that breaks version 2 streams fails here, not in the field. The version 1
+// that reads version N must decode them to exactly the figures and hashes of the .json beside
+// each, so a change that breaks existing streams fails here, not in the field. The version 1
 // golden stream stays too: this decoder must refuse it with a message that says why, and a copy
-// claiming version 3 must be refused as well.
+// claiming version 4 must be refused as well.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -37,7 +37,7 @@ Golden load(const std::string& stem) {
   return g;
 }
 
-class GoldenV2 : public ::testing::TestWithParam<const char*> {
+class GoldenStream : public ::testing::TestWithParam<const char*> {
  protected:
   Golden load() const { return ::load(GetParam()); }
 };
@@ -91,17 +91,23 @@ void expectRecordedCells(Decoder& d, const Json& e) {
 
 }  // namespace
 
-TEST_P(GoldenV2, FileIsSmallAndVersion2) {
+// The version a golden stream's name gives (vN_...).
+static uint64_t versionOfName(const std::string& stem) {
+  return uint64_t(stem.at(1) - '0');
+}
+
+TEST_P(GoldenStream, FileIsSmallAndOfItsVersion) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty()) << "missing " << kGoldenDir << GetParam() << ".spray";
   EXPECT_LT(g.stream.size(), 8192u);
   EXPECT_EQ(g.stream.size(), jsonU64(g.expect, "total_bytes"));
   EXPECT_EQ(g.stream.substr(0, 4), "TSPR");
-  EXPECT_EQ(uint8_t(g.stream[4]) | (uint8_t(g.stream[5]) << 8), 2);
-  EXPECT_EQ(jsonU64(g.expect, "format_version"), 2u);
+  const uint64_t version = versionOfName(GetParam());
+  EXPECT_EQ(uint64_t(uint8_t(g.stream[4]) | (uint8_t(g.stream[5]) << 8)), version);
+  EXPECT_EQ(jsonU64(g.expect, "format_version"), version);
 }
 
-TEST_P(GoldenV2, DecodesToTheRecordedMesh) {
+TEST_P(GoldenStream, DecodesToTheRecordedMesh) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty());
   const Json& e = g.expect;
@@ -109,7 +115,7 @@ TEST_P(GoldenV2, DecodesToTheRecordedMesh) {
   Decoder d;
   ASSERT_EQ(appendAll(d, g.stream), DecodeStatus::Complete) << d.errorMessage();
   const format::Header& h = d.header();
-  EXPECT_EQ(h.version, 2);
+  EXPECT_EQ(h.version, versionOfName(GetParam()));
   EXPECT_EQ((h.flags & format::kFlagPaperCodes) != 0, e["mode"].str == "paper");
   EXPECT_EQ((h.flags & format::kFlagGeometryFirst) != 0, e["walk_order"].str == "geometry-first");
   EXPECT_EQ((h.flags & format::kFlagPermutation) != 0, e["keep_order"].b);
@@ -148,7 +154,7 @@ TEST_P(GoldenV2, DecodesToTheRecordedMesh) {
   expectRecordedCells(d, e);
 }
 
-TEST_P(GoldenV2, EveryLevelAsRecorded) {
+TEST_P(GoldenStream, EveryLevelAsRecorded) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty());
   DecodeStatus st;
@@ -177,7 +183,7 @@ TEST_P(GoldenV2, EveryLevelAsRecorded) {
   EXPECT_EQ(levels.front().tets.size(), jsonU64(g.expect, "base_tets"));
 }
 
-TEST_P(GoldenV2, StreamFigures) {
+TEST_P(GoldenStream, StreamFigures) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty());
   const StreamFigures f = analyzeStream(g.stream);
@@ -198,7 +204,7 @@ TEST_P(GoldenV2, StreamFigures) {
 }
 
 // Pieces of any size give the same result as the whole file.
-TEST_P(GoldenV2, DecodesByteByByte) {
+TEST_P(GoldenStream, DecodesByteByByte) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty());
   Decoder whole, bytes;
@@ -210,25 +216,26 @@ TEST_P(GoldenV2, DecodesByteByByte) {
   EXPECT_EQ(whole.permutation(), bytes.permutation());
 }
 
-// A version 3 stream (here: the golden file with its version field changed) is refused with a
+// A version 4 stream (here: the golden file with its version field changed) is refused with a
 // message naming the version, before anything else is read.
-TEST_P(GoldenV2, Version3IsRefused) {
+TEST_P(GoldenStream, Version4IsRefused) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty());
   std::string v3 = g.stream;
-  putU16At(v3, 4, 3);
+  putU16At(v3, 4, 4);
   Decoder d;
   EXPECT_EQ(appendAll(d, v3), DecodeStatus::Error);
   EXPECT_EQ(d.error(), DecodeError::UnsupportedVersion);
-  EXPECT_NE(d.errorMessage().find("version 3"), std::string::npos) << d.errorMessage();
+  EXPECT_NE(d.errorMessage().find("version 4"), std::string::npos) << d.errorMessage();
   EXPECT_NE(d.errorMessage().find("not supported"), std::string::npos) << d.errorMessage();
   EXPECT_EQ(d.levelCount(), 0u);
   EXPECT_FALSE(d.hasHeader());
   EXPECT_THROW(analyzeStream(v3), std::runtime_error);
 }
 
-INSTANTIATE_TEST_SUITE_P(Streams, GoldenV2,
-                         ::testing::Values("v2_small", "v2_small_paper", "v2_cells"));
+INSTANTIATE_TEST_SUITE_P(Streams, GoldenStream,
+                         ::testing::Values("v2_small", "v2_small_paper", "v2_cells", "v3_small",
+                                           "v3_small_paper", "v3_cells"));
 
 // The version 1 golden stream is refused as soon as its version arrives, with a message that says
 // which version this decoder reads and what to do.
@@ -239,9 +246,10 @@ TEST(GoldenV1, IsRefusedWithAClearMessage) {
   Decoder d;
   EXPECT_EQ(d.append(bytesOf(g.stream), 8), DecodeStatus::Error);
   EXPECT_EQ(d.error(), DecodeError::UnsupportedVersion);
-  EXPECT_NE(d.errorMessage().find("stream format version 1 is not supported by this decoder (it "
-                                  "reads version 2; encode the mesh again with this tetspray)"),
-            std::string::npos)
+  EXPECT_NE(
+      d.errorMessage().find("stream format version 1 is not supported by this decoder (it "
+                            "reads versions 2 to 3; encode the mesh again with this tetspray)"),
+      std::string::npos)
       << d.errorMessage();
   EXPECT_EQ(d.levelCount(), 0u);
   EXPECT_THROW(analyzeStream(g.stream), std::runtime_error);

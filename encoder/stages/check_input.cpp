@@ -1,4 +1,5 @@
 // Stage 1: refuse what no stream can hold, naming the problem, before any work is done.
+#include <cmath>
 #include <initializer_list>
 #include <stdexcept>
 
@@ -38,6 +39,13 @@ void checkInput(const TetMesh& mesh, const EncodeOptions& opt) {
     throw std::runtime_error("the mesh has no tets to encode");
   if (mesh.vertexCount() >= (1u << 31) || mesh.tets.size() >= (1u << 31))
     throw std::runtime_error("the mesh is too large for a tetspray stream (2^31 vertices or tets)");
+  // The stream keeps the bounding box as 32-bit floats (docs/FORMAT.md §3).
+  for (size_t v = 0; v < mesh.vertexCount(); ++v)
+    for (int k = 0; k < 3; ++k)
+      if (std::fabs(mesh.positions[v][k]) > 1e38)
+        throw std::runtime_error("vertex " + std::to_string(v) +
+                                 " (0-based): coordinates beyond 1e38 in magnitude cannot be "
+                                 "stored (the stream's bounding box is 32-bit floats)");
   const ValidationReport vr = validate(mesh, 1);
   for (Problem p :
        {Problem::IndexOutOfRange, Problem::RepeatedVertex, Problem::NegativeOrientation,

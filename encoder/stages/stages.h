@@ -26,10 +26,13 @@
 
 namespace tetspray::stages {
 
-// A BASE or LOD payload before it is put together: its counts and its sections.
+// A BASE or LOD payload before it is put together: its counts and its sections. Compact (default
+// mode, docs/FORMAT.md §4): varint counts, the varint lengths of all sections but the last, then
+// the sections; otherwise (paper mode) u32 counts and the u32 lengths of all sections.
 struct ChunkParts {
   std::vector<uint32_t> counts;
   std::vector<std::vector<uint8_t>> sections;
+  bool compact = false;
 };
 
 struct EncodeState {

@@ -59,7 +59,7 @@ std::string paperBase(EncodeState& s) {
 std::string modelledBase(EncodeState& s) {
   const uint32_t bv = uint32_t(s.toInput.size());
   canonicalBaseTets(s.base.tets);
-  EncodingCoder conn, geom, fld;
+  EncodingCoder coder;  // connectivity, geometry and fields in one section (§4.1)
   BaseModels models;
   size_t components = 0;
   for (uint8_t c : s.fieldComponents) components += c;
@@ -71,19 +71,18 @@ std::string modelledBase(EncodeState& s) {
   for (int k = 0; k < 3; ++k)
     grid[k] = s.header.bboxMax[k] > s.header.bboxMin[k] ? (1u << s.header.coordBits) - 1 : 0;
   const BaseFailure f =
-      codeBase(conn, geom, fld, models, costs, bv, uint32_t(s.base.tets.size()), s.base.tets,
+      codeBase(coder, coder, coder, models, costs, bv, uint32_t(s.base.tets.size()), s.base.tets,
                s.baseQ, s.baseFields, s.fieldComponents, s.fieldMax, grid, src);
   if (f != BaseFailure::None) throw std::logic_error("tetspray encoder: the base mesh is invalid");
   // A base of very regular tets may code in less than a byte per kMaxNewTetsPerChunkByte tets,
-  // the decoder's bound: pad its connectivity with zero bytes, which the decoder never reads.
-  std::vector<uint8_t> connBytes = conn.finish();
-  const std::vector<uint8_t>& geomBytes = geom.finish();
-  const std::vector<uint8_t>& fieldBytes = fld.finish();
+  // the decoder's bound: pad the section with zero bytes, which the decoder never reads.
+  std::vector<uint8_t> bytes = coder.finish();
+  const uint32_t tets = uint32_t(s.base.tets.size());
   const size_t payload =
-      (s.base.tets.size() + format::kMaxNewTetsPerChunkByte - 1) / format::kMaxNewTetsPerChunkByte;
-  const size_t other = format::kBaseFixedBytes + geomBytes.size() + fieldBytes.size();
-  if (payload > other + connBytes.size()) connBytes.resize(payload - other, 0);
-  s.baseParts = {{bv, uint32_t(s.base.tets.size())}, {connBytes, geomBytes, fieldBytes}};
+      (tets + format::kMaxNewTetsPerChunkByte - 1) / format::kMaxNewTetsPerChunkByte;
+  const size_t other = varintBytes(bv) + varintBytes(tets);
+  if (payload > other + bytes.size()) bytes.resize(payload - other, 0);
+  s.baseParts = {{bv, tets}, {bytes}, true};
   return partsPayload(s.baseParts);
 }
 

@@ -22,6 +22,14 @@ std::string sectionsPayload(const std::vector<uint32_t>& counts,
 }
 
 std::string partsPayload(const ChunkParts& parts) {
+  if (parts.compact) {
+    std::string payload;
+    for (uint32_t c : parts.counts) putVarint(payload, c);
+    for (size_t k = 0; k + 1 < parts.sections.size(); ++k)
+      putVarint(payload, uint32_t(parts.sections[k].size()));
+    for (const auto& x : parts.sections) putBytes(payload, x);
+    return payload;
+  }
   std::vector<const std::vector<uint8_t>*> sections;
   for (const auto& x : parts.sections) sections.push_back(&x);
   return sectionsPayload(parts.counts, sections);
@@ -86,8 +94,9 @@ std::string writeStream(const EncodeState& s, const std::string& lods,
   putU8(out, h.coordBits);
   putU8(out, uint8_t(h.fields.size()));
   putU16(out, 0);
-  for (int k = 0; k < 3; ++k) putF64(out, h.bboxMin[k]);
-  for (int k = 0; k < 3; ++k) putF64(out, h.bboxMax[k]);
+  // f32 (version 3): quantizePositions put the grid's corners on float values.
+  for (int k = 0; k < 3; ++k) putF32(out, float(h.bboxMin[k]));
+  for (int k = 0; k < 3; ++k) putF32(out, float(h.bboxMax[k]));
   out += fields;
   const uint16_t check =
       format::headerCheck(reinterpret_cast<const uint8_t*>(out.data()), out.size());

@@ -61,7 +61,7 @@ struct BatchSource {
   }
 };
 
-// Pads a connectivity section with zero bytes (the decoder never reads them) to the decoder's
+// Pads the coded section with zero bytes (the decoder never reads them) to the decoder's
 // minimums: a byte per kMarksPerByte vertices visited, and a payload byte per
 // kMaxNewTetsPerChunkByte new tets. Real meshes need neither; a step of few splits on a large
 // level, or of very long walks, may.
@@ -93,20 +93,18 @@ ChunkParts modelledLod(const EncodeState& s, const std::vector<Collapse>& batch,
   const size_t tetsBefore = r.mesh.tets.size();
   uint64_t tetsAfter = r.mesh.tets.size();
   for (const Collapse& c : batch) tetsAfter += c.cut.size();
-  EncodingCoder conn, geom, fld;
-  const LodOutcome o = codeLod(conn, geom, fld, models, t, costs, link, walk, scratch, src,
+  // One coder for connectivity, geometry and fields, in the order the step codes them (§4.2).
+  EncodingCoder coder;
+  const LodOutcome o = codeLod(coder, coder, coder, models, t, costs, link, walk, scratch, src,
                                uint32_t(batch.size()), tetsAfter);
   if (o.failure != LodFailure::None)
     throw std::logic_error("tetspray encoder: the shared LOD model refused a split of vertex " +
                            std::to_string((*r.toInput)[o.vertex]) + " (failure " +
                            std::to_string(int(o.failure)) + "; please report)");
-  std::vector<uint8_t> connBytes = conn.finish();
-  const std::vector<uint8_t>& geomBytes = geom.finish();
-  const std::vector<uint8_t>& fieldBytes = fld.finish();
-  padToLimits(connBytes, v0, r.mesh.tets.size() - tetsBefore,
-              format::kLodFixedBytes + geomBytes.size() + fieldBytes.size());
-  return {{uint32_t(batch.size()), r.mesh.vertexCount(), uint32_t(r.mesh.tets.size())},
-          {connBytes, geomBytes, fieldBytes}};
+  std::vector<uint8_t> bytes = coder.finish();
+  const uint32_t newTets = uint32_t(r.mesh.tets.size() - tetsBefore);
+  padToLimits(bytes, v0, newTets, varintBytes(uint32_t(batch.size())) + varintBytes(newTets));
+  return {{uint32_t(batch.size()), newTets}, {bytes}, true};
 }
 
 // The known face neighbours of the step's new tets on the level it completes, which is where the

@@ -26,7 +26,7 @@ constexpr unsigned kBits = 16;
 // Bytes 34..35 of a header (docs/FORMAT.md §3), after any change to its other bytes.
 void setHeaderCheck(std::string& s) {
   const uint16_t c =
-      format::headerCheck(reinterpret_cast<const uint8_t*>(s.data()), format::kFixedHeaderBytes);
+      format::headerCheck(reinterpret_cast<const uint8_t*>(s.data()), format::kFixedHeaderBytesV2);
   s[34] = char(c & 0xFF);
   s[35] = char(c >> 8);
 }
@@ -152,10 +152,10 @@ struct Builder {
 
   std::string finish() const {
     std::string out(reinterpret_cast<const char*>(format::kMagic), 4);
-    putU16(out, format::kVersion);
+    putU16(out, 2);  // the version 2 layout: u32 counts, a section each
     putU16(out, plainBase ? format::kFlagPaperCodes : 0);
-    putU32(out, uint32_t(format::kFixedHeaderBytes));
-    putU64(out, format::kFixedHeaderBytes + body.size());
+    putU32(out, uint32_t(format::kFixedHeaderBytesV2));
+    putU64(out, format::kFixedHeaderBytesV2 + body.size());
     putU32(out, mesh.vertexCount());
     putU32(out, uint32_t(mesh.tets.size()));
     putU32(out, lods);
@@ -235,7 +235,7 @@ std::string wrappedLength(uint32_t len) {
   std::string s = bipyramidWith(6, 2, 1000);
   setU64(s, 12, ~uint64_t(0));
   setHeaderCheck(s);
-  const size_t base = format::kFixedHeaderBytes;
+  const size_t base = format::kFixedHeaderBytesV2;
   const size_t lod = base + format::kChunkPrefixBytes + getU32(s, base);
   const uint32_t geom = getU32(s, lod + format::kChunkPrefixBytes + 16);
   setU32(s, lod, len);
@@ -254,7 +254,7 @@ std::string tetraBase(const std::vector<Q>& q, const std::vector<Tet>& tets) {
 // A LOD chunk that declares far more new tets than its bytes can code.
 std::string tooManyTetsPerByte() {
   std::string s = bipyramidWith(6, 1, 1000);
-  const size_t base = format::kFixedHeaderBytes;
+  const size_t base = format::kFixedHeaderBytesV2;
   const size_t lod = base + format::kChunkPrefixBytes + getU32(s, base);
   const uint32_t payload = getU32(s, lod);
   const uint32_t t0 = 6, tets = t0 + payload * 40;
