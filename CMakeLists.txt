@@ -41,8 +41,8 @@ if(EMSCRIPTEN)
       _tetspray_decoder_final_tet_count _tetspray_decoder_stream_bytes _tetspray_decoder_bounds
       _tetspray_decoder_lod_count _tetspray_decoder_vertex_count _tetspray_decoder_tet_count
       _tetspray_decoder_positions_f32 _tetspray_decoder_positions_f64 _tetspray_decoder_tets
-      _tetspray_decoder_boundary_triangles _tetspray_decoder_field_count
-      _tetspray_decoder_field_name _tetspray_decoder_field_components
+      _tetspray_decoder_boundary_triangles _tetspray_decoder_boundary_tets
+      _tetspray_decoder_field_count _tetspray_decoder_field_name _tetspray_decoder_field_components
       _tetspray_decoder_field_values _tetspray_decoder_permutation
       _tetspray_decoder_region_set_count _tetspray_decoder_region_set_name
       _tetspray_decoder_region_labels _tetspray_decoder_cell_field_count

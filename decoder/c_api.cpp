@@ -146,6 +146,16 @@ const uint32_t* tetspray_decoder_boundary_triangles(tetspray_decoder* d, uint32_
   });
 }
 
+const uint32_t* tetspray_decoder_boundary_tets(tetspray_decoder* d, uint32_t* count) {
+  if (count) *count = 0;
+  if (!d) return nullptr;
+  return guarded(d, [&]() -> const uint32_t* {
+    const auto& b = d->d.boundaryTets();
+    if (count) *count = static_cast<uint32_t>(b.size());
+    return b.empty() ? nullptr : b.data();
+  });
+}
+
 uint32_t tetspray_decoder_field_count(const tetspray_decoder* d) {
   if (!d) return 0;
   return d->d.hasHeader() ? static_cast<uint32_t>(d->d.header().fields.size()) : 0;

@@ -392,6 +392,7 @@ uint32_t Decoder::gridMax(int k) const {
 // failed chunk is rolled back, which ends the decoding; the accessors then cut their caches.)
 void Decoder::invalidateCaches() {
   boundaryValid_ = false;
+  boundaryTetsValid_ = false;
 }
 
 void Decoder::stopTrackingBoundary() {
@@ -451,6 +452,14 @@ const std::vector<Tri>& Decoder::boundaryTriangles() {
     if (status_ != DecodeStatus::NeedMoreData) stopTrackingBoundary();
   }
   return boundary_;
+}
+
+const std::vector<uint32_t>& Decoder::boundaryTets() {
+  if (!boundaryTetsValid_) {
+    boundaryTetsOf(mesh_.tets, boundaryTriangles(), boundaryTets_);
+    boundaryTetsValid_ = true;
+  }
+  return boundaryTets_;
 }
 
 const std::vector<float>& Decoder::fieldValues(size_t i) {

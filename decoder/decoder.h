@@ -80,6 +80,10 @@ class Decoder {
   // then on the decoder keeps the boundary through every split (RefineMesh::boundaryFaces, one
   // byte a tet), so that reading each level costs a pass over those bytes, not a sort of all faces.
   const std::vector<Tri>& boundaryTriangles();
+  // The tet of each boundary triangle, in the same order (so that per-tet data can colour the
+  // surface). Computed only when asked, once per level, from the triangles: they come in tet
+  // order, so one pass over the tets finds them.
+  const std::vector<uint32_t>& boundaryTets();
   // Dequantized values of field i, components per vertex (on demand, incremental as positions).
   const std::vector<float>& fieldValues(size_t i);
   // Decoded final vertex i came from input vertex permutation()[i] (empty unless the stream
@@ -162,9 +166,11 @@ class Decoder {
   // The dequantized caches hold the first size() / components vertices (they only grow with the
   // levels, and a rollback only truncates them); the boundary is redone at each level.
   bool boundaryValid_ = false;
+  bool boundaryTetsValid_ = false;
   std::vector<double> positions_;
   std::vector<float> positionsF32_;
   std::vector<Tri> boundary_;
+  std::vector<uint32_t> boundaryTets_;
   std::vector<std::vector<float>> fieldCache_;
 
   // Per-tet data: label tables, labels and quantized cell values of every tet so far.

@@ -141,6 +141,12 @@ Incidence vertexTets(const TetMesh& mesh);
 // All edges (a < b), sorted.
 std::vector<Edge> edges(const TetMesh& mesh);
 
+// The tet of each of `tris`, which must be boundary triangles as boundaryTrianglesFromFlags()
+// gives them (in tet order, each tetFace() of its tet), into `out` (replaced): one pass over the
+// tets, as no tet but its own has a boundary face. Triangles that are not in that order stop the
+// pass, and `out` is then shorter than `tris`.
+void boundaryTetsOf(const std::vector<Tet>& tets, const std::vector<Tri>& tris,
+                    std::vector<uint32_t>& out);
 // For each tet t and face f, the tet across face f, or kNone on the boundary. A face shared by more
 // than two tets (non-manifold) links none of them; `nonManifoldFaces` (if given) receives its
 // count.

@@ -110,6 +110,13 @@ const uint32_t* tetspray_decoder_tets(const tetspray_decoder* d);
  * decoder keeps the boundary through every split (one byte a tet), so that reading it at every
  * level costs little more than reading it at the last. */
 const uint32_t* tetspray_decoder_boundary_triangles(tetspray_decoder* d, uint32_t* count);
+/* The tet (an index into tetspray_decoder_tets()) of each boundary triangle, in the order of
+ * tetspray_decoder_boundary_triangles(), for colouring the surface by per-tet data (region labels,
+ * cell fields); count via *count (one per triangle). Computed only when asked, in one pass over
+ * the tets of the current level (it computes the triangles too if they were not asked for), and
+ * kept until the next level. Safe for any stream: it reads only the validated level's tets and the
+ * triangles the decoder made from them. */
+const uint32_t* tetspray_decoder_boundary_tets(tetspray_decoder* d, uint32_t* count);
 
 /* Per-vertex fields. */
 uint32_t tetspray_decoder_field_count(const tetspray_decoder* d);

@@ -35,6 +35,10 @@ TEST(DecoderCApiNull, EveryFunctionAcceptsANullDecoder) {
   EXPECT_EQ(tetspray_decoder_boundary_triangles(d, &count), nullptr);
   EXPECT_EQ(count, 0u);
   EXPECT_EQ(tetspray_decoder_boundary_triangles(d, nullptr), nullptr);
+  count = 7;
+  EXPECT_EQ(tetspray_decoder_boundary_tets(d, &count), nullptr);
+  EXPECT_EQ(count, 0u);
+  EXPECT_EQ(tetspray_decoder_boundary_tets(d, nullptr), nullptr);
   EXPECT_EQ(tetspray_decoder_field_count(d), 0u);
   EXPECT_EQ(tetspray_decoder_field_name(d, 0), nullptr);
   EXPECT_EQ(tetspray_decoder_field_components(d, 0), 0u);
@@ -55,6 +59,9 @@ TEST(DecoderCApiNull, NoArraysBeforeTheFirstLevel) {
   EXPECT_EQ(tetspray_decoder_tets(d), nullptr);
   uint32_t count = 7;
   EXPECT_EQ(tetspray_decoder_boundary_triangles(d, &count), nullptr);
+  EXPECT_EQ(count, 0u);
+  count = 7;
+  EXPECT_EQ(tetspray_decoder_boundary_tets(d, &count), nullptr);
   EXPECT_EQ(count, 0u);
   // NULL data with a size is no data, not a read of address 0.
   EXPECT_EQ(tetspray_decoder_append(d, nullptr, 1000), TETSPRAY_NEED_MORE_DATA);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -16,6 +17,7 @@
 
 #include "decoder/decoder.h"
 #include "decoder/mesh.h"
+#include "decoder/tetspray.h"
 #include "encoder/encode.h"
 #include "encoder/io/mesh_io.h"
 #include "tests/codec_test_util.h"
@@ -48,6 +50,52 @@ std::vector<Tri> fromScratch(const Decoder& d) {
   return boundaryTriangles(d.tets(), d.vertexCount());
 }
 
+// The tet of each boundary face from scratch, independently of the decoder's flags: all faces
+// sorted by their vertex sets, those that occur once kept, in tet and face order.
+std::vector<uint32_t> boundaryTetsFromScratch(const Decoder& d) {
+  std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>>
+      faces;  // sorted vertices, 4 * tet + face
+  const std::vector<Tet>& tets = d.tets();
+  for (uint32_t t = 0; t < tets.size(); ++t)
+    for (int f = 0; f < 4; ++f) {
+      Tri tri = tetFace(tets[t], f);
+      std::sort(tri.begin(), tri.end());
+      faces.push_back({tri, 4 * t + uint32_t(f)});
+    }
+  std::sort(faces.begin(), faces.end());
+  std::vector<uint32_t> once;
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const bool samePrev = i > 0 && faces[i - 1].first == faces[i].first;
+    const bool sameNext = i + 1 < faces.size() && faces[i + 1].first == faces[i].first;
+    if (!samePrev && !sameNext) once.push_back(faces[i].second);
+  }
+  std::sort(once.begin(), once.end());
+  for (uint32_t& f : once) f /= 4;
+  return once;
+}
+
+// The decoder's boundary and the tet of each triangle against the from-scratch ones. The tets are
+// asked for first at odd calls, so that they are also computed with no triangles cached.
+void expectBoundary(Decoder& d, const std::string& what) {
+  static int calls = 0;
+  const std::vector<uint32_t> tets = ++calls % 2 ? d.boundaryTets() : std::vector<uint32_t>();
+  EXPECT_EQ(d.boundaryTriangles(), fromScratch(d)) << what;
+  const std::vector<uint32_t> expected = boundaryTetsFromScratch(d);
+  EXPECT_EQ(d.boundaryTets(), expected) << what;
+  if (calls % 2) {
+    EXPECT_EQ(tets, expected) << what << " (asked for before the triangles)";
+  }
+  ASSERT_EQ(d.boundaryTets().size(), d.boundaryTriangles().size()) << what;
+  // Each triangle is a face of its tet.
+  for (size_t i = 0; i < d.boundaryTets().size(); ++i) {
+    const Tet& t = d.tets()[d.boundaryTets()[i]];
+    const Tri& tri = d.boundaryTriangles()[i];
+    int faces = 0;
+    for (int f = 0; f < 4; ++f) faces += tetFace(t, f) == tri;
+    ASSERT_EQ(faces, 1) << what << ", triangle " << i;
+  }
+}
+
 // The end of the header or chunk that starts at `offset`, from the framing (the end of the data
 // where the framing is nonsense: hostile streams are cut wherever their lengths say).
 size_t pieceEnd(const std::string& s, size_t offset) {
@@ -72,13 +120,13 @@ int checkLevels(const std::string& s, uint32_t firstRead, Read read, const std::
     off = end;
     if (d.levelCount() == before || d.levelCount() - 1 < firstRead || !read(d.levelCount() - 1))
       continue;
-    EXPECT_EQ(d.boundaryTriangles(), fromScratch(d)) << what << ", level " << d.levelCount() - 1;
+    expectBoundary(d, what + ", level " + std::to_string(d.levelCount() - 1));
     ++compared;
   }
   // Whatever became of the stream (complete, or an error with a chunk rolled back), the level it
   // ends at has the boundary of its tets.
   if (d.levelCount() > 0) {
-    EXPECT_EQ(d.boundaryTriangles(), fromScratch(d)) << what << ", at the end";
+    expectBoundary(d, what + ", at the end");
     ++compared;
   }
   return compared;
@@ -199,6 +247,37 @@ TEST(DecoderBoundary, IncrementalPositionsAndFieldsMatchAFreshDecoder) {
     EXPECT_EQ(d.fieldValues(0), fresh.fieldValues(0)) << "level " << level;
     EXPECT_EQ(d.boundaryTriangles(), fresh.boundaryTriangles()) << "level " << level;
   }
+}
+
+// The C API's boundary tets: the decoder's, one per triangle, at every level of a stream fed in
+// pieces that end at its levels.
+TEST(DecoderBoundary, CApiBoundaryTetsAtEveryLevel) {
+  const std::string s = encoded(mesh(), false);
+  const Framing f = parseFraming(s);
+  tetspray_decoder* c = tetspray_decoder_create(UINT32_MAX);
+  ASSERT_NE(c, nullptr);
+  uint32_t count = 7;
+  EXPECT_EQ(tetspray_decoder_boundary_tets(c, &count), nullptr);  // no level yet
+  EXPECT_EQ(count, 0u);
+  Decoder d;
+  tetspray_decoder_append(c, bytesOf(s), f.headerBytes);
+  d.append(bytesOf(s), f.headerBytes);
+  int levels = 0;
+  for (const ChunkInfo& k : f.chunks) {
+    tetspray_decoder_append(c, bytesOf(s) + k.offset, k.end() - k.offset);
+    d.append(bytesOf(s) + k.offset, k.end() - k.offset);
+    if (tetspray_decoder_lod_count(c) == 0) continue;
+    uint32_t nt = 0, nb = 0;
+    const uint32_t* tets = tetspray_decoder_boundary_tets(c, &nt);
+    tetspray_decoder_boundary_triangles(c, &nb);
+    ASSERT_EQ(nt, nb);
+    ASSERT_NE(tets, nullptr);
+    EXPECT_EQ(std::vector<uint32_t>(tets, tets + nt), boundaryTetsFromScratch(d));
+    EXPECT_EQ(tetspray_decoder_boundary_tets(c, nullptr), tets);  // cached for the level
+    ++levels;
+  }
+  EXPECT_GE(levels, 5);
+  tetspray_decoder_destroy(c);
 }
 
 }  // namespace

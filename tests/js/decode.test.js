@@ -20,7 +20,8 @@ const TET_FACES = [
 
 // Boundary triangles computed from scratch, independently of the decoder: the faces that belong
 // to exactly one tet, in tet order and face order within a tet, as the decoder hands them out.
-function boundaryFromScratch(tets, vertexCount) {
+// The boundary triangles and, with tetsToo, the tet of each (one per triangle) instead.
+function boundaryFromScratch(tets, vertexCount, tetsToo = false) {
   assert.ok(vertexCount < 1 << 17, 'the face keys below need vertexCount^3 < 2^53');
   const n = vertexCount;
   const key = (t, f) => {
@@ -36,7 +37,11 @@ function boundaryFromScratch(tets, vertexCount) {
     }
   const out = [];
   for (let t = 0; t < tetCount; ++t)
-    for (let f = 0; f < 4; ++f) if (count.get(key(t, f)) === 1) for (const k of TET_FACES[f]) out.push(tets[4 * t + k]);
+    for (let f = 0; f < 4; ++f) {
+      if (count.get(key(t, f)) !== 1) continue;
+      if (tetsToo) out.push(t);
+      else for (const k of TET_FACES[f]) out.push(tets[4 * t + k]);
+    }
   return Uint32Array.from(out);
 }
 
@@ -210,7 +215,7 @@ describe('WASM decoder matches the native decoder', { skip }, () => {
     const view = d.view();
     assert.throws(() => d.level(0), /holds only its current level/);
     assert.throws(() => d.level(n), /not available/);
-    for (const key of ['positions', 'tets', 'boundaryTriangles']) {
+    for (const key of ['positions', 'tets', 'boundaryTriangles', 'boundaryTets']) {
       assert.deepEqual(view[key], copy[key]);
       // A copy owns exactly its bytes (so it can be transferred); views share the module's memory.
       assert.equal(copy[key].buffer.byteLength, copy[key].byteLength, key);
@@ -277,7 +282,7 @@ describe('WASM decoder matches the native decoder', { skip }, () => {
     d2.dispose();
   });
 
-  test('the boundary triangles of every level are those computed from scratch', async () => {
+  test('the boundary triangles of every level and their tets are those computed from scratch', async () => {
     const { appendEachLevel } = await import('../../web/lib/core.js');
     for (const f of fixtures) {
       const d = await tetspray.createDecoder();
@@ -286,6 +291,8 @@ describe('WASM decoder matches the native decoder', { skip }, () => {
         const what = `${f.name} lod ${level.lod}`;
         // Same triangles in the same order (tet order, then face order within a tet).
         assert.deepEqual(level.boundaryTriangles, boundaryFromScratch(level.tets, level.vertexCount), what);
+        // And the tet of each, one per triangle.
+        assert.deepEqual(level.boundaryTets, boundaryFromScratch(level.tets, level.vertexCount, true), what);
         ++levels;
       });
       assert.equal(levels, f.native.totalLods, f.name);

@@ -91,6 +91,7 @@ export function levelHashes(level, fieldInfo) {
     positions: fnv1a64(level.positions),
     tets: fnv1a64(level.tets),
     boundaryTriangles: fnv1a64(level.boundaryTriangles),
+    boundaryTets: fnv1a64(level.boundaryTets),
     fields: fieldInfo.map((f) => fnv1a64(level.fields[f.name])),
     // Per-tet data in the level's key order, which is the stream's (the names are not numbers).
     regions: Object.values(level.regions).map(fnv1a64),

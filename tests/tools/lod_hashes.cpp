@@ -4,7 +4,8 @@
 //     Decodes IN.spray with tetspray::Decoder, feeding it one chunk at a time so that every level
 //     of detail is seen, and prints one JSON object: the final status and error message, and per
 //     level the vertex, tet and boundary triangle counts and FNV-1a 64 hashes (16 hex digits) of
-//     the bytes of the float32 positions, the tets, the boundary triangles, each field's float32
+//     the bytes of the float32 positions, the tets, the boundary triangles and their tets (uint32,
+//     tetspray_decoder_boundary_tets), each field's float32
 //     values, each region set's int32 labels and each cell field's float32 values, in memory order
 //     (little-endian). tests/js compares these with the WASM decoder's
 //     arrays, hashed the same way in JS.
@@ -97,7 +98,8 @@ std::string levelJson(tetspray::Decoder& d) {
                   ",\"positions\":\"" + hashOf(d.positionsF32()) + "\"" + ",\"tets\":\"" +
                   hex64(fnv1a64(tets.data(), tets.size() * sizeof(tets[0]))) + "\"" +
                   ",\"boundaryTriangles\":\"" +
-                  hex64(fnv1a64(tris.data(), tris.size() * sizeof(tris[0]))) + "\",\"fields\":[";
+                  hex64(fnv1a64(tris.data(), tris.size() * sizeof(tris[0]))) + "\"" +
+                  ",\"boundaryTets\":\"" + hashOf(d.boundaryTets()) + "\",\"fields\":[";
   for (size_t i = 0; i < d.header().fields.size(); ++i)
     s += (i ? ",\"" : "\"") + hashOf(d.fieldValues(i)) + "\"";
   s += "],\"regions\":[";

@@ -360,6 +360,9 @@ export class Decoder {
     const cellPtrs = cellInfo.map((_, i) => m._tetspray_decoder_cell_field_values(d, i, this._scratch + 48) >>> 0);
     const triPtr = m._tetspray_decoder_boundary_triangles(d, this._scratch + 48) >>> 0;
     const triCount = m.HEAPU32[(this._scratch + 48) >>> 2];
+    // The tet of each triangle (for per-tet colours), computed from the triangles just made.
+    const triTetPtr = m._tetspray_decoder_boundary_tets(d, this._scratch + 48) >>> 0;
+    const triTetCount = m.HEAPU32[(this._scratch + 48) >>> 2];
     const posPtr = m._tetspray_decoder_positions_f32(d) >>> 0;
     const tetPtr = m._tetspray_decoder_tets(d) >>> 0;
     const bounds = this._boundsArray();
@@ -384,6 +387,7 @@ export class Decoder {
       positions: f32(posPtr, 3 * vertexCount),
       tets: u32(tetPtr, 4 * tetCount),
       boundaryTriangles: u32(triPtr, 3 * triCount),
+      boundaryTets: u32(triTetPtr, triTetCount),
       fields,
       regions,
       cellFields,

@@ -12,7 +12,9 @@
  * Returns { tetCount (tets crossed), pointCount, positions (3 per point), edges (the two mesh
  * vertices whose edge each point lies on), weights (the point's position along that edge: 0 at
  * the first vertex, 1 at the second), triangles (3 point indices each, facing along `normal`),
- * fields (each field of the level interpolated at the points) }.
+ * triangleTets (the tet each triangle lies in, one per triangle: for drawing per-tet data, region
+ * labels and cell fields, on the slice), fields (each field of the level interpolated at the
+ * points) }.
  * @param {{positions: Float32Array, tets: Uint32Array, vertexCount: number, tetCount: number,
  *   fields?: {[name: string]: Float32Array}}} level
  * @param {[number, number, number]} normal
@@ -31,6 +33,7 @@ export function sliceTets(level, normal, offset) {
   const edges = [];
   const weights = [];
   const triangles = [];
+  const triangleTets = [];
   const exact = vertexCount * vertexCount < 2 ** 53;
   const point = (a, b) => {
     // One point per edge, whichever tet meets it first; stored with the lower index first. A
@@ -52,8 +55,13 @@ export function sliceTets(level, normal, offset) {
   let crossed = 0;
   const above = [0, 0, 0, 0];
   const below = [0, 0, 0, 0];
-  const emit = (p, q, r) => p !== q && q !== r && p !== r && triangles.push(p, q, r);
-  for (let t = 0; t < tetCount; ++t) {
+  let t = 0;
+  const emit = (p, q, r) => {
+    if (p === q || q === r || p === r) return;
+    triangles.push(p, q, r);
+    triangleTets.push(t);
+  };
+  for (t = 0; t < tetCount; ++t) {
     let na = 0, nb = 0;
     for (let k = 0; k < 4; ++k) {
       const v = tets[4 * t + k];
@@ -90,7 +98,7 @@ export function sliceTets(level, normal, offset) {
   }
   const slice = {
     tetCount: crossed, pointCount, positions: out, edges: Uint32Array.from(edges),
-    weights: Float32Array.from(weights), triangles: tri, fields: {},
+    weights: Float32Array.from(weights), triangles: tri, triangleTets: Uint32Array.from(triangleTets), fields: {},
   };
   for (const [name, values] of Object.entries(level.fields ?? {})) {
     const components = values.length === 3 * vertexCount ? 3 : 1;

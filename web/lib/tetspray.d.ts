@@ -25,6 +25,11 @@ export interface Level {
    * about a pass over one byte per tet, not a computation from scratch.
    */
   boundaryTriangles: Uint32Array;
+  /**
+   * The tet (an index into tets / 4) of each boundary triangle, one per triangle in the same
+   * order: for colouring the surface by per-tet data (regions, cellFields).
+   */
+  boundaryTets: Uint32Array;
   /** Per-vertex fields: components * vertexCount values each (components: see Decoder.fieldInfo). */
   fields: { [name: string]: Float32Array };
   /**

@@ -14,7 +14,7 @@ const BYTES_PIECE = 1 << 20;
 let job = null;
 
 function transferList(level) {
-  const list = [level.positions.buffer, level.tets.buffer, level.boundaryTriangles.buffer];
+  const list = [level.positions.buffer, level.tets.buffer, level.boundaryTriangles.buffer, level.boundaryTets.buffer];
   for (const name of Object.keys(level.fields)) list.push(level.fields[name].buffer);
   for (const name of Object.keys(level.regions)) list.push(level.regions[name].buffer);
   for (const name of Object.keys(level.cellFields)) list.push(level.cellFields[name].buffer);

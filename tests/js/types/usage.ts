@@ -7,9 +7,10 @@ function describe(level: Level, info: FieldInfo[]): string {
   const positions: Float32Array = level.positions;
   const tets: Uint32Array = level.tets;
   const triangles: Uint32Array = level.boundaryTriangles;
+  const triangleTets: Uint32Array = level.boundaryTets;
   const [minX, , , maxX] = level.bounds;
   const fieldLengths = info.map((f) => `${f.name}:${f.components}:${level.fields[f.name]?.length ?? 0}`);
-  return `${level.lod} ${level.vertexCount}/${level.tetCount} ${positions.length} ${tets.length} ${triangles.length} ${maxX - minX} ${fieldLengths.join(',')}`;
+  return `${level.lod} ${level.vertexCount}/${level.tetCount} ${positions.length} ${tets.length} ${triangles.length} ${triangleTets.length} ${maxX - minX} ${fieldLengths.join(',')}`;
 }
 
 // Per-tet data: int32 labels per region set, float cell fields, named by the decoder.
