@@ -3,7 +3,8 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import {
-  channelValues, cutTets, fieldChannels, normalize, triangleArrays, uniqueEdges, valueRange,
+  channelValues, cutTets, distinctLabels, faceNeighbours, fieldChannels, labelCounts, normalize, triangleArrays,
+  uniqueEdges, valueRange, visibleBoundary,
 } from '../../web/viewer/geometry.js';
 
 function signedVolume6(p, a, b, c, d) {
@@ -141,4 +142,81 @@ test('up axis: +y for a mesh clearly tallest along y, else +z; camera frames for
     // The default view looks from above: its direction leans towards up.
     assert.ok(iso[axis] * u[axis] > 0, `the view of ${up} is from above`);
   }
+});
+
+// The boundary faces of a grid level from scratch (faces used once), with their tets.
+function withBoundary(level) {
+  const faces = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
+  const count = new Map();
+  const key = (t, f) => faces[f].map((k) => level.tets[4 * t + k]).sort((a, b) => a - b).join(',');
+  for (let t = 0; t < level.tetCount; ++t) for (let f = 0; f < 4; ++f) count.set(key(t, f), (count.get(key(t, f)) ?? 0) + 1);
+  const tris = [], tets = [];
+  for (let t = 0; t < level.tetCount; ++t)
+    for (let f = 0; f < 4; ++f)
+      if (count.get(key(t, f)) === 1) {
+        tris.push(...faces[f].map((k) => level.tets[4 * t + k]));
+        tets.push(t);
+      }
+  return { ...level, boundaryTriangles: Uint32Array.from(tris), boundaryTets: Uint32Array.from(tets) };
+}
+
+test('face neighbours: each inner face names the tet across it, boundary faces -1', () => {
+  const level = gridLevel(3, 2, 2);
+  const across = faceNeighbours(level.tets, level.tetCount);
+  const faces = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
+  let boundary = 0;
+  for (let t = 0; t < level.tetCount; ++t)
+    for (let f = 0; f < 4; ++f) {
+      const u = across[4 * t + f];
+      if (u < 0) {
+        ++boundary;
+        continue;
+      }
+      const mine = new Set(faces[f].map((k) => level.tets[4 * t + k]));
+      const theirs = [...level.tets.subarray(4 * u, 4 * u + 4)].filter((v) => mine.has(v));
+      assert.equal(theirs.length, 3, `tet ${u} does not share face ${f} of tet ${t}`);
+      assert.ok(across.subarray(4 * u, 4 * u + 4).includes(t), 'neighbours are mutual');
+    }
+  // The grid's surface: 2 · (3·2 + 3·2 + 2·2) unit squares, two triangles each.
+  assert.equal(boundary, 2 * 2 * (6 + 6 + 4));
+});
+
+test('hidden tets: the visible ones are drawn as a closed solid, with their interface faces', () => {
+  const level = withBoundary(gridLevel(4, 2, 2));
+  const across = faceNeighbours(level.tets, level.tetCount);
+  // Hide the tets of the cubes with x >= 2: the visible half is a closed 2 × 2 × 2 box.
+  const visible = new Uint8Array(level.tetCount);
+  for (let t = 0; t < level.tetCount; ++t) {
+    let x = 0;
+    for (let k = 0; k < 4; ++k) x += level.positions[3 * level.tets[4 * t + k]];
+    visible[t] = x / 4 < 2 ? 1 : 0;
+  }
+  const b = visibleBoundary(level, visible, across);
+  assertClosed(b.triangles);
+  assert.ok(Math.abs(enclosedVolume(level.positions, b.triangles) - 8) < 1e-9, 'the half box, outward');
+  assert.equal(b.interfaceCount, 2 * 4, 'the 2 × 2 squares of the plane x = 2, two triangles each');
+  assert.equal(b.triangleTets.length, b.triangles.length / 3);
+  for (let f = 0; f < b.triangleTets.length; ++f) {
+    const t = b.triangleTets[f];
+    assert.equal(visible[t], 1);
+    const own = new Set(level.tets.subarray(4 * t, 4 * t + 4));
+    for (let k = 0; k < 3; ++k) assert.ok(own.has(b.triangles[3 * f + k]), `triangle ${f} is a face of its tet`);
+  }
+  // Nothing hidden: the mesh's boundary, no interface.
+  const all = visibleBoundary(level, new Uint8Array(level.tetCount).fill(1), across);
+  assert.deepEqual(all.triangles, level.boundaryTriangles);
+  assert.equal(all.interfaceCount, 0);
+});
+
+test('region labels: distinct in increasing order, counted per label', () => {
+  const labels = Int32Array.of(7, -2, 7, 42, 7, -2);
+  assert.deepEqual([...distinctLabels(labels)], [-2, 7, 42]);
+  assert.deepEqual(labelCounts(labels, distinctLabels(labels)), [2, 3, 1]);
+});
+
+test('triangleArrays with per-triangle values: every corner of a triangle has its value', () => {
+  const level = withBoundary(gridLevel(1, 1, 1));
+  const triT = Float32Array.from(level.boundaryTets, (t) => t / 10);
+  const { uv } = triangleArrays(level.positions, level.vertexCount, level.boundaryTriangles, level.fields.t, 0, triT);
+  for (let f = 0; f < triT.length; ++f) for (let k = 0; k < 3; ++k) assert.equal(uv[6 * f + 2 * k], triT[f]);
 });

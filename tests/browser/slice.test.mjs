@@ -65,6 +65,21 @@ function checkSlice(level, normal, offset) {
     const n = triangleNormal(slice.positions, slice.triangles, t);
     assert.ok(n[0] * normal[0] + n[1] * normal[1] + n[2] * normal[2] > 0, `triangle ${t} faces away from the normal`);
   }
+  // The tet of each triangle: every corner lies on an edge (or at a vertex) of that tet, and each
+  // tet crossed gives one triangle or two (a quad).
+  assert.equal(slice.triangleTets.length, slice.triangles.length / 3);
+  const perTet = new Map();
+  for (let f = 0; f < slice.triangleTets.length; ++f) {
+    const t = slice.triangleTets[f];
+    const own = new Set(level.tets.subarray(4 * t, 4 * t + 4));
+    for (let k = 0; k < 3; ++k) {
+      const p = slice.triangles[3 * f + k];
+      assert.ok(own.has(slice.edges[2 * p]) && own.has(slice.edges[2 * p + 1]), `triangle ${f} is not in tet ${t}`);
+    }
+    perTet.set(t, (perTet.get(t) ?? 0) + 1);
+  }
+  assert.ok([...perTet.values()].every((n) => n <= 2));
+  assert.ok(perTet.size <= slice.tetCount && perTet.size > 0);
   const directed = new Set();
   for (let f = 0; f < slice.triangles.length; f += 3)
     for (let k = 0; k < 3; ++k) {
@@ -83,6 +98,7 @@ test('one tet by hand: the triangle halfway up, with the field averaged along it
   const slice = sliceTets(level, [0, 0, 1], 0.5);
   assert.equal(slice.tetCount, 1);
   assert.equal(slice.triangles.length, 3);
+  assert.deepEqual([...slice.triangleTets], [0]);
   const got = [];
   for (let p = 0; p < 3; ++p) got.push([...slice.positions.subarray(3 * p, 3 * p + 3), slice.fields.v[p]]);
   got.sort((a, b) => a[0] - b[0] || a[1] - b[1]);

@@ -42,6 +42,37 @@ export function sliceGeometry(
   plane: Plane | { normal: { x: number; y: number; z: number }; constant: number },
 ): BufferGeometry;
 
+/** What a geometry made by boundaryCellGeometry() or sliceCellGeometry() holds. */
+export interface SprayCellGeometryData {
+  lod: number;
+  tetCount: number;
+  bounds: [number, number, number, number, number, number];
+  /** The tet of each triangle (its attribute tetId repeats it at the three corners). */
+  tetIds: Uint32Array;
+  /** Region sets: an int32 attribute each, the triangle's tet's label at its three corners. */
+  regions: { name: string; attribute: string }[];
+  /** Cell fields: an attribute each, the triangle's tet's value at its three corners. */
+  cellFields: { name: string; components: 1 | 3; attribute: string }[];
+  /** sliceCellGeometry only: the tets the plane crosses. */
+  sliceTetCount?: number;
+}
+
+/**
+ * A level's boundary surface for per-tet data: non-indexed and flat (position, normal, tetId, one
+ * attribute per region set and cell field, constant over each triangle); userData is a
+ * SprayCellGeometryData.
+ */
+export function boundaryCellGeometry(level: Level): BufferGeometry;
+
+/** The exact cross-section by a plane, flat per tet like boundaryCellGeometry(). */
+export function sliceCellGeometry(
+  level: Level,
+  plane: Plane | { normal: { x: number; y: number; z: number }; constant: number },
+): BufferGeometry;
+
+/** Sets a 'color' attribute: each triangle colorOfTet(its tet) ([r, g, b] in 0..1). Returns geometry. */
+export function cellColors(geometry: BufferGeometry, colorOfTet: (tet: number) => ArrayLike<number>): BufferGeometry;
+
 export class SprayLoader extends Loader<BufferGeometry> {
   constructor(manager?: LoadingManager);
   /** Called for every level of detail as it is decoded, in order, with its geometry and arrays. */

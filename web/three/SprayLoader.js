@@ -6,8 +6,12 @@
 //
 // The stream is decoded in the tetspray worker as it downloads; each level of detail becomes a
 // BufferGeometry of the mesh's boundary surface (indexed, with normals, each field as a vertex
-// attribute). sliceGeometry() gives the exact planar cross-section of a level's tets. `three` is a
-// peer dependency: this module imports it by name and brings no copy of its own.
+// attribute). sliceGeometry() gives the exact planar cross-section of a level's tets.
+// For per-tet data (region labels, cell fields), boundaryCellGeometry() and sliceCellGeometry()
+// give flat geometries instead: non-indexed, each triangle with the data of the tet it lies in at
+// its three corners (one attribute per region set and per cell field), so that a material that
+// reads them (a ShaderMaterial, or vertex colours from cellColors()) draws each triangle in one
+// colour. `three` is a peer dependency: this module imports it by name and brings no copy of its own.
 import { BufferAttribute, BufferGeometry, Loader } from 'three';
 import { toCreasedNormals } from 'three/addons/utils/BufferGeometryUtils.js';
 import { decodeInWorker } from '../lib/index.js';
@@ -98,6 +102,95 @@ export function sliceGeometry(level, plane) {
   for (const [name, values] of Object.entries(slice.fields))
     geometry.setAttribute(fieldAttributeName(name), new BufferAttribute(values, componentsOf(values, slice.pointCount)));
   geometry.userData = { lod: level.lod, tetCount: slice.tetCount };
+  return geometry;
+}
+
+// A non-indexed geometry of triangles `tris` (3 indices into `positions` each) with flat normals,
+// and for each per-tet array of `level` an attribute repeating the value of triangle f's tet
+// triTets[f] at its three corners.
+function flatCellGeometry(level, positions, tris, triTets) {
+  const m = triTets.length;
+  const position = new Float32Array(9 * m);
+  for (let i = 0; i < 3 * m; ++i) for (let k = 0; k < 3; ++k) position[3 * i + k] = positions[3 * tris[i] + k];
+  const geometry = new BufferGeometry();
+  geometry.setAttribute('position', new BufferAttribute(position, 3));
+  geometry.computeVertexNormals();  // unindexed: each triangle's own normal
+  const perCorner = (values, components, Type) => {
+    const out = new Type(3 * components * m);
+    for (let f = 0; f < m; ++f)
+      for (let k = 0; k < 3; ++k)
+        for (let c = 0; c < components; ++c) out[(3 * f + k) * components + c] = values[components * triTets[f] + c];
+    return out;
+  };
+  const tetId = new Uint32Array(3 * m);
+  for (let f = 0; f < m; ++f) tetId.fill(triTets[f], 3 * f, 3 * f + 3);
+  geometry.setAttribute('tetId', new BufferAttribute(tetId, 1));
+  const used = new Set(['position', 'normal', 'tetId']);
+  const attributeOf = (name, prefix) => {
+    let attribute = fieldAttributeName(name);
+    if (used.has(attribute)) attribute = `${prefix}_${name}`;
+    used.add(attribute);
+    return attribute;
+  };
+  const regions = [];
+  for (const [name, labels] of Object.entries(level.regions ?? {})) {
+    const attribute = attributeOf(name, 'region');
+    geometry.setAttribute(attribute, new BufferAttribute(perCorner(labels, 1, Int32Array), 1));
+    regions.push({ name, attribute });
+  }
+  const cellFields = [];
+  for (const [name, values] of Object.entries(level.cellFields ?? {})) {
+    const components = componentsOf(values, level.tetCount);
+    const attribute = attributeOf(name, 'cell');
+    geometry.setAttribute(attribute, new BufferAttribute(perCorner(values, components, Float32Array), components));
+    cellFields.push({ name, components, attribute });
+  }
+  geometry.computeBoundingBox();
+  geometry.computeBoundingSphere();
+  geometry.userData = { lod: level.lod, tetCount: level.tetCount, bounds: level.bounds, tetIds: Uint32Array.from(triTets), regions, cellFields };
+  return geometry;
+}
+
+/**
+ * The boundary surface of a level for per-tet data, flat: a non-indexed BufferGeometry with
+ * position, normal (each triangle's own), tetId (the tet of each triangle, at its three corners,
+ * from level.boundaryTets), one attribute per region set (int32 labels) and one per cell field
+ * (1 or 3 floats), each the value of the triangle's tet at its three corners. Attribute names are
+ * the data's names (fieldAttributeName; a cell field named like a region set gets 'cell_').
+ * userData { lod, tetCount, bounds, tetIds (per triangle), regions ([{name, attribute}]),
+ * cellFields ([{name, components, attribute}]) }. levelToGeometry() is unchanged.
+ */
+export function boundaryCellGeometry(level) {
+  return flatCellGeometry(level, level.positions, level.boundaryTriangles, level.boundaryTets);
+}
+
+/**
+ * The exact cross-section of a level's tets by `plane` (as sliceGeometry()) for per-tet data:
+ * flat and non-indexed like boundaryCellGeometry(), each slice triangle with the data of the tet
+ * it cuts through; userData also has sliceTetCount (the tets the plane crosses).
+ */
+export function sliceCellGeometry(level, plane) {
+  const { x, y, z } = plane.normal;
+  const slice = sliceTets({ ...level, fields: {} }, [x, y, z], -plane.constant);
+  const geometry = flatCellGeometry(level, slice.positions, slice.triangles, slice.triangleTets);
+  geometry.userData.sliceTetCount = slice.tetCount;
+  return geometry;
+}
+
+/**
+ * A 'color' attribute for a geometry from boundaryCellGeometry() or sliceCellGeometry(): each
+ * triangle coloured by colorOfTet(tet) ([r, g, b], 0..1, e.g. a palette colour of its region label
+ * or a colour-map colour of its cell value), for a material with vertexColors: true. Returns the
+ * geometry.
+ */
+export function cellColors(geometry, colorOfTet) {
+  const tetIds = geometry.userData.tetIds;
+  const color = new Float32Array(9 * tetIds.length);
+  for (let f = 0; f < tetIds.length; ++f) {
+    const rgb = colorOfTet(tetIds[f]);
+    for (let k = 0; k < 3; ++k) color.set(rgb, 9 * f + 3 * k);
+  }
+  geometry.setAttribute('color', new BufferAttribute(color, 3));
   return geometry;
 }
 

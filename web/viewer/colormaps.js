@@ -35,3 +35,22 @@ export function colorMapTable(name, n = 256) {
 export function colorMapGradient(name, direction = 'to right') {
   return `linear-gradient(${direction}, ${colorMaps[name].join(', ')})`;
 }
+
+// Region labels: Tableau 10 (the categorical palette of Tableau 10.0 and later, well known and
+// made to be told apart), the n-th label in increasing order taking colour n modulo 10.
+export const categoricalPalette = ['#4e79a7', '#f28e2b', '#e15759', '#76b7b2', '#59a14f', '#edc948', '#b07aa1',
+  '#ff9da7', '#9c755f', '#bab0ac'];
+
+/** The palette as RGBA bytes, one texel per colour (for a lookup texture read without filtering). */
+export function categoricalTable() {
+  const out = new Uint8Array(4 * categoricalPalette.length);
+  categoricalPalette.forEach((hex, i) => {
+    out.set([...hexToRgb(hex), 255], 4 * i);
+  });
+  return out;
+}
+
+/** The colour-map coordinate of the palette's colour for the label at `index` (0, 1, ...). */
+export function categoricalCoordinate(index) {
+  return ((index % categoricalPalette.length) + 0.5) / categoricalPalette.length;
+}

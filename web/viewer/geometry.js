@@ -93,9 +93,11 @@ function faceNormals(positions, tris) {
  * each corner has its own normal. With a crease angle, a corner's normal averages the normals of
  * the triangles round its vertex that are within that angle of its own triangle (smooth on the
  * curved bolt hole, sharp at the bracket's edges); without one, every triangle is flat. uv.x is
- * the colour-map coordinate `t` of the vertex (0.5 when there is none).
+ * the colour-map coordinate `t` of the vertex (0.5 when there is none), or with `triT` (one value
+ * per triangle: per-tet data) that of the triangle, the same at its three corners, so that each
+ * triangle is one flat colour.
  */
-export function triangleArrays(positions, vertexCount, tris, t, creaseAngle = 0) {
+export function triangleArrays(positions, vertexCount, tris, t, creaseAngle = 0, triT = null) {
   const m = tris.length / 3;
   const position = new Float32Array(9 * m);
   const normal = new Float32Array(9 * m);
@@ -113,7 +115,7 @@ export function triangleArrays(positions, vertexCount, tris, t, creaseAngle = 0)
       const i = 3 * f + corner;
       const v = tris[i];
       for (let k = 0; k < 3; ++k) position[3 * i + k] = positions[3 * v + k];
-      uv[2 * i] = t ? t[v] : 0.5;
+      uv[2 * i] = triT ? triT[f] : t ? t[v] : 0.5;
       uv[2 * i + 1] = 0.5;
       let nx = unit[3 * f], ny = unit[3 * f + 1], nz = unit[3 * f + 2];
       if (adjacency) {
@@ -141,8 +143,15 @@ export function triangleArrays(positions, vertexCount, tris, t, creaseAngle = 0)
 }
 
 /** Rewrites the uv of arrays made by triangleArrays for new colour-map coordinates. */
-export function updateTriangleUv(uv, tris, t) {
-  for (let i = 0; i < tris.length; ++i) uv[2 * i] = t ? t[tris[i]] : 0.5;
+export function updateTriangleUv(uv, tris, t, triT = null) {
+  for (let i = 0; i < tris.length; ++i) uv[2 * i] = triT ? triT[(i / 3) | 0] : t ? t[tris[i]] : 0.5;
+}
+
+/** Per-triangle values from per-tet ones: triT[f] = tetT[triTets[f]]. */
+export function perTriangle(tetT, triTets) {
+  const out = new Float32Array(triTets.length);
+  for (let f = 0; f < triTets.length; ++f) out[f] = tetT[triTets[f]];
+  return out;
 }
 
 // The outward faces of a positively oriented tet (a, b, c, d), as decoder/mesh.cpp's tetFace
@@ -154,12 +163,14 @@ const tetFaces = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
  * its faces that no two cut tets share, so only the layer's outside is drawn. `keep` is the side
  * kept, +1 (coordinate >= p) or -1 (<= p). A tet is cut when its extent along the axis holds p,
  * taking the extent's end on the kept side as open ([min, max) when keeping +1): so a tet with a
- * face exactly in the plane belongs to the layer, and the layer has no gap there.
+ * face exactly in the plane belongs to the layer, and the layer has no gap there. With `visible`
+ * (one byte per tet, 0 for a hidden tet), hidden tets are left out. faceTets: the tet of each face.
  */
-export function cutTets(level, axis, p, keep = 1) {
+export function cutTets(level, axis, p, keep = 1, visible = null) {
   const { positions, tets, tetCount, vertexCount } = level;
   const cut = [];
   for (let t = 0; t < tetCount; ++t) {
+    if (visible && !visible[t]) continue;
     let lo = Infinity, hi = -Infinity;
     for (let k = 0; k < 4; ++k) {
       const c = positions[3 * tets[4 * t + k] + axis];
@@ -185,12 +196,15 @@ export function cutTets(level, axis, p, keep = 1) {
       count.set(key, (count.get(key) ?? 0) + 1);
     }
   const faces = [];
+  const faceTets = [];
   for (const t of cut)
     for (const f of tetFaces) {
       const a = tets[4 * t + f[0]], b = tets[4 * t + f[1]], c = tets[4 * t + f[2]];
-      if (count.get(keyOf(a, b, c)) === 1) faces.push(a, b, c);
+      if (count.get(keyOf(a, b, c)) !== 1) continue;
+      faces.push(a, b, c);
+      faceTets.push(t);
     }
-  return { tetCount: cut.length, faces: Uint32Array.from(faces) };
+  return { tetCount: cut.length, faces: Uint32Array.from(faces), faceTets: Uint32Array.from(faceTets) };
 }
 
 /** The distinct edges of triangles `tris`, as vertex pairs. */
@@ -248,4 +262,110 @@ export function detectUpAxis(bounds) {
 /** Whether a range [min, max] holds one value only. */
 export function isConstantRange(range) {
   return Boolean(range) && range[0] === range[1];
+}
+
+// ---- regions ----
+
+/** The distinct labels of `labels`, in increasing order. */
+export function distinctLabels(labels) {
+  return Int32Array.from(new Set(labels)).sort();
+}
+
+/** How many tets carry each of `distinct` (sorted) labels. */
+export function labelCounts(labels, distinct) {
+  const counts = new Array(distinct.length).fill(0);
+  const index = new Map(Array.from(distinct, (l, i) => [l, i]));
+  for (let t = 0; t < labels.length; ++t) ++counts[index.get(labels[t])];
+  return counts;
+}
+
+// The face of a tet with its three vertices in increasing order, as one hash.
+function faceHash(a, b, c) {
+  return (Math.imul(a, 0x9e3779b1) ^ Math.imul(b, 0x85ebca77) ^ Math.imul(c, 0xc2b2ae3d)) >>> 0;
+}
+
+function sorted3(a, b, c, out) {
+  let s;
+  if (a > b) (s = a), (a = b), (b = s);
+  if (b > c) (s = b), (b = c), (c = s);
+  if (a > b) (s = a), (a = b), (b = s);
+  out[0] = a;
+  out[1] = b;
+  out[2] = c;
+}
+
+/**
+ * For each tet t and face f (tetFaces order), the tet across that face, or -1 on the mesh's
+ * boundary: 4 * tetCount entries. One pass over the faces with an open-addressing hash table of
+ * face indices (typed arrays; the table holds no keys, a slot's face is compared by its vertices,
+ * sorted, against the tets), so it costs a few tens of bytes a tet and time linear in the tets.
+ */
+export function faceNeighbours(tets, tetCount) {
+  const faces = 4 * tetCount;
+  let size = 1;
+  while (size < 2 * faces) size *= 2;
+  const mask = size - 1;
+  const table = new Int32Array(size).fill(-1);
+  const across = new Int32Array(faces).fill(-1);
+  const q = [0, 0, 0], r = [0, 0, 0];
+  for (let t = 0; t < tetCount; ++t)
+    for (let f = 0; f < 4; ++f) {
+      const [i, j, k] = tetFaces[f];
+      sorted3(tets[4 * t + i], tets[4 * t + j], tets[4 * t + k], q);
+      let slot = faceHash(q[0], q[1], q[2]) & mask;
+      for (;;) {
+        const g = table[slot];
+        if (g < 0) {
+          table[slot] = 4 * t + f;
+          break;
+        }
+        const u = g >> 2, [gi, gj, gk] = tetFaces[g & 3];
+        sorted3(tets[4 * u + gi], tets[4 * u + gj], tets[4 * u + gk], r);
+        if (r[0] === q[0] && r[1] === q[1] && r[2] === q[2] && across[g] < 0) {
+          across[g] = t;
+          across[4 * t + f] = u;
+          break;
+        }
+        slot = (slot + 1) & mask;
+      }
+    }
+  return across;
+}
+
+/**
+ * The boundary of the visible tets as a solid (what ParaView's Threshold shows): the mesh's
+ * boundary triangles whose tet is visible, then the faces between a visible tet and a hidden one,
+ * oriented out of the visible tet. `visible`: one byte per tet; `across`: faceNeighbours().
+ * Returns { triangles, triangleTets, interfaceCount }.
+ */
+export function visibleBoundary(level, visible, across) {
+  const { tets, tetCount, boundaryTriangles, boundaryTets } = level;
+  let n = 0;
+  for (let f = 0; f < boundaryTets.length; ++f) n += visible[boundaryTets[f]];
+  let interfaces = 0;
+  for (let t = 0; t < tetCount; ++t) {
+    if (!visible[t]) continue;
+    for (let f = 0; f < 4; ++f) {
+      const u = across[4 * t + f];
+      if (u >= 0 && !visible[u]) ++interfaces;
+    }
+  }
+  const triangles = new Uint32Array(3 * (n + interfaces));
+  const triangleTets = new Uint32Array(n + interfaces);
+  let m = 0;
+  for (let f = 0; f < boundaryTets.length; ++f) {
+    if (!visible[boundaryTets[f]]) continue;
+    triangles.set(boundaryTriangles.subarray(3 * f, 3 * f + 3), 3 * m);
+    triangleTets[m++] = boundaryTets[f];
+  }
+  for (let t = 0; t < tetCount; ++t) {
+    if (!visible[t]) continue;
+    for (let f = 0; f < 4; ++f) {
+      const u = across[4 * t + f];
+      if (u < 0 || visible[u]) continue;
+      for (let k = 0; k < 3; ++k) triangles[3 * m + k] = tets[4 * t + tetFaces[f][k]];
+      triangleTets[m++] = t;
+    }
+  }
+  return { triangles, triangleTets, interfaceCount: interfaces };
 }

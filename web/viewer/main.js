@@ -9,8 +9,10 @@
 // dynamically, so the worker, its WebAssembly and the first bytes load while three.js is fetched.
 import { decodeInWorker } from '../lib/index.js';
 import { interpolateAtSlice } from '../lib/slice.js';
-import { colorMapGradient, colorMapNames } from './colormaps.js';
-import { channelValues, detectUpAxis, fieldChannels, isConstantRange, normalize, valueRange } from './geometry.js';
+import { categoricalCoordinate, categoricalPalette, colorMapGradient, colorMapNames } from './colormaps.js';
+import {
+  channelValues, detectUpAxis, distinctLabels, fieldChannels, isConstantRange, labelCounts, normalize, valueRange,
+} from './geometry.js';
 
 const defaultSource = 'data/default.spray';
 // The static build (web/build.mjs) puts the worker and the .wasm beside this bundle; unbundled,
@@ -30,7 +32,7 @@ const ui = {
   clipAxis: $('clip-axis'), clipPosition: $('clip-position'), clipFlip: $('clip-flip'), edges: $('edges'),
   fit: $('fit'), reset: $('reset'), helpButton: $('help-button'), help: $('help'), helpClose: $('help-close'),
   message: $('message'), legend: $('legend'), legendTitle: $('legend-title'), legendBar: $('legend-bar'),
-  legendMin: $('legend-min'), legendMax: $('legend-max'), drop: $('drop'), progressBar: $('progress-bar'),
+  legendMin: $('legend-min'), legendMax: $('legend-max'), legendScale: $('legend-scale'), legendRegions: $('legend-regions'), drop: $('drop'), progressBar: $('progress-bar'),
   bytes: $('bytes'), lodText: $('lod-text'), counts: $('counts'), timing: $('timing'), cutText: $('cut-text'),
   lod: $('lod'), view: $('view'), progress: $('progress'), clipMode: $('clip-mode'), rangeMode: $('range-mode'),
   rangeMin: $('range-min'), rangeMax: $('range-max'), upAxis: $('up-axis'), viewFrom: $('view-from'), more: $('more'),
@@ -53,7 +55,15 @@ const ui = {
  * guessed from the mesh (not chosen); view: the view direction chosen last ('iso' or an axis);
  * rangeMode: 'auto' or 'fixed'; range: the colour range [min, max] in use (null: none);
  * fieldConstant: the field shown has one value only; constantFields: the channels that do;
- * shownLevels: the levels drawn, in order; levelsAtOnce: levels passed over at once (catching up).
+ * shownLevels: the levels drawn, in order; levelsAtOnce: levels passed over at once (catching up);
+ * colorMode: what `field` is, 'point' (a point field, per vertex), 'cell' (a cell field, flat per
+ * tet), 'region' (a region set, a palette colour per label) or 'none'; fieldMenu: the menu's
+ * groups [{ group: 'point' | 'cell' | 'region', label, ids }]; regionSet: the region set shown (or
+ * null); regionLegend: per label of it [{ label, color (#rrggbb), count (tets at the level shown),
+ * visible }]; hiddenRegions: the labels hidden; surfaceTriangles: triangles of the surface drawn,
+ * interfaceTriangles: those of them between a visible tet and a hidden one; neighboursMs,
+ * visibleBoundaryMs: the time the face neighbours (once per level) and the visible tets' boundary
+ * took when last computed.
  */
 const state = {
   src: '', lod: -1, lodCount: 0, totalLods: 0, vertices: 0, tets: 0, bytesReceived: 0, totalBytes: 0,
@@ -62,6 +72,8 @@ const state = {
   frames: 0, field: null, colorMap: 'viridis', clipAxis: -1, clipPosition: 0.5, clipKeep: 0, edges: false,
   clipMode: 'cut', slicePoints: 0, sliceTriangles: 0, up: '+z', upDetected: true, view: 'iso', rangeMode: 'auto',
   range: null, fieldConstant: false, constantFields: [], shownLevels: [], levelsAtOnce: 0,
+  colorMode: 'none', fieldMenu: [], regionSet: null, regionLegend: [], hiddenRegions: [], surfaceTriangles: 0,
+  interfaceTriangles: 0, neighboursMs: 0, visibleBoundaryMs: 0,
 };
 window.viewerState = state;
 // For tests: the slice shown (its points, the field shown interpolated at them, the plane).
@@ -76,13 +88,33 @@ window.viewerInspect = {
       triangles: slice.triangles.length / 3, tetCount: slice.tetCount,
     };
   },
+  /** What is drawn at a canvas pixel (Renderer.pick), with the tet's value of the field shown. */
+  pick(x, y) {
+    const hit = view?.pick(x, y);
+    if (!hit || state.lod < 0) return hit ?? null;
+    const values = tetValues(levels[state.lod], currentChannel());
+    return { ...hit, value: values && hit.tet >= 0 ? values[hit.tet] : null };
+  },
+  /** The canvas pixel of a point [x, y, z]. */
+  project(point) {
+    return view ? view.project(point) : null;
+  },
+  /** The surface drawn: per triangle its tet and the colour coordinates of its three corners. */
+  surface() {
+    if (!view?.surfaceArrays) return null;
+    const info = view.surfaceInfo;
+    return {
+      triangles: info.triangleTets.length, interfaceCount: info.interfaceCount, triangleTets: [...info.triangleTets],
+      u: Array.from({ length: info.triangleTets.length }, (_, f) => [0, 1, 2].map((k) => view.surfaceArrays.uv[6 * f + 2 * k])),
+    };
+  },
 };
 
 let view = null;  // the Renderer, once render.js (and three.js) have loaded
 
 let levels = [];        // the levels received, index = lod (null: let go, see keepLevel)
 let keptBytes = 0;      // the bytes of the arrays in `levels`
-let channels = [];      // the colour choices of the stream's fields
+let channels = [];      // the colour choices of the stream's fields: kind 'point', 'cell' or 'region'
 let range = null;       // [min, max] of the colours: the channel's over the newest level, or fixed
 let channelRanges = new Map();  // channel id -> its [min, max] over the newest level
 let fieldPicked = false;        // the person chose the field: no automatic choice any more
@@ -90,6 +122,9 @@ let upPicked = false;           // the person chose the up axis
 let job = null;         // { id, cancel, t0, objectUrl }
 let jobCounter = 0;
 let wantedLod = -1;     // the level to show (state.lod once it is drawn)
+let regionLabels = new Map();  // region channel id -> its labels over the newest level, sorted
+let hidden = new Set();        // the labels hidden, of the region set shown
+let visibleCache = null;       // { level, key, visible } of the last visibility made
 let follow = true;      // show each new level as it arrives (off once the person steps back)
 
 // ---- formatting ----
@@ -148,8 +183,12 @@ function currentChannel() {
 
 function updateLegend() {
   const channel = currentChannel();
-  ui.legend.hidden = !(channel && range);
+  const regions = channel?.kind === 'region';
+  ui.legend.hidden = !(channel && (range || regions));
+  ui.legendScale.hidden = regions;
+  ui.legendRegions.hidden = !regions;
   if (ui.legend.hidden) return;
+  if (regions) return updateRegionLegend(channel);
   const own = channelRanges.get(channel.id);
   const constant = isConstantRange(own);
   ui.legendTitle.textContent = constant ? `${channel.label} (constant: ${formatValue(own[0])})` : channel.label;
@@ -158,14 +197,71 @@ function updateLegend() {
   ui.legendMax.textContent = constant && state.rangeMode === 'auto' ? '' : formatValue(range[1]);
 }
 
-// The range of each channel over the newest level: it holds every vertex of the older ones too,
-// so colours keep their meaning when stepping back. Constant channels are labelled so.
+// The legend of a region set: per label its colour, its tet count at the level shown and a
+// checkbox that shows or hides its tets.
+function updateRegionLegend(channel) {
+  ui.legendTitle.textContent = channel.label;
+  const labels = regionLabels.get(channel.id) ?? new Int32Array(0);
+  const level = levels[state.lod] ?? levels[levels.length - 1];
+  const counts = level ? labelCounts(level.regions[channel.set] ?? new Int32Array(0), labels) : [];
+  state.regionLegend = Array.from(labels, (label, i) => ({
+    label, color: categoricalPalette[i % categoricalPalette.length], count: counts[i] ?? 0, visible: !hidden.has(label),
+  }));
+  ui.legendRegions.replaceChildren(...state.regionLegend.map((r) => {
+    const row = document.createElement('label');
+    row.className = 'region-row';
+    const box = document.createElement('input');
+    box.type = 'checkbox';
+    box.checked = r.visible;
+    box.dataset.label = String(r.label);
+    box.title = `Show or hide region ${r.label}`;
+    box.addEventListener('change', () => setRegionVisible(r.label, box.checked));
+    const swatch = document.createElement('span');
+    swatch.className = 'swatch';
+    swatch.style.background = r.color;
+    const name = document.createElement('span');
+    name.textContent = String(r.label);
+    const count = document.createElement('span');
+    count.className = 'count';
+    count.textContent = integer.format(r.count);
+    row.append(box, swatch, name, count);
+    return row;
+  }));
+}
+
+function setRegionVisible(label, on) {
+  if (on) hidden.delete(label);
+  else hidden.add(label);
+  state.hiddenRegions = [...hidden].sort((a, b) => a - b);
+  recolor();
+}
+
+// One value per tet of a cell channel (null for other channels or a level without it).
+function tetValues(level, channel) {
+  if (!level || channel?.kind !== 'cell') return null;
+  return channelValues({ fields: level.cellFields, vertexCount: level.tetCount }, channel);
+}
+
+// The channel's values over `level`: per vertex (point), per tet (cell) or labels (region).
+function valuesOf(level, c) {
+  if (c.kind === 'point') return channelValues(level, c);
+  if (c.kind === 'cell') return tetValues(level, c);
+  return level.regions[c.set] ?? null;
+}
+
+// The range of each channel over the newest level: it holds every vertex (and tet) of the older
+// ones too, so colours keep their meaning when stepping back. Constant channels are labelled so.
+// Region sets get their labels over the newest level instead.
 function updateChannelRanges() {
   const newest = levels[levels.length - 1];
   channelRanges = new Map();
   if (!newest) return;
   for (const c of channels) {
-    const values = channelValues(newest, c);
+    const values = valuesOf(newest, c);
+    if (c.kind === 'region') {
+      if (values) regionLabels.set(c.id, distinctLabels(values));
+      continue;
+    }
     channelRanges.set(c.id, values ? valueRange(values) : null);
   }
   state.constantFields = channels.filter((c) => isConstantRange(channelRanges.get(c.id))).map((c) => c.id);
@@ -173,23 +269,26 @@ function updateChannelRanges() {
     const c = channels.find((x) => x.id === option.value);
     if (c) option.textContent = isConstantRange(channelRanges.get(c.id)) ? `${c.label} (constant)` : c.label;
   }
-  // Until the person picks one: the first field that is not constant (none if all are).
+  // Until the person picks one: the first point field that is not constant (none if all are).
   if (!fieldPicked && (state.field === null || state.constantFields.includes(state.field))) {
-    const varying = channels.find((c) => channelRanges.get(c.id) && !isConstantRange(channelRanges.get(c.id)));
+    const varying = channels.find((c) => c.kind === 'point' && channelRanges.get(c.id) && !isConstantRange(channelRanges.get(c.id)));
     state.field = varying ? varying.id : null;
     ui.field.value = state.field ?? '';
   }
 }
 
 function updateRange() {
-  const own = channelRanges.get(state.field) ?? null;
+  const channel = currentChannel();
+  state.colorMode = channel ? channel.kind : 'none';
+  state.regionSet = channel?.kind === 'region' ? channel.set : null;
+  const own = channel?.kind === 'region' ? null : channelRanges.get(state.field) ?? null;
   state.fieldConstant = isConstantRange(own);
-  if (state.rangeMode === 'fixed' && currentChannel()) {
+  if (state.rangeMode === 'fixed' && channel && channel.kind !== 'region') {
     const lo = Number(ui.rangeMin.value), hi = Number(ui.rangeMax.value);
     range = Number.isFinite(lo) && Number.isFinite(hi) && ui.rangeMin.value !== '' && ui.rangeMax.value !== ''
       ? [Math.min(lo, hi), Math.max(lo, hi)] : own;
   } else {
-    range = currentChannel() ? own : null;
+    range = channel ? own : null;
   }
   state.range = range ? [...range] : null;
   if (state.rangeMode === 'auto' && range) {
@@ -208,19 +307,81 @@ function setRangeMode(mode) {
 
 function recolor() {
   updateRange();
-  if (view && state.lod >= 0) view.setColors(colorCoordinates(levels[state.lod]));
+  if (view && state.lod >= 0) {
+    view.setColors(colorCoordinates(levels[state.lod]));
+    noteCut();
+    noteSurface();
+  }
 }
 
+// What the renderer colours `level` with: { t } per vertex for a point field, { tetT } per tet
+// for a cell field, { tetT, palette, visible } for a region set.
 function colorCoordinates(level) {
-  const values = channelValues(level, currentChannel());
-  return values && range ? normalize(values, range) : null;
+  const channel = currentChannel();
+  if (!channel || channel.kind === 'point') {
+    const values = channelValues(level, channel);
+    return { t: values && range ? normalize(values, range) : null };
+  }
+  if (channel.kind === 'cell') {
+    const values = tetValues(level, channel);
+    return { tetT: values && range ? normalize(values, range) : null };
+  }
+  const labels = level.regions[channel.set];
+  if (!labels) return { t: null };
+  const sorted = regionLabels.get(channel.id) ?? distinctLabels(labels);
+  const coordinate = new Map(Array.from(sorted, (l, i) => [l, categoricalCoordinate(i)]));
+  const tetT = Float32Array.from(labels, (l) => coordinate.get(l) ?? 0);
+  return { tetT, palette: true, visible: visibility(level, labels) };
 }
 
-function setChannels(fieldInfo) {
-  channels = fieldChannels(fieldInfo);
+// One byte per tet, 0 for a hidden region's tets; null when none is hidden. The same array while
+// the level and the hidden labels stay the same, so that the renderer redoes the surface only
+// when they change.
+function visibility(level, labels) {
+  if (!hidden.size) return null;
+  const key = `${state.regionSet}|${state.hiddenRegions.join(',')}`;
+  if (visibleCache?.level === level && visibleCache.key === key) return visibleCache.visible;
+  const visible = new Uint8Array(level.tetCount);
+  for (let t = 0; t < level.tetCount; ++t) visible[t] = hidden.has(labels[t]) ? 0 : 1;
+  visibleCache = { level, key, visible };
+  return visible;
+}
+
+function noteSurface() {
+  if (!view) return;
+  const info = view.surfaceInfo;
+  state.surfaceTriangles = info.triangleTets.length;
+  state.interfaceTriangles = info.interfaceCount;
+  if (view.visible) {
+    if (info.neighboursMs) state.neighboursMs = info.neighboursMs;
+    state.visibleBoundaryMs = info.boundaryMs;
+  }
+}
+
+// The field menu: none, then the point fields, the cell fields and the region sets, each group
+// under its own heading.
+function setChannels(fieldInfo, cellInfo = [], regionSets = []) {
+  channels = [
+    ...fieldChannels(fieldInfo).map((c) => ({ ...c, kind: 'point' })),
+    ...fieldChannels(cellInfo).map((c) => ({ ...c, id: `cell:${c.id}`, kind: 'cell' })),
+    ...regionSets.map((name) => ({ id: `region:${name}`, label: name, kind: 'region', set: name })),
+  ];
+  regionLabels = new Map();
+  hidden = new Set();
+  state.hiddenRegions = [];
   ui.field.replaceChildren();
   ui.field.append(new Option('none', ''));
-  for (const c of channels) ui.field.append(new Option(c.label, c.id));
+  state.fieldMenu = [];
+  for (const [kind, label] of [['point', 'Point fields'], ['cell', 'Cell fields'], ['region', 'Regions']]) {
+    const group = channels.filter((c) => c.kind === kind);
+    if (!group.length) continue;
+    const optgroup = document.createElement('optgroup');
+    optgroup.label = label;
+    optgroup.dataset.kind = kind;
+    for (const c of group) optgroup.append(new Option(c.label, c.id));
+    ui.field.append(optgroup);
+    state.fieldMenu.push({ group: kind, label, ids: group.map((c) => c.id) });
+  }
   // Chosen once the first level shows which fields are constant (updateChannelRanges).
   state.field = null;
   ui.field.value = '';
@@ -230,6 +391,11 @@ function setChannels(fieldInfo) {
 
 function selectField(id) {
   fieldPicked = true;
+  // Another region set starts with all its regions shown.
+  if (id !== state.field && hidden.size) {
+    hidden = new Set();
+    state.hiddenRegions = [];
+  }
   state.field = id || null;
   ui.field.value = id ?? '';
   recolor();
@@ -248,8 +414,8 @@ function selectColorMap(name) {
 const levelBudgetBytes = 1024 * 1024 * 1024;
 
 function levelBytes(l) {
-  let n = l.positions.byteLength + l.tets.byteLength + l.boundaryTriangles.byteLength;
-  for (const f of Object.values(l.fields)) n += f.byteLength;
+  let n = l.positions.byteLength + l.tets.byteLength + l.boundaryTriangles.byteLength + l.boundaryTets.byteLength;
+  for (const f of [...Object.values(l.fields), ...Object.values(l.regions), ...Object.values(l.cellFields)]) n += f.byteLength;
   return n;
 }
 
@@ -302,6 +468,8 @@ function drawWanted() {
   state.vertices = level.vertexCount;
   state.tets = level.tetCount;
   noteCut();
+  noteSurface();
+  if (currentChannel()?.kind === 'region') updateLegend();  // the counts of the level shown
   settle();
   updateStatus();
   if (lod !== wantedLod) show(wantedLod);
@@ -428,7 +596,7 @@ function onMessage(id, m) {
     case 'header':
       state.totalLods = m.totalLods;
       if (m.streamBytes) state.totalBytes = m.streamBytes;
-      setChannels(m.fields ?? []);
+      setChannels(m.fields ?? [], m.cellFields ?? [], m.regionSets ?? []);
       updateRange();
       break;
     case 'progress':

@@ -1,13 +1,19 @@
 // The three.js side of the viewer: scene, camera and controls, and the meshes of one level of
 // detail (the clipped boundary surface; where the plane cuts, either the faces of the tets it cuts
-// or the exact slice through them; edges). The camera's up axis and view direction are chosen by
+// or the exact slice through them; edges), coloured per vertex (a point field through a colour
+// map), per tet (a cell field through a colour map, or region labels through a categorical
+// palette: each triangle one flat colour), or not at all. Tets can be hidden (regions): the
+// surface is then the boundary of the visible tets, with the faces between visible and hidden ones. The camera's up axis and view direction are chosen by
 // the page (upAxis: '+x' ... '-z').
 // Draws on demand: something that changes the picture calls requestRender().
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { colorMapTable } from './colormaps.js';
+import { categoricalTable, colorMapTable } from './colormaps.js';
 import { interpolateAtSlice, sliceTets } from '../lib/slice.js';
-import { axisFrame, cutTets, edgePositions, triangleArrays, uniqueEdges, updateTriangleUv } from './geometry.js';
+import {
+  axisFrame, cutTets, edgePositions, faceNeighbours, perTriangle, triangleArrays, uniqueEdges, updateTriangleUv,
+  visibleBoundary,
+} from './geometry.js';
 
 const surfaceGrey = 0xc9ced6;
 const cutGrey = 0xa9b0bb;
@@ -43,6 +49,13 @@ export class Renderer {
 
     this.plane = new THREE.Plane(new THREE.Vector3(1, 0, 0), 0);
     this.colorTexture = null;
+    // The categorical palette, read texel by texel (nearest): a coordinate picks one colour.
+    const palette = categoricalTable();
+    this.paletteTexture = new THREE.DataTexture(palette, palette.length / 4, 1, THREE.RGBAFormat);
+    this.paletteTexture.colorSpace = THREE.SRGBColorSpace;
+    this.paletteTexture.magFilter = this.paletteTexture.minFilter = THREE.NearestFilter;
+    this.paletteTexture.generateMipmaps = false;
+    this.paletteTexture.needsUpdate = true;
     this.surfaceMaterial = new THREE.MeshPhongMaterial({
       color: 0xffffff, shininess: 18, specular: 0x222222, clippingPlanes: [], polygonOffset: true,
       polygonOffsetFactor: 1, polygonOffsetUnits: 1,
@@ -67,13 +80,24 @@ export class Renderer {
 
     this.level = null;
     this.t = null;  // per-vertex colour-map coordinate, or null for no field
+    // Per-tet colouring: tetT, the colour coordinate of each tet (or null); palette: whether it
+    // indexes the categorical palette rather than the colour map; visible: one byte per tet (0:
+    // hidden), or null when every tet shows.
+    this.tetT = null;
+    this.palette = false;
+    this.visible = null;
+    this.neighbours = new WeakMap();  // level -> faceNeighbours(), made when tets are first hidden
+    // The surface drawn: its triangles, the tet of each, and how many are faces between a visible
+    // tet and a hidden one (with the time their computation took).
+    this.surfaceInfo = { triangles: new Uint32Array(0), triangleTets: new Uint32Array(0), interfaceCount: 0,
+      neighboursMs: 0, boundaryMs: 0 };
     // axis -1: no clipping; position: 0..1 of the bounds; keep: +1 keeps coordinates >= the
     // plane's, -1 those <= it, 0 not decided yet (see setClip).
     // mode: 'cut' shows the cut tets' faces, 'slice' the plane's exact cross-section.
     this.clip = { axis: -1, position: 0.5, keep: 0, mode: 'cut' };
     this.showEdges = false;
     this.bounds = null;
-    this.cutInfo = { tetCount: 0, faces: new Uint32Array(0), slice: null };
+    this.cutInfo = { tetCount: 0, faces: new Uint32Array(0), faceTets: new Uint32Array(0), slice: null };
     this.framesDrawn = 0;
     this.pending = false;
 
@@ -128,7 +152,7 @@ export class Renderer {
     this.replaceGeometry(this.cut, triangle);
     const cutVisible = this.cut.visible;
     this.cut.visible = true;
-    for (const map of [this.colorTexture, null]) {
+    for (const map of [this.colorTexture, this.paletteTexture, null]) {
       for (const m of [this.surfaceMaterial, this.cutMaterial]) {
         m.map = map;
         m.needsUpdate = true;
@@ -177,7 +201,7 @@ export class Renderer {
   }
 
   updateMaterials() {
-    const map = this.t ? this.colorTexture : null;
+    const map = this.palette && this.tetT ? this.paletteTexture : this.t || this.tetT ? this.colorTexture : null;
     for (const [m, grey] of [[this.surfaceMaterial, surfaceGrey], [this.cutMaterial, cutGrey]]) {
       if (m.map !== map) {
         m.map = map;
@@ -222,27 +246,62 @@ export class Renderer {
     if (!same) this.resetView();
   }
 
-  /** Shows a level with colour-map coordinates t (per vertex, or null). */
-  setLevel(level, t) {
+  /**
+   * Shows a level coloured by `colors`: { t } per vertex (a colour-map coordinate, or null), or
+   * { tetT, palette } per tet, and { visible } (per tet, or null); a bare array or null is { t }.
+   */
+  setLevel(level, colors) {
     this.level = level;
-    this.t = t;
-    const arrays = triangleArrays(level.positions, level.vertexCount, level.boundaryTriangles, t, creaseAngle);
+    this.takeColors(colors);
+    this.updateSurface();
+  }
+
+  /** New colours for the level shown (another field, range or set of hidden regions). */
+  setColors(colors) {
+    if (!this.level) return;
+    const visible = this.visible;
+    this.takeColors(colors);
+    if (this.visible !== visible) return this.updateSurface();
+    const triT = this.tetT ? perTriangle(this.tetT, this.surfaceInfo.triangleTets) : null;
+    updateTriangleUv(this.surfaceArrays.uv, this.surfaceInfo.triangles, this.t, triT);
+    this.surface.geometry.attributes.uv.needsUpdate = true;
+    this.updateCut();
+    this.updateMaterials();
+  }
+
+  takeColors(colors) {
+    const c = colors && !ArrayBuffer.isView(colors) ? colors : { t: colors ?? null };
+    this.t = c.t ?? null;
+    this.tetT = c.tetT ?? null;
+    this.palette = Boolean(c.palette);
+    this.visible = c.visible ?? null;
+  }
+
+  // The surface: the level's boundary, or with hidden tets the boundary of the visible ones.
+  updateSurface() {
+    const level = this.level;
+    let info = { triangles: level.boundaryTriangles, triangleTets: level.boundaryTets, interfaceCount: 0,
+      neighboursMs: 0, boundaryMs: 0 };
+    if (this.visible) {
+      const t0 = performance.now();
+      let across = this.neighbours.get(level);
+      if (!across) {
+        across = faceNeighbours(level.tets, level.tetCount);
+        this.neighbours.set(level, across);
+      }
+      const t1 = performance.now();
+      info = { ...visibleBoundary(level, this.visible, across), neighboursMs: t1 - t0 };
+      info.boundaryMs = performance.now() - t1;
+    }
+    this.surfaceInfo = info;
+    const triT = this.tetT ? perTriangle(this.tetT, info.triangleTets) : null;
+    const arrays = triangleArrays(level.positions, level.vertexCount, info.triangles, this.t, creaseAngle, triT);
     this.surfaceArrays = arrays;
     this.replaceGeometry(this.surface, arrays);
     this.surfaceEdges = null;
     this.updateMaterials();
     this.updateCut();
     this.updateEdges();
-  }
-
-  /** New colour-map coordinates for the level shown (another field or range). */
-  setColors(t) {
-    if (!this.level) return;
-    this.t = t;
-    updateTriangleUv(this.surfaceArrays.uv, this.level.boundaryTriangles, t);
-    this.surface.geometry.attributes.uv.needsUpdate = true;
-    this.updateCut();
-    this.updateMaterials();
   }
 
   replaceGeometry(object, { position, normal, uv }) {
@@ -278,7 +337,7 @@ export class Renderer {
     this.surfaceMaterial.clippingPlanes = planes;
     this.edgeMaterial.clippingPlanes = planes;
     if (!on) {
-      this.cutInfo = { tetCount: 0, faces: new Uint32Array(0), slice: null };
+      this.cutInfo = { tetCount: 0, faces: new Uint32Array(0), faceTets: new Uint32Array(0), slice: null };
       this.cut.visible = this.cutEdges.visible = false;
       this.requestRender();
       return;
@@ -294,16 +353,49 @@ export class Renderer {
     if (this.clip.mode === 'slice') {
       const n = [0, 0, 0];
       n[axis] = 1;
-      const slice = sliceTets({ ...l, fields: {} }, n, p);
-      this.cutInfo = { tetCount: slice.tetCount, faces: slice.triangles, slice };
-      this.replaceGeometry(this.cut, sliceArrays(slice, this.t, axis, -keep));
+      const slice = visibleSlice(sliceTets({ ...l, fields: {} }, n, p), this.visible);
+      this.cutInfo = { tetCount: slice.tetCount, faces: slice.triangles, faceTets: slice.triangleTets, slice };
+      const triT = this.tetT ? perTriangle(this.tetT, slice.triangleTets) : null;
+      this.replaceGeometry(this.cut, sliceArrays(slice, this.t, axis, -keep, triT));
     } else {
-      this.cutInfo = { ...cutTets(l, axis, p, keep), slice: null };
-      this.replaceGeometry(this.cut, triangleArrays(l.positions, l.vertexCount, this.cutInfo.faces, this.t, 0));
+      this.cutInfo = { ...cutTets(l, axis, p, keep, this.visible), slice: null };
+      const triT = this.tetT ? perTriangle(this.tetT, this.cutInfo.faceTets) : null;
+      this.replaceGeometry(this.cut, triangleArrays(l.positions, l.vertexCount, this.cutInfo.faces, this.t, 0, triT));
     }
     this.cut.visible = true;
     this.updateCutEdges();
     this.requestRender();
+  }
+
+  /**
+   * What is drawn at canvas pixel (x, y) (CSS pixels from its top left), for tests and tools:
+   * { object: 'surface' | 'cut', triangle, tet, u (the colour coordinate there) }, or null. The
+   * surface is picked only on the side of the plane it is drawn on.
+   */
+  pick(x, y) {
+    const rect = this.canvas.getBoundingClientRect();
+    const ndc = new THREE.Vector2((2 * x) / rect.width - 1, 1 - (2 * y) / rect.height);
+    const ray = new THREE.Raycaster();
+    ray.setFromCamera(ndc, this.camera);
+    const clipped = this.clip.axis >= 0;
+    const hits = ray.intersectObjects(this.cut.visible ? [this.surface, this.cut] : [this.surface], false)
+      .filter((h) => h.object === this.cut || !clipped || this.plane.distanceToPoint(h.point) >= 0);
+    const hit = hits[0];
+    if (!hit) return null;
+    const cut = hit.object === this.cut;
+    const triangleTets = cut ? this.cutInfo.faceTets : this.surfaceInfo.triangleTets;
+    const uv = hit.object.geometry.attributes.uv;
+    return {
+      object: cut ? 'cut' : 'surface', triangle: hit.faceIndex, tet: triangleTets[hit.faceIndex] ?? -1,
+      u: uv ? uv.getX(3 * hit.faceIndex) : null, point: hit.point.toArray(),
+    };
+  }
+
+  /** The canvas pixel (CSS pixels from its top left) where the point [x, y, z] is drawn. */
+  project(point) {
+    const rect = this.canvas.getBoundingClientRect();
+    const v = new THREE.Vector3(...point).project(this.camera);
+    return [((v.x + 1) / 2) * rect.width, ((1 - v.y) / 2) * rect.height];
   }
 
   setEdges(on) {
@@ -315,7 +407,7 @@ export class Renderer {
     const on = this.showEdges && this.level;
     this.edges.visible = Boolean(on);
     if (on && !this.surfaceEdges) {
-      this.surfaceEdges = uniqueEdges(this.level.boundaryTriangles, this.level.vertexCount);
+      this.surfaceEdges = uniqueEdges(this.surfaceInfo.triangles, this.level.vertexCount);
       this.replaceGeometry(this.edges, { position: edgePositions(this.level.positions, this.surfaceEdges) });
     }
     this.updateCutEdges();
@@ -335,9 +427,21 @@ export class Renderer {
 
 }
 
+// The slice's triangles in visible tets only (all of them when `visible` is null).
+function visibleSlice(slice, visible) {
+  if (!visible) return slice;
+  const keep = [];
+  for (let f = 0; f < slice.triangleTets.length; ++f) if (visible[slice.triangleTets[f]]) keep.push(f);
+  const triangles = new Uint32Array(3 * keep.length);
+  keep.forEach((f, i) => triangles.set(slice.triangles.subarray(3 * f, 3 * f + 3), 3 * i));
+  const triangleTets = Uint32Array.from(keep, (f) => slice.triangleTets[f]);
+  return { ...slice, triangles, triangleTets, tetCount: new Set(triangleTets).size };
+}
+
 // Unindexed arrays of a slice (web/lib/slice.js): the plane's normal facing the removed side, and
-// the colour-map coordinate interpolated along the cut edges as the field is.
-function sliceArrays(slice, t, axis, facing) {
+// the colour-map coordinate interpolated along the cut edges as the field is, or with triT (per
+// triangle: per-tet data) the triangle's own, flat.
+function sliceArrays(slice, t, axis, facing, triT = null) {
   const tris = slice.triangles;
   const position = new Float32Array(3 * tris.length);
   const normal = new Float32Array(3 * tris.length);
@@ -347,7 +451,7 @@ function sliceArrays(slice, t, axis, facing) {
     const p = tris[i];
     for (let k = 0; k < 3; ++k) position[3 * i + k] = slice.positions[3 * p + k];
     normal[3 * i + axis] = facing;
-    uv[2 * i] = tp ? tp[p] : 0.5;
+    uv[2 * i] = triT ? triT[(i / 3) | 0] : tp ? tp[p] : 0.5;
     uv[2 * i + 1] = 0.5;
   }
   return { position, normal, uv };
