@@ -360,21 +360,23 @@ void boundaryTrianglesFromFlags(const std::vector<Tet>& tets, const std::vector<
 
 void boundaryTetsOf(const std::vector<Tet>& tets, const std::vector<Tri>& tris,
                     std::vector<uint32_t>& out) {
-  out.clear();
-  out.reserve(tris.size());
+  out.resize(tris.size());
   // A boundary face belongs to one tet only, so the first tet from here on that has the triangle
   // as one of its faces (exactly, as tetFace() orients it) is the one it came from.
   size_t t = 0;
   int face = 0;
-  for (const Tri& tri : tris) {
-    while (t < tets.size() && tetFace(tets[t], face) != tri) {
+  for (size_t i = 0; i < tris.size(); ++i) {
+    while (t < tets.size() && tetFace(tets[t], face) != tris[i]) {
       if (++face == 4) {
         face = 0;
         ++t;
       }
     }
-    if (t == tets.size()) return;
-    out.push_back(static_cast<uint32_t>(t));
+    if (t == tets.size()) {
+      out.resize(i);  // shrinks: never allocates
+      return;
+    }
+    out[i] = static_cast<uint32_t>(t);
   }
 }
 
