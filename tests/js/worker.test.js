@@ -141,7 +141,8 @@ describe('worker protocol', { skip }, () => {
     const checks = messages.filter((m) => m.type === 'transferCheck');
     assert.equal(checks.length, f.native.levels.length);
     for (const c of checks) {
-      assert.equal(c.count, 3 + f.native.fields.length + f.native.regionSets.length + f.native.cellFields.length);
+      // positions, tets, boundaryTriangles, boundaryTets, then the per-vertex and per-tet arrays.
+      assert.equal(c.count, 4 + f.native.fields.length + f.native.regionSets.length + f.native.cellFields.length);
       assert.equal(c.detached, true, 'level arrays are transferred, not copied');
     }
     const progress = messages.filter((m) => m.type === 'progress');
