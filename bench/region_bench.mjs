@@ -87,5 +87,6 @@ console.log(JSON.stringify({
   tets: level.tetCount, boundaryTriangles: level.boundaryTets.length, hiddenTets: visible.length - visible.reduce((a, b) => a + b, 0),
   interfaceTriangles: vb.out.interfaceCount, visibleTriangles: vb.out.triangleTets.length,
   faceNeighboursMs: +nb.ms.toFixed(1), visibleBoundaryMs: +vb.ms.toFixed(1),
-  neighbourBytesPerTet: (nb.out.byteLength + 4 * 2 ** Math.ceil(Math.log2(8 * level.tetCount))) / level.tetCount,
+  // faceNeighbours' peak: its result and its hash table (a power of two >= 1.5 slots a face).
+  peakBytesPerTet: (nb.out.byteLength + 4 * 2 ** Math.ceil(Math.log2(6 * level.tetCount))) / level.tetCount,
 }));

@@ -298,12 +298,14 @@ function sorted3(a, b, c, out) {
  * For each tet t and face f (tetFaces order), the tet across that face, or -1 on the mesh's
  * boundary: 4 * tetCount entries. One pass over the faces with an open-addressing hash table of
  * face indices (typed arrays; the table holds no keys, a slot's face is compared by its vertices,
- * sorted, against the tets), so it costs a few tens of bytes a tet and time linear in the tets.
+ * sorted, against the tets), so it costs 40 to 64 bytes a tet (the table is dropped on return,
+ * 16 stay) and time linear in the tets.
  */
 export function faceNeighbours(tets, tetCount) {
   const faces = 4 * tetCount;
+  // At most two thirds full, so that linear probing stays short.
   let size = 1;
-  while (size < 2 * faces) size *= 2;
+  while (size < faces + faces / 2) size *= 2;
   const mask = size - 1;
   const table = new Int32Array(size).fill(-1);
   const across = new Int32Array(faces).fill(-1);
