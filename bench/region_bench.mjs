@@ -1,26 +1,26 @@
-// The cost of hiding regions in the viewer (web/viewer/geometry.js): the face neighbours of a
-// level (faceNeighbours, once per level, when a region is first hidden) and the boundary of the
-// visible tets with the faces between visible and hidden ones (visibleBoundary, at each change).
+// The cost of hiding regions in the viewer (web/viewer/geometry.js): the boundary of the visible
+// tets with the faces between visible and hidden ones (visibleBoundary, redone at each change of
+// the regions shown or of the level), with one region of four hidden and with two.
 //
 //   node bench/region_bench.mjs --cli PATH [--points N] [--runs N]
 //
 // The stream: a tetgen Delaunay tetrahedralization of N seeded random points in the unit cube
 // (default 76,000: about 500,000 tets) with four regions (the quadrants of the centroid's x and y),
 // encoded by the tetspray CLI, kept in build/region-bench/. Its last level is decoded by the
-// WebAssembly decoder in Node; then each step is timed, best of N runs, with region 2 hidden.
+// WebAssembly decoder in Node; then visibleBoundary is timed, best of N runs.
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { createDecoder } from '../web/lib/index.node.js';
-import { faceNeighbours, visibleBoundary } from '../web/viewer/geometry.js';
+import { visibleBoundary } from '../web/viewer/geometry.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 
 function parseArgs(argv) {
   const o = { cli: path.join(root, 'build', 'test', 'tetspray'), points: 76000, runs: 5 };
   for (let i = 0; i < argv.length; ++i) {
-    if (argv[i] === '--cli') o.cli = argv[++i];
+    if (argv[i] === '--cli') o.cli = path.resolve(argv[++i]);
     else if (argv[i] === '--points') o.points = Number(argv[++i]);
     else if (argv[i] === '--runs') o.runs = Number(argv[++i]);
     else throw new Error(`unknown argument ${argv[i]}`);
@@ -80,13 +80,14 @@ d.append(new Uint8Array(readFileSync(stream)));
 const level = d.current();
 d.dispose();
 const labels = Object.values(level.regions)[0];
-const visible = Uint8Array.from(labels, (l) => (l === 2 ? 0 : 1));
-const nb = best(() => faceNeighbours(level.tets, level.tetCount), o.runs);
-const vb = best(() => visibleBoundary(level, visible, nb.out), o.runs);
-console.log(JSON.stringify({
-  tets: level.tetCount, boundaryTriangles: level.boundaryTets.length, hiddenTets: visible.length - visible.reduce((a, b) => a + b, 0),
-  interfaceTriangles: vb.out.interfaceCount, visibleTriangles: vb.out.triangleTets.length,
-  faceNeighboursMs: +nb.ms.toFixed(1), visibleBoundaryMs: +vb.ms.toFixed(1),
-  // faceNeighbours' peak: its result and its hash table (a power of two >= 1.5 slots a face).
-  peakBytesPerTet: (nb.out.byteLength + 4 * 2 ** Math.ceil(Math.log2(6 * level.tetCount))) / level.tetCount,
-}));
+const result = { tets: level.tetCount, boundaryTriangles: level.boundaryTets.length };
+for (const hide of [[2], [2, 3]]) {
+  const visible = Uint8Array.from(labels, (l) => (hide.includes(l) ? 0 : 1));
+  const vb = best(() => visibleBoundary(level, visible), o.runs);
+  const hidden = visible.length - visible.reduce((a, b) => a + b, 0);
+  result[`hidden ${hide.join(',')}`] = {
+    hiddenTets: hidden, interfaceTriangles: vb.out.interfaceCount, triangles: vb.out.triangleTets.length,
+    ms: +vb.ms.toFixed(1),
+  };
+}
+console.log(JSON.stringify(result));

@@ -3,7 +3,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import {
-  channelValues, cutTets, distinctLabels, faceNeighbours, fieldChannels, labelCounts, normalize, triangleArrays,
+  channelValues, cutTets, distinctLabels, fieldChannels, interfaceFaces, labelCounts, normalize, triangleArrays,
   uniqueEdges, valueRange, visibleBoundary,
 } from '../../web/viewer/geometry.js';
 
@@ -160,30 +160,29 @@ function withBoundary(level) {
   return { ...level, boundaryTriangles: Uint32Array.from(tris), boundaryTets: Uint32Array.from(tets) };
 }
 
-test('face neighbours: each inner face names the tet across it, boundary faces -1', () => {
+test('interface faces: those between a shown and a hidden tet, as the shown tet\'s faces', () => {
   const level = gridLevel(3, 2, 2);
-  const across = faceNeighbours(level.tets, level.tetCount);
   const faces = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
-  let boundary = 0;
-  for (let t = 0; t < level.tetCount; ++t)
-    for (let f = 0; f < 4; ++f) {
-      const u = across[4 * t + f];
-      if (u < 0) {
-        ++boundary;
-        continue;
-      }
-      const mine = new Set(faces[f].map((k) => level.tets[4 * t + k]));
-      const theirs = [...level.tets.subarray(4 * u, 4 * u + 4)].filter((v) => mine.has(v));
-      assert.equal(theirs.length, 3, `tet ${u} does not share face ${f} of tet ${t}`);
-      assert.ok(across.subarray(4 * u, 4 * u + 4).includes(t), 'neighbours are mutual');
-    }
-  // The grid's surface: 2 · (3·2 + 3·2 + 2·2) unit squares, two triangles each.
-  assert.equal(boundary, 2 * 2 * (6 + 6 + 4));
+  const key = (t, f) => faces[f].map((k) => level.tets[4 * t + k]).sort((a, b) => a - b).join();
+  // Seeded visibilities, from none to all shown.
+  let seed = 7;
+  const rand = () => ((seed = (Math.imul(seed, 1664525) + 1013904223) >>> 0) / 2 ** 32);
+  for (const p of [0, 0.1, 0.5, 0.9, 1]) {
+    const visible = Uint8Array.from({ length: level.tetCount }, () => (rand() < p ? 1 : 0));
+    const owners = new Map();
+    for (let t = 0; t < level.tetCount; ++t)
+      for (let f = 0; f < 4; ++f) owners.set(key(t, f), [...(owners.get(key(t, f)) ?? []), 4 * t + f]);
+    const expected = [];
+    for (const pair of owners.values())
+      if (pair.length === 2 && visible[pair[0] >> 2] !== visible[pair[1] >> 2]) expected.push(visible[pair[0] >> 2] ? pair[0] : pair[1]);
+    const got = [...interfaceFaces(level.tets, level.tetCount, visible, level.vertexCount)];
+    assert.deepEqual(got.sort((a, b) => a - b), expected.sort((a, b) => a - b), `p = ${p}`);
+    if (p === 0.5) assert.ok(expected.length > 10);
+  }
 });
 
 test('hidden tets: the visible ones are drawn as a closed solid, with their interface faces', () => {
   const level = withBoundary(gridLevel(4, 2, 2));
-  const across = faceNeighbours(level.tets, level.tetCount);
   // Hide the tets of the cubes with x >= 2: the visible half is a closed 2 × 2 × 2 box.
   const visible = new Uint8Array(level.tetCount);
   for (let t = 0; t < level.tetCount; ++t) {
@@ -191,7 +190,7 @@ test('hidden tets: the visible ones are drawn as a closed solid, with their inte
     for (let k = 0; k < 4; ++k) x += level.positions[3 * level.tets[4 * t + k]];
     visible[t] = x / 4 < 2 ? 1 : 0;
   }
-  const b = visibleBoundary(level, visible, across);
+  const b = visibleBoundary(level, visible);
   assertClosed(b.triangles);
   assert.ok(Math.abs(enclosedVolume(level.positions, b.triangles) - 8) < 1e-9, 'the half box, outward');
   assert.equal(b.interfaceCount, 2 * 4, 'the 2 × 2 squares of the plane x = 2, two triangles each');
@@ -203,7 +202,7 @@ test('hidden tets: the visible ones are drawn as a closed solid, with their inte
     for (let k = 0; k < 3; ++k) assert.ok(own.has(b.triangles[3 * f + k]), `triangle ${f} is a face of its tet`);
   }
   // Nothing hidden: the mesh's boundary, no interface.
-  const all = visibleBoundary(level, new Uint8Array(level.tetCount).fill(1), across);
+  const all = visibleBoundary(level, new Uint8Array(level.tetCount).fill(1));
   assert.deepEqual(all.triangles, level.boundaryTriangles);
   assert.equal(all.interfaceCount, 0);
 });

@@ -322,8 +322,7 @@ describe('viewer: regions and cell fields', { skip: why ?? false, timeout: 12000
     assert.equal(labels[after.tet], 1);
     assert.ok(Math.abs(after.point[0] - 1) < 1e-3, `the facet at x = 1, not ${after.point}`);
     assert.equal(nearestPalette((await pixelsAt(page, [[px, py]]))[0], 2), 0);
-    console.log(`# interface faces: ${interfaces} on ${final.tetCount} tets; neighbours ${s.neighboursMs.toFixed(2)} ms, ` +
-      `visible boundary ${s.visibleBoundaryMs.toFixed(2)} ms`);
+    console.log(`# interface faces: ${interfaces} on ${final.tetCount} tets, ${s.visibleBoundaryMs.toFixed(2)} ms`);
 
     // Shown again: the whole boundary as before.
     await page.check('#legend-regions input[data-label="2"]');

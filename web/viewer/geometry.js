@@ -275,99 +275,104 @@ export function distinctLabels(labels) {
 export function labelCounts(labels, distinct) {
   const counts = new Array(distinct.length).fill(0);
   const index = new Map(Array.from(distinct, (l, i) => [l, i]));
-  for (let t = 0; t < labels.length; ++t) ++counts[index.get(labels[t])];
+  for (let t = 0; t < labels.length; ++t) {
+    const i = index.get(labels[t]);
+    if (i !== undefined) ++counts[i];
+  }
   return counts;
 }
 
-// The face of a tet with its three vertices in increasing order, as one hash.
-function faceHash(a, b, c) {
-  return (Math.imul(a, 0x9e3779b1) ^ Math.imul(b, 0x85ebca77) ^ Math.imul(c, 0xc2b2ae3d)) >>> 0;
-}
+// tetFaces flattened: the local vertices of face f are faceCorners[3f .. 3f + 2].
+const faceCorners = Int32Array.from(tetFaces.flat());
 
-function sorted3(a, b, c, out) {
-  let s;
-  if (a > b) (s = a), (a = b), (b = s);
-  if (b > c) (s = b), (b = c), (c = s);
-  if (a > b) (s = a), (a = b), (b = s);
-  out[0] = a;
-  out[1] = b;
-  out[2] = c;
+// Visits the faces of the tets t with visible[t] === side whose three vertices all have
+// near[v] set, as (face index 4t + f, x, y, z, hash): x < y < z its vertices, hash a 32-bit mix.
+function forEachFace(tets, tetCount, visible, side, near, visit) {
+  for (let t = 0; t < tetCount; ++t) {
+    if (visible[t] !== side) continue;
+    for (let f = 0; f < 4; ++f) {
+      let x = tets[4 * t + faceCorners[3 * f]], y = tets[4 * t + faceCorners[3 * f + 1]];
+      let z = tets[4 * t + faceCorners[3 * f + 2]], s;
+      if (!(near[x] && near[y] && near[z])) continue;
+      if (x > y) (s = x), (x = y), (y = s);
+      if (y > z) (s = y), (y = z), (z = s);
+      if (x > y) (s = x), (x = y), (y = s);
+      let h = Math.imul(x, 0x9e3779b1) + Math.imul(y, 0x85ebca77) + Math.imul(z, 0xc2b2ae3d);
+      h = Math.imul(h ^ (h >>> 15), 0x2c1b3c6d);
+      visit(4 * t + f, x, y, z, h ^ (h >>> 13));
+    }
+  }
 }
 
 /**
- * For each tet t and face f (tetFaces order), the tet across that face, or -1 on the mesh's
- * boundary: 4 * tetCount entries. One pass over the faces with an open-addressing hash table of
- * face indices (typed arrays; the table holds no keys, a slot's face is compared by its vertices,
- * sorted, against the tets), so it costs 40 to 64 bytes a tet (the table is dropped on return,
- * 16 stay) and time linear in the tets.
+ * The faces between a visible tet and a hidden one (visible: one byte per tet, 0 hidden, 1
+ * shown), each as the visible tet's face (oriented out of it): face indices 4t + f. Only faces
+ * whose three vertices each belong to tets of both sides can be such faces (one byte a vertex
+ * says which sides it touches): those of the hidden tets go into an open-addressing hash table
+ * (one Int32Array of [face index, hash] slots, at most half full, linear probing; a slot's face
+ * is compared by its vertices only when the hashes agree), and those of the visible tets are
+ * looked up in it. Time linear in the tets; the table is small, as such faces lie along the
+ * interfaces (tetCount < 2^29, so that face indices fit an int32).
  */
-export function faceNeighbours(tets, tetCount) {
-  const faces = 4 * tetCount;
-  // At most two thirds full, so that linear probing stays short.
-  let size = 1;
-  while (size < faces + faces / 2) size *= 2;
+export function interfaceFaces(tets, tetCount, visible, vertexCount) {
+  const sides = new Uint8Array(vertexCount);  // bit 0: in a hidden tet, bit 1: in a visible one
+  for (let t = 0; t < tetCount; ++t) {
+    const bit = visible[t] ? 2 : 1;
+    for (let k = 0; k < 4; ++k) sides[tets[4 * t + k]] |= bit;
+  }
+  const near = sides.map((b) => (b === 3 ? 1 : 0));
+  let faces = 0;
+  forEachFace(tets, tetCount, visible, 0, near, () => ++faces);
+  let size = 2;
+  while (size < 2 * faces) size *= 2;
   const mask = size - 1;
-  const table = new Int32Array(size).fill(-1);
-  const across = new Int32Array(faces).fill(-1);
-  const q = [0, 0, 0], r = [0, 0, 0];
-  for (let t = 0; t < tetCount; ++t)
-    for (let f = 0; f < 4; ++f) {
-      const [i, j, k] = tetFaces[f];
-      sorted3(tets[4 * t + i], tets[4 * t + j], tets[4 * t + k], q);
-      let slot = faceHash(q[0], q[1], q[2]) & mask;
-      for (;;) {
-        const g = table[slot];
-        if (g < 0) {
-          table[slot] = 4 * t + f;
-          break;
-        }
-        const u = g >> 2, [gi, gj, gk] = tetFaces[g & 3];
-        sorted3(tets[4 * u + gi], tets[4 * u + gj], tets[4 * u + gk], r);
-        if (r[0] === q[0] && r[1] === q[1] && r[2] === q[2] && across[g] < 0) {
-          across[g] = t;
-          across[4 * t + f] = u;
-          break;
-        }
-        slot = (slot + 1) & mask;
-      }
+  const table = new Int32Array(2 * size).fill(-1);
+  forEachFace(tets, tetCount, visible, 0, near, (face, x, y, z, h) => {
+    let slot = h & mask;
+    while (table[2 * slot] >= 0) slot = (slot + 1) & mask;
+    table[2 * slot] = face;
+    table[2 * slot + 1] = h;
+  });
+  const out = [];
+  forEachFace(tets, tetCount, visible, 1, near, (face, x, y, z, h) => {
+    for (let slot = h & mask; ; slot = (slot + 1) & mask) {
+      const g = table[2 * slot];
+      if (g < 0) return;
+      if (table[2 * slot + 1] !== h) continue;
+      const u = g >> 2, c = 3 * (g & 3);
+      const a = tets[4 * u + faceCorners[c]], b = tets[4 * u + faceCorners[c + 1]], d = tets[4 * u + faceCorners[c + 2]];
+      // The same vertices in any order: the same minimum, maximum and sum.
+      if (Math.min(a, b, d) !== x || Math.max(a, b, d) !== z || a + b + d !== x + y + z) continue;
+      out.push(face);
+      return;
     }
-  return across;
+  });
+  return Int32Array.from(out);
 }
 
 /**
  * The boundary of the visible tets as a solid (what ParaView's Threshold shows): the mesh's
- * boundary triangles whose tet is visible, then the faces between a visible tet and a hidden one,
- * oriented out of the visible tet. `visible`: one byte per tet; `across`: faceNeighbours().
+ * boundary triangles whose tet is visible, then the faces between a visible tet and a hidden one
+ * (interfaceFaces), oriented out of the visible tet. `visible`: one byte per tet, 0 or 1.
  * Returns { triangles, triangleTets, interfaceCount }.
  */
-export function visibleBoundary(level, visible, across) {
-  const { tets, tetCount, boundaryTriangles, boundaryTets } = level;
+export function visibleBoundary(level, visible) {
+  const { tets, boundaryTriangles, boundaryTets } = level;
+  const inner = interfaceFaces(tets, level.tetCount, visible, level.vertexCount);
   let n = 0;
   for (let f = 0; f < boundaryTets.length; ++f) n += visible[boundaryTets[f]];
-  let interfaces = 0;
-  for (let t = 0; t < tetCount; ++t) {
-    if (!visible[t]) continue;
-    for (let f = 0; f < 4; ++f) {
-      const u = across[4 * t + f];
-      if (u >= 0 && !visible[u]) ++interfaces;
-    }
-  }
-  const triangles = new Uint32Array(3 * (n + interfaces));
-  const triangleTets = new Uint32Array(n + interfaces);
+  const triangles = new Uint32Array(3 * (n + inner.length));
+  const triangleTets = new Uint32Array(n + inner.length);
   let m = 0;
   for (let f = 0; f < boundaryTets.length; ++f) {
     if (!visible[boundaryTets[f]]) continue;
     triangles.set(boundaryTriangles.subarray(3 * f, 3 * f + 3), 3 * m);
     triangleTets[m++] = boundaryTets[f];
   }
-  for (let t = 0; t < tetCount; ++t) {
-    if (!visible[t]) continue;
-    for (let f = 0; f < 4; ++f) {
-      const u = across[4 * t + f];
-      if (u < 0 || visible[u]) continue;
-      for (let k = 0; k < 3; ++k) triangles[3 * m + k] = tets[4 * t + tetFaces[f][k]];
-      triangleTets[m++] = t;
-    }
+  for (const face of inner) {
+    const t = face >> 2, c = 3 * (face & 3);
+    for (let k = 0; k < 3; ++k) triangles[3 * m + k] = tets[4 * t + faceCorners[c + k]];
+    triangleTets[m++] = t;
   }
-  return { triangles, triangleTets, interfaceCount: interfaces };
+  return { triangles, triangleTets, interfaceCount: inner.length };
 }

@@ -32,7 +32,8 @@ const ui = {
   clipAxis: $('clip-axis'), clipPosition: $('clip-position'), clipFlip: $('clip-flip'), edges: $('edges'),
   fit: $('fit'), reset: $('reset'), helpButton: $('help-button'), help: $('help'), helpClose: $('help-close'),
   message: $('message'), legend: $('legend'), legendTitle: $('legend-title'), legendBar: $('legend-bar'),
-  legendMin: $('legend-min'), legendMax: $('legend-max'), legendScale: $('legend-scale'), legendRegions: $('legend-regions'), drop: $('drop'), progressBar: $('progress-bar'),
+  legendMin: $('legend-min'), legendMax: $('legend-max'), legendScale: $('legend-scale'),
+  legendRegions: $('legend-regions'), drop: $('drop'), progressBar: $('progress-bar'),
   bytes: $('bytes'), lodText: $('lod-text'), counts: $('counts'), timing: $('timing'), cutText: $('cut-text'),
   lod: $('lod'), view: $('view'), progress: $('progress'), clipMode: $('clip-mode'), rangeMode: $('range-mode'),
   rangeMin: $('range-min'), rangeMax: $('range-max'), upAxis: $('up-axis'), viewFrom: $('view-from'), more: $('more'),
@@ -61,9 +62,8 @@ const ui = {
  * groups [{ group: 'point' | 'cell' | 'region', label, ids }]; regionSet: the region set shown (or
  * null); regionLegend: per label of it [{ label, color (#rrggbb), count (tets at the level shown),
  * visible }]; hiddenRegions: the labels hidden; surfaceTriangles: triangles of the surface drawn,
- * interfaceTriangles: those of them between a visible tet and a hidden one; neighboursMs,
- * visibleBoundaryMs: the time the face neighbours (once per level) and the visible tets' boundary
- * took when last computed.
+ * interfaceTriangles: those of them between a visible tet and a hidden one; visibleBoundaryMs:
+ * the time the visible tets' boundary took when last computed (with regions hidden).
  */
 const state = {
   src: '', lod: -1, lodCount: 0, totalLods: 0, vertices: 0, tets: 0, bytesReceived: 0, totalBytes: 0,
@@ -73,7 +73,7 @@ const state = {
   clipMode: 'cut', slicePoints: 0, sliceTriangles: 0, up: '+z', upDetected: true, view: 'iso', rangeMode: 'auto',
   range: null, fieldConstant: false, constantFields: [], shownLevels: [], levelsAtOnce: 0,
   colorMode: 'none', fieldMenu: [], regionSet: null, regionLegend: [], hiddenRegions: [], surfaceTriangles: 0,
-  interfaceTriangles: 0, neighboursMs: 0, visibleBoundaryMs: 0,
+  interfaceTriangles: 0, visibleBoundaryMs: 0,
 };
 window.viewerState = state;
 // For tests: the slice shown (its points, the field shown interpolated at them, the plane).
@@ -352,10 +352,7 @@ function noteSurface() {
   const info = view.surfaceInfo;
   state.surfaceTriangles = info.triangleTets.length;
   state.interfaceTriangles = info.interfaceCount;
-  if (view.visible) {
-    if (info.neighboursMs) state.neighboursMs = info.neighboursMs;
-    state.visibleBoundaryMs = info.boundaryMs;
-  }
+  if (view.visible) state.visibleBoundaryMs = info.ms;
 }
 
 // The field menu: none, then the point fields, the cell fields and the region sets, each group

@@ -11,7 +11,7 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { categoricalTable, colorMapTable } from './colormaps.js';
 import { interpolateAtSlice, sliceTets } from '../lib/slice.js';
 import {
-  axisFrame, cutTets, edgePositions, faceNeighbours, perTriangle, triangleArrays, uniqueEdges, updateTriangleUv,
+  axisFrame, cutTets, edgePositions, perTriangle, triangleArrays, uniqueEdges, updateTriangleUv,
   visibleBoundary,
 } from './geometry.js';
 
@@ -86,11 +86,9 @@ export class Renderer {
     this.tetT = null;
     this.palette = false;
     this.visible = null;
-    this.neighbours = new WeakMap();  // level -> faceNeighbours(), made when tets are first hidden
     // The surface drawn: its triangles, the tet of each, and how many are faces between a visible
     // tet and a hidden one (with the time their computation took).
-    this.surfaceInfo = { triangles: new Uint32Array(0), triangleTets: new Uint32Array(0), interfaceCount: 0,
-      neighboursMs: 0, boundaryMs: 0 };
+    this.surfaceInfo = { triangles: new Uint32Array(0), triangleTets: new Uint32Array(0), interfaceCount: 0, ms: 0 };
     // axis -1: no clipping; position: 0..1 of the bounds; keep: +1 keeps coordinates >= the
     // plane's, -1 those <= it, 0 not decided yet (see setClip).
     // mode: 'cut' shows the cut tets' faces, 'slice' the plane's exact cross-section.
@@ -280,18 +278,11 @@ export class Renderer {
   // The surface: the level's boundary, or with hidden tets the boundary of the visible ones.
   updateSurface() {
     const level = this.level;
-    let info = { triangles: level.boundaryTriangles, triangleTets: level.boundaryTets, interfaceCount: 0,
-      neighboursMs: 0, boundaryMs: 0 };
+    let info = { triangles: level.boundaryTriangles, triangleTets: level.boundaryTets, interfaceCount: 0, ms: 0 };
     if (this.visible) {
       const t0 = performance.now();
-      let across = this.neighbours.get(level);
-      if (!across) {
-        across = faceNeighbours(level.tets, level.tetCount);
-        this.neighbours.set(level, across);
-      }
-      const t1 = performance.now();
-      info = { ...visibleBoundary(level, this.visible, across), neighboursMs: t1 - t0 };
-      info.boundaryMs = performance.now() - t1;
+      info = visibleBoundary(level, this.visible);
+      info.ms = performance.now() - t0;
     }
     this.surfaceInfo = info;
     const triT = this.tetT ? perTriangle(this.tetT, info.triangleTets) : null;
