@@ -367,7 +367,7 @@ describe('viewer: regions and cell fields', { skip: why ?? false, timeout: 12000
     await page.close();
   });
 
-  test('a slice coloured by the cell field: each slice triangle its tet\'s colour', async () => {
+  test('a slice coloured by the cell field: each slice triangle its tet\'s colour; the cut tets too', async () => {
     const { page, log } = await openBox();
     await choose(page, `cell:${cellField}`);
     await page.selectOption('#clip-mode', 'slice');
@@ -396,6 +396,19 @@ describe('viewer: regions and cell fields', { skip: why ?? false, timeout: 12000
     assert.ok(off.length <= 0.1 * samples.length, `${off.length} of ${samples.length} slice pixels off their tet's colour`);
     // Several tets, several values: the slice is not one colour.
     assert.ok(new Set(samples.map((x) => x.pick.tet)).size >= 5);
+
+    // The cut tets instead of the slice: their faces flat in their own tets' colours too.
+    await page.selectOption('#clip-mode', 'cut');
+    await waitInPage(page, () => window.viewerState.clipMode === 'cut' && window.viewerState.cutTets > 0, undefined, 5000,
+      'the cut tets');
+    await settle(page);
+    await settle(page);
+    await canvasPixels(page, path.join(screenshotDir, 'cell-field-cut.png'));
+    const cut = (await interiorSamples(page, await sampleGrid(page))).filter((x) => x.pick.object === 'cut');
+    assert.ok(cut.length > 30, `${cut.length} samples on the cut tets`);
+    for (const x of cut) assert.ok(Math.abs(x.pick.u - (values[x.pick.tet] - lo) / (hi - lo)) < 1e-6);
+    const cutOff = cut.filter((x) => Math.abs(viridisCoordinate(x.rgb) - (values[x.pick.tet] - lo) / (hi - lo)) > 0.1);
+    assert.ok(cutOff.length <= 0.1 * cut.length, `${cutOff.length} of ${cut.length} cut pixels off their tet's colour`);
     assert.deepEqual(log.errors, []);
     await page.close();
   });
