@@ -154,8 +154,10 @@ function viridisCoordinate(rgb) {
   return best / 255;
 }
 // The palette colour nearest to a pixel (its index), among the first `n`.
-const nearestPalette = (rgb, n) =>
-  [...Array(n).keys()].reduce((a, i) => (chromaDistance(rgb, hexRgb(categoricalPalette[i])) < chromaDistance(rgb, hexRgb(categoricalPalette[a])) ? i : a), 0);
+function nearestPalette(rgb, n) {
+  const d = (i) => chromaDistance(rgb, hexRgb(categoricalPalette[i]));
+  return [...Array(n).keys()].reduce((a, i) => (d(i) < d(a) ? i : a), 0);
+}
 
 // The pixels at CSS points [x, y] of the canvas, full resolution (deviceScaleFactor 1).
 function pixelsAt(page, points) {

@@ -85,7 +85,9 @@ test('boundaryCellGeometry: flat, each triangle with its tet\'s labels and cell 
   checkPerTet(g, level, level.boundaryTets);
   // The corners are the boundary triangles' vertices, in order.
   for (let i = 0; i < level.boundaryTriangles.length; ++i)
-    for (let k = 0; k < 3; ++k) assert.equal(g.attributes.position.array[3 * i + k], level.positions[3 * level.boundaryTriangles[i] + k]);
+    for (let k = 0; k < 3; ++k) {
+      assert.equal(g.attributes.position.array[3 * i + k], level.positions[3 * level.boundaryTriangles[i] + k]);
+    }
   // levelToGeometry is unchanged: indexed, per-vertex fields.
   const plain = levelToGeometry(level);
   assert.equal(plain.index.count, level.boundaryTriangles.length);
@@ -112,6 +114,7 @@ test('cellColors: one colour per triangle, from its tet', () => {
   for (let f = 0; f < level.boundaryTets.length; ++f)
     for (let k = 0; k < 3; ++k) {
       const t = level.boundaryTets[f];
-      assert.deepEqual([...color.subarray(9 * f + 3 * k, 9 * f + 3 * k + 3)], [...Float32Array.of(level.regions.material[t] - 10, 0.5, t / 100)]);
+      const want = Float32Array.of(level.regions.material[t] - 10, 0.5, t / 100);
+      assert.deepEqual([...color.subarray(9 * f + 3 * k, 9 * f + 3 * k + 3)], [...want]);
     }
 });

@@ -147,7 +147,9 @@ function flatCellGeometry(level, positions, tris, triTets) {
   }
   geometry.computeBoundingBox();
   geometry.computeBoundingSphere();
-  geometry.userData = { lod: level.lod, tetCount: level.tetCount, bounds: level.bounds, tetIds: Uint32Array.from(triTets), regions, cellFields };
+  geometry.userData = {
+    lod: level.lod, tetCount: level.tetCount, bounds: level.bounds, tetIds: Uint32Array.from(triTets), regions, cellFields,
+  };
   return geometry;
 }
 

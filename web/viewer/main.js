@@ -271,7 +271,8 @@ function updateChannelRanges() {
   }
   // Until the person picks one: the first point field that is not constant (none if all are).
   if (!fieldPicked && (state.field === null || state.constantFields.includes(state.field))) {
-    const varying = channels.find((c) => c.kind === 'point' && channelRanges.get(c.id) && !isConstantRange(channelRanges.get(c.id)));
+    const varying = channels.find(
+      (c) => c.kind === 'point' && channelRanges.get(c.id) && !isConstantRange(channelRanges.get(c.id)));
     state.field = varying ? varying.id : null;
     ui.field.value = state.field ?? '';
   }

@@ -3,7 +3,8 @@
 // or the exact slice through them; edges), coloured per vertex (a point field through a colour
 // map), per tet (a cell field through a colour map, or region labels through a categorical
 // palette: each triangle one flat colour), or not at all. Tets can be hidden (regions): the
-// surface is then the boundary of the visible tets, with the faces between visible and hidden ones. The camera's up axis and view direction are chosen by
+// surface is then the boundary of the visible tets, with the faces between visible and hidden
+// ones. The camera's up axis and view direction are chosen by
 // the page (upAxis: '+x' ... '-z').
 // Draws on demand: something that changes the picture calls requestRender().
 import * as THREE from 'three';
