@@ -3,7 +3,8 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import {
-  channelValues, cutTets, fieldChannels, normalize, triangleArrays, uniqueEdges, valueRange,
+  channelValues, cutTets, distinctLabels, fieldChannels, interfaceFaces, labelCounts, normalize, triangleArrays,
+  uniqueEdges, valueRange, visibleBoundary,
 } from '../../web/viewer/geometry.js';
 
 function signedVolume6(p, a, b, c, d) {
@@ -141,4 +142,80 @@ test('up axis: +y for a mesh clearly tallest along y, else +z; camera frames for
     // The default view looks from above: its direction leans towards up.
     assert.ok(iso[axis] * u[axis] > 0, `the view of ${up} is from above`);
   }
+});
+
+// The boundary faces of a grid level from scratch (faces used once), with their tets.
+function withBoundary(level) {
+  const faces = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
+  const count = new Map();
+  const key = (t, f) => faces[f].map((k) => level.tets[4 * t + k]).sort((a, b) => a - b).join(',');
+  for (let t = 0; t < level.tetCount; ++t) for (let f = 0; f < 4; ++f) count.set(key(t, f), (count.get(key(t, f)) ?? 0) + 1);
+  const tris = [], tets = [];
+  for (let t = 0; t < level.tetCount; ++t)
+    for (let f = 0; f < 4; ++f)
+      if (count.get(key(t, f)) === 1) {
+        tris.push(...faces[f].map((k) => level.tets[4 * t + k]));
+        tets.push(t);
+      }
+  return { ...level, boundaryTriangles: Uint32Array.from(tris), boundaryTets: Uint32Array.from(tets) };
+}
+
+test('interface faces: those between a shown and a hidden tet, as the shown tet\'s faces', () => {
+  const level = gridLevel(3, 2, 2);
+  const faces = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
+  const key = (t, f) => faces[f].map((k) => level.tets[4 * t + k]).sort((a, b) => a - b).join();
+  // Seeded visibilities, from none to all shown.
+  let seed = 7;
+  const rand = () => ((seed = (Math.imul(seed, 1664525) + 1013904223) >>> 0) / 2 ** 32);
+  for (const p of [0, 0.1, 0.5, 0.9, 1]) {
+    const visible = Uint8Array.from({ length: level.tetCount }, () => (rand() < p ? 1 : 0));
+    const owners = new Map();
+    for (let t = 0; t < level.tetCount; ++t)
+      for (let f = 0; f < 4; ++f) owners.set(key(t, f), [...(owners.get(key(t, f)) ?? []), 4 * t + f]);
+    const expected = [];
+    for (const pair of owners.values())
+      if (pair.length === 2 && visible[pair[0] >> 2] !== visible[pair[1] >> 2]) expected.push(visible[pair[0] >> 2] ? pair[0] : pair[1]);
+    const got = [...interfaceFaces(level.tets, level.tetCount, visible, level.vertexCount)];
+    assert.deepEqual(got.sort((a, b) => a - b), expected.sort((a, b) => a - b), `p = ${p}`);
+    if (p === 0.5) assert.ok(expected.length > 10);
+  }
+});
+
+test('hidden tets: the visible ones are drawn as a closed solid, with their interface faces', () => {
+  const level = withBoundary(gridLevel(4, 2, 2));
+  // Hide the tets of the cubes with x >= 2: the visible half is a closed 2 × 2 × 2 box.
+  const visible = new Uint8Array(level.tetCount);
+  for (let t = 0; t < level.tetCount; ++t) {
+    let x = 0;
+    for (let k = 0; k < 4; ++k) x += level.positions[3 * level.tets[4 * t + k]];
+    visible[t] = x / 4 < 2 ? 1 : 0;
+  }
+  const b = visibleBoundary(level, visible);
+  assertClosed(b.triangles);
+  assert.ok(Math.abs(enclosedVolume(level.positions, b.triangles) - 8) < 1e-9, 'the half box, outward');
+  assert.equal(b.interfaceCount, 2 * 4, 'the 2 × 2 squares of the plane x = 2, two triangles each');
+  assert.equal(b.triangleTets.length, b.triangles.length / 3);
+  for (let f = 0; f < b.triangleTets.length; ++f) {
+    const t = b.triangleTets[f];
+    assert.equal(visible[t], 1);
+    const own = new Set(level.tets.subarray(4 * t, 4 * t + 4));
+    for (let k = 0; k < 3; ++k) assert.ok(own.has(b.triangles[3 * f + k]), `triangle ${f} is a face of its tet`);
+  }
+  // Nothing hidden: the mesh's boundary, no interface.
+  const all = visibleBoundary(level, new Uint8Array(level.tetCount).fill(1));
+  assert.deepEqual(all.triangles, level.boundaryTriangles);
+  assert.equal(all.interfaceCount, 0);
+});
+
+test('region labels: distinct in increasing order, counted per label', () => {
+  const labels = Int32Array.of(7, -2, 7, 42, 7, -2);
+  assert.deepEqual([...distinctLabels(labels)], [-2, 7, 42]);
+  assert.deepEqual(labelCounts(labels, distinctLabels(labels)), [2, 3, 1]);
+});
+
+test('triangleArrays with per-triangle values: every corner of a triangle has its value', () => {
+  const level = withBoundary(gridLevel(1, 1, 1));
+  const triT = Float32Array.from(level.boundaryTets, (t) => t / 10);
+  const { uv } = triangleArrays(level.positions, level.vertexCount, level.boundaryTriangles, level.fields.t, 0, triT);
+  for (let f = 0; f < triT.length; ++f) for (let k = 0; k < 3; ++k) assert.equal(uv[6 * f + 2 * k], triT[f]);
 });

@@ -93,9 +93,11 @@ function faceNormals(positions, tris) {
  * each corner has its own normal. With a crease angle, a corner's normal averages the normals of
  * the triangles round its vertex that are within that angle of its own triangle (smooth on the
  * curved bolt hole, sharp at the bracket's edges); without one, every triangle is flat. uv.x is
- * the colour-map coordinate `t` of the vertex (0.5 when there is none).
+ * the colour-map coordinate `t` of the vertex (0.5 when there is none), or with `triT` (one value
+ * per triangle: per-tet data) that of the triangle, the same at its three corners, so that each
+ * triangle is one flat colour.
  */
-export function triangleArrays(positions, vertexCount, tris, t, creaseAngle = 0) {
+export function triangleArrays(positions, vertexCount, tris, t, creaseAngle = 0, triT = null) {
   const m = tris.length / 3;
   const position = new Float32Array(9 * m);
   const normal = new Float32Array(9 * m);
@@ -113,7 +115,7 @@ export function triangleArrays(positions, vertexCount, tris, t, creaseAngle = 0)
       const i = 3 * f + corner;
       const v = tris[i];
       for (let k = 0; k < 3; ++k) position[3 * i + k] = positions[3 * v + k];
-      uv[2 * i] = t ? t[v] : 0.5;
+      uv[2 * i] = triT ? triT[f] : t ? t[v] : 0.5;
       uv[2 * i + 1] = 0.5;
       let nx = unit[3 * f], ny = unit[3 * f + 1], nz = unit[3 * f + 2];
       if (adjacency) {
@@ -141,8 +143,15 @@ export function triangleArrays(positions, vertexCount, tris, t, creaseAngle = 0)
 }
 
 /** Rewrites the uv of arrays made by triangleArrays for new colour-map coordinates. */
-export function updateTriangleUv(uv, tris, t) {
-  for (let i = 0; i < tris.length; ++i) uv[2 * i] = t ? t[tris[i]] : 0.5;
+export function updateTriangleUv(uv, tris, t, triT = null) {
+  for (let i = 0; i < tris.length; ++i) uv[2 * i] = triT ? triT[(i / 3) | 0] : t ? t[tris[i]] : 0.5;
+}
+
+/** Per-triangle values from per-tet ones: triT[f] = tetT[triTets[f]]. */
+export function perTriangle(tetT, triTets) {
+  const out = new Float32Array(triTets.length);
+  for (let f = 0; f < triTets.length; ++f) out[f] = tetT[triTets[f]];
+  return out;
 }
 
 // The outward faces of a positively oriented tet (a, b, c, d), as decoder/mesh.cpp's tetFace
@@ -154,12 +163,14 @@ const tetFaces = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
  * its faces that no two cut tets share, so only the layer's outside is drawn. `keep` is the side
  * kept, +1 (coordinate >= p) or -1 (<= p). A tet is cut when its extent along the axis holds p,
  * taking the extent's end on the kept side as open ([min, max) when keeping +1): so a tet with a
- * face exactly in the plane belongs to the layer, and the layer has no gap there.
+ * face exactly in the plane belongs to the layer, and the layer has no gap there. With `visible`
+ * (one byte per tet, 0 for a hidden tet), hidden tets are left out. faceTets: the tet of each face.
  */
-export function cutTets(level, axis, p, keep = 1) {
+export function cutTets(level, axis, p, keep = 1, visible = null) {
   const { positions, tets, tetCount, vertexCount } = level;
   const cut = [];
   for (let t = 0; t < tetCount; ++t) {
+    if (visible && !visible[t]) continue;
     let lo = Infinity, hi = -Infinity;
     for (let k = 0; k < 4; ++k) {
       const c = positions[3 * tets[4 * t + k] + axis];
@@ -185,12 +196,15 @@ export function cutTets(level, axis, p, keep = 1) {
       count.set(key, (count.get(key) ?? 0) + 1);
     }
   const faces = [];
+  const faceTets = [];
   for (const t of cut)
     for (const f of tetFaces) {
       const a = tets[4 * t + f[0]], b = tets[4 * t + f[1]], c = tets[4 * t + f[2]];
-      if (count.get(keyOf(a, b, c)) === 1) faces.push(a, b, c);
+      if (count.get(keyOf(a, b, c)) !== 1) continue;
+      faces.push(a, b, c);
+      faceTets.push(t);
     }
-  return { tetCount: cut.length, faces: Uint32Array.from(faces) };
+  return { tetCount: cut.length, faces: Uint32Array.from(faces), faceTets: Uint32Array.from(faceTets) };
 }
 
 /** The distinct edges of triangles `tris`, as vertex pairs. */
@@ -248,4 +262,117 @@ export function detectUpAxis(bounds) {
 /** Whether a range [min, max] holds one value only. */
 export function isConstantRange(range) {
   return Boolean(range) && range[0] === range[1];
+}
+
+// ---- regions ----
+
+/** The distinct labels of `labels`, in increasing order. */
+export function distinctLabels(labels) {
+  return Int32Array.from(new Set(labels)).sort();
+}
+
+/** How many tets carry each of `distinct` (sorted) labels. */
+export function labelCounts(labels, distinct) {
+  const counts = new Array(distinct.length).fill(0);
+  const index = new Map(Array.from(distinct, (l, i) => [l, i]));
+  for (let t = 0; t < labels.length; ++t) {
+    const i = index.get(labels[t]);
+    if (i !== undefined) ++counts[i];
+  }
+  return counts;
+}
+
+// tetFaces flattened: the local vertices of face f are faceCorners[3f .. 3f + 2].
+const faceCorners = Int32Array.from(tetFaces.flat());
+
+// Visits the faces of the tets t with visible[t] === side whose three vertices all have
+// near[v] set, as (face index 4t + f, x, y, z, hash): x < y < z its vertices, hash a 32-bit mix.
+function forEachFace(tets, tetCount, visible, side, near, visit) {
+  for (let t = 0; t < tetCount; ++t) {
+    if (visible[t] !== side) continue;
+    for (let f = 0; f < 4; ++f) {
+      let x = tets[4 * t + faceCorners[3 * f]], y = tets[4 * t + faceCorners[3 * f + 1]];
+      let z = tets[4 * t + faceCorners[3 * f + 2]], s;
+      if (!(near[x] && near[y] && near[z])) continue;
+      if (x > y) (s = x), (x = y), (y = s);
+      if (y > z) (s = y), (y = z), (z = s);
+      if (x > y) (s = x), (x = y), (y = s);
+      let h = Math.imul(x, 0x9e3779b1) + Math.imul(y, 0x85ebca77) + Math.imul(z, 0xc2b2ae3d);
+      h = Math.imul(h ^ (h >>> 15), 0x2c1b3c6d);
+      visit(4 * t + f, x, y, z, h ^ (h >>> 13));
+    }
+  }
+}
+
+/**
+ * The faces between a visible tet and a hidden one (visible: one byte per tet, 0 hidden, 1
+ * shown), each as the visible tet's face (oriented out of it): face indices 4t + f. Only faces
+ * whose three vertices each belong to tets of both sides can be such faces (one byte a vertex
+ * says which sides it touches): those of the hidden tets go into an open-addressing hash table
+ * (one Int32Array of [face index, hash] slots, at most half full, linear probing; a slot's face
+ * is compared by its vertices only when the hashes agree), and those of the visible tets are
+ * looked up in it. Time linear in the tets; the table is small, as such faces lie along the
+ * interfaces (tetCount < 2^29, so that face indices fit an int32).
+ */
+export function interfaceFaces(tets, tetCount, visible, vertexCount) {
+  const sides = new Uint8Array(vertexCount);  // bit 0: in a hidden tet, bit 1: in a visible one
+  for (let t = 0; t < tetCount; ++t) {
+    const bit = visible[t] ? 2 : 1;
+    for (let k = 0; k < 4; ++k) sides[tets[4 * t + k]] |= bit;
+  }
+  const near = sides.map((b) => (b === 3 ? 1 : 0));
+  let faces = 0;
+  forEachFace(tets, tetCount, visible, 0, near, () => ++faces);
+  let size = 2;
+  while (size < 2 * faces) size *= 2;
+  const mask = size - 1;
+  const table = new Int32Array(2 * size).fill(-1);
+  forEachFace(tets, tetCount, visible, 0, near, (face, x, y, z, h) => {
+    let slot = h & mask;
+    while (table[2 * slot] >= 0) slot = (slot + 1) & mask;
+    table[2 * slot] = face;
+    table[2 * slot + 1] = h;
+  });
+  const out = [];
+  forEachFace(tets, tetCount, visible, 1, near, (face, x, y, z, h) => {
+    for (let slot = h & mask; ; slot = (slot + 1) & mask) {
+      const g = table[2 * slot];
+      if (g < 0) return;
+      if (table[2 * slot + 1] !== h) continue;
+      const u = g >> 2, c = 3 * (g & 3);
+      const a = tets[4 * u + faceCorners[c]], b = tets[4 * u + faceCorners[c + 1]], d = tets[4 * u + faceCorners[c + 2]];
+      // The same vertices in any order: the same minimum, maximum and sum.
+      if (Math.min(a, b, d) !== x || Math.max(a, b, d) !== z || a + b + d !== x + y + z) continue;
+      out.push(face);
+      return;
+    }
+  });
+  return Int32Array.from(out);
+}
+
+/**
+ * The boundary of the visible tets as a solid (what ParaView's Threshold shows): the mesh's
+ * boundary triangles whose tet is visible, then the faces between a visible tet and a hidden one
+ * (interfaceFaces), oriented out of the visible tet. `visible`: one byte per tet, 0 or 1.
+ * Returns { triangles, triangleTets, interfaceCount }.
+ */
+export function visibleBoundary(level, visible) {
+  const { tets, boundaryTriangles, boundaryTets } = level;
+  const inner = interfaceFaces(tets, level.tetCount, visible, level.vertexCount);
+  let n = 0;
+  for (let f = 0; f < boundaryTets.length; ++f) n += visible[boundaryTets[f]];
+  const triangles = new Uint32Array(3 * (n + inner.length));
+  const triangleTets = new Uint32Array(n + inner.length);
+  let m = 0;
+  for (let f = 0; f < boundaryTets.length; ++f) {
+    if (!visible[boundaryTets[f]]) continue;
+    triangles.set(boundaryTriangles.subarray(3 * f, 3 * f + 3), 3 * m);
+    triangleTets[m++] = boundaryTets[f];
+  }
+  for (const face of inner) {
+    const t = face >> 2, c = 3 * (face & 3);
+    for (let k = 0; k < 3; ++k) triangles[3 * m + k] = tets[4 * t + faceCorners[c + k]];
+    triangleTets[m++] = t;
+  }
+  return { triangles, triangleTets, interfaceCount: inner.length };
 }
