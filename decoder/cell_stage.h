@@ -1,6 +1,6 @@
-// The cell section of stream version 2 (docs/FORMAT.md §13), written once for both directions
-// like decoder/lod_stage.h: the per-tet data of the tets a chunk adds (the base tets, or a step's
-// new tets), coded after the chunk's splits on the mesh of the level it completes.
+// The cell section of stream versions 2 and 3 (docs/FORMAT.md §13), written once for both
+// directions like decoder/lod_stage.h: the per-tet data of the tets a chunk adds (the base tets, or
+// a step's new tets), coded after the chunk's splits on the mesh of the level it completes.
 //
 // Why per new tet only: a tet keeps its index, and its identity, from the split that creates it
 // to the last level (a later split only relabels one of its vertices, decoder/refine.h), so each

@@ -1,6 +1,6 @@
-// Per-tet data of stream version 2 (docs/FORMAT.md §13, header flag kFlagCellData): the header's
-// cell descriptions, the cell sections of the BASE and LOD chunks (decoder/cell_stage.h), and the
-// arrays handed out per level.
+// Per-tet data of stream versions 2 and 3 (docs/FORMAT.md §13, header flag kFlagCellData): the
+// header's cell descriptions, the cell sections of the BASE and LOD chunks (decoder/cell_stage.h),
+// and the arrays handed out per level.
 #include <cmath>
 
 #include "decoder/decoder.h"

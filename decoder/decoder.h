@@ -160,7 +160,7 @@ class Decoder {
 
   Link link_;
   Walk walk_;
-  BaseModels baseModels_;  // version 2: adaptive models, carried from chunk to chunk
+  BaseModels baseModels_;  // default mode: adaptive models, carried from chunk to chunk
   LodModels lodModels_;
   lod_detail::Scratch scratch_;
   std::vector<uint8_t> fieldComponents_;  // per field

@@ -1,8 +1,8 @@
-// One refinement step of stream version 2 (docs/FORMAT.md §4.2, §5 – §7), written once for both
-// directions: the decoder runs it with DecodingCoders and a source that knows nothing, the encoder
-// (encoder/write_lods.cpp) with EncodingCoders and a source that knows the simplifier's answers.
-// Everything either side decides — which vertices are visited, which marking bits are free, the
-// links, the candidate orders, the predictions and contexts — happens here, once.
+// One refinement step of stream versions 2 and 3 (docs/FORMAT.md §4.2, §5 – §7), written once for
+// both directions: the decoder runs it with DecodingCoders and a source that knows nothing, the
+// encoder (encoder/write_lods.cpp) with EncodingCoders and a source that knows the simplifier's
+// answers. Everything either side decides — which vertices are visited, which marking bits are
+// free, the links, the candidate orders, the predictions and contexts — happens here, once.
 //
 // Per vertex v = 0 .. V_i - 1 of the level (paper Algorithm 3):
 //   skip v if a split earlier in this step blocked it (decoder/model_marks.h), else its mark;
@@ -11,7 +11,8 @@
 //   position (predicted by the new vertex's neighbours); each field component (likewise); then
 //   v's and the new vertex's neighbours are blocked for the rest of the step.
 // Marks and walks go to the connectivity section, positions to the geometry section, field values
-// to the field section: three range-coded sections read side by side.
+// to the field section: three range-coded sections read side by side (version 2), or one coder
+// passed as all three (version 3).
 #pragma once
 
 #include <cstdint>

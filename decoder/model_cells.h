@@ -1,5 +1,5 @@
-// Per-tet data of stream version 2 (docs/FORMAT.md §13): region labels and cell field values,
-// coded per tet from the tets around it that both coder sides already know.
+// Per-tet data of stream versions 2 and 3 (docs/FORMAT.md §13): region labels and cell field
+// values, coded per tet from the tets around it that both coder sides already know.
 //
 // Labels. A region set's distinct labels form a sorted table (codeLabelTable, in the BASE chunk);
 // a tet's label is coded as a choice among *candidates*: the distinct labels of its known

@@ -1,5 +1,5 @@
-// Marking bits of stream version 2 (docs/FORMAT.md §5): which vertices of a level are split in
-// the next step (paper section 4.2, Algorithm 3).
+// Marking bits of stream versions 2 and 3 (docs/FORMAT.md §5): which vertices of a level are split
+// in the next step (paper section 4.2, Algorithm 3).
 //
 // Exclusion. The encoder builds each batch under the paper's requirement 1 (section 4.2): the
 // stars of the two endpoints of different collapses share no tet. Seen from the decoder, which

@@ -142,8 +142,8 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
     auto relabels = [&](uint32_t t) {
       if (!memo[t]) {
         const auto& tri = link.tris[t];
-        memo[t] = orient3dExact(q[link.verts[tri[0]]], q[link.verts[tri[1]]],
-                                q[link.verts[tri[2]]], g->created) < 0
+        memo[t] = orient3dExact(q[link.verts[tri[0]]], q[link.verts[tri[1]]], q[link.verts[tri[2]]],
+                                g->created) < 0
                       ? 1
                       : 2;
       }
@@ -174,9 +174,9 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
       std::vector<uint32_t>& excluded = link.turnPos;  // all kNone between uses
       if (excluded.size() != link.size()) excluded.assign(link.size(), kNone);
       for (uint32_t z : beyond) excluded[z] = 0;
-      out.erase(std::remove_if(out.begin(), out.end(),
-                               [&](uint32_t z) { return excluded[z] != kNone; }),
-                out.end());
+      out.erase(
+          std::remove_if(out.begin(), out.end(), [&](uint32_t z) { return excluded[z] != kNone; }),
+          out.end());
       for (uint32_t z : beyond) excluded[z] = kNone;
     }
     rankByRing(link, *g, out, scratch);

@@ -1,5 +1,5 @@
-// Skirt walks of stream version 2 (docs/FORMAT.md §6): the open/closed bit, the start vertex,
-// every step and the stop bits of an open walk, each context-modelled.
+// Skirt walks of stream versions 2 and 3 (docs/FORMAT.md §6): the open/closed bit, the start
+// vertex, every step and the stop bits of an open walk, each context-modelled.
 //
 // Candidate order. Every choice is coded as a rank in an ordered candidate list (RankModel in
 // decoder/model_integers.h), so the better the order, the cheaper the walk:
