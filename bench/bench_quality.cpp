@@ -1,6 +1,7 @@
 // tetspray rate-distortion benchmark: every mesh of the shared data folder encoded with the
 // default options, then `tetspray quality`'s measurement of each level (encoder/quality/): the
-// per-level table, a PNG of the curve per mesh, and issue 9's target figures. It reports; it never
+// per-level table, a PNG of the curve per mesh, issue 9's target figures, and for meshes with
+// region label sets issue 12's (the interfaces against the boundary). It reports; it never
 // fails on a missed target (only on a real error: no data folder, a mesh that does not encode).
 //
 //   bench_quality [--data DIR] [--plots DIR] [--samples N] [--json] [--quiet] [--help]
@@ -141,6 +142,28 @@ void printSummaryTable(const std::vector<MeshResult>& all) {
   }
 }
 
+// Issue 12: per mesh with region sets, the worst interface against the boundary over the levels.
+void printInterfaceTable(const std::vector<MeshResult>& all) {
+  std::printf(
+      "\nissue 12: region interfaces within the boundary's error at every level (interface\n"
+      "Hausdorff <= the boundary's upper bound + 2 x the quantization floor); ratio: the worst\n"
+      "interface Hausdorff / (boundary Hausdorff + 2 x floor) over the levels and sets\n\n");
+  std::printf("%-28s %6s %5s %10s %22s %9s %8s  %s\n", "mesh", "levels", "sets", "floor %",
+              "worst iface % (level)", "ratio", "lost", "levels outside");
+  for (const MeshResult& m : all) {
+    const q::InterfaceSummary& s = m.summary.interfaces;
+    if (!s.any) continue;
+    char worst[48];
+    std::snprintf(worst, sizeof worst, "%.5f (%u)", s.worstHausdorff, s.worstLevel);
+    std::string outside = s.outside.empty() ? "none" : "";
+    for (size_t i = 0; i < s.outside.size(); ++i)
+      outside += (i ? ", " : "") + std::to_string(s.outside[i]);
+    std::printf("%-28s %6zu %5zu %10.5f %22s %9.3g %8zu  %s\n", m.name.c_str(), m.rd.levels.size(),
+                m.rd.regionSets.size(), m.rd.quantizationFloor, worst, s.worstRatio,
+                s.missing.size(), outside.c_str());
+  }
+}
+
 void printText(const std::vector<MeshResult>& all) {
   std::printf(
       "tetspray rate-distortion benchmark (default encoder, %llu random samples per "
@@ -155,6 +178,7 @@ void printText(const std::vector<MeshResult>& all) {
     if (!m.plot.empty()) std::printf("plot: %s\n", m.plot.c_str());
   }
   printSummaryTable(all);
+  printInterfaceTable(all);
 }
 
 // ---- JSON ----
@@ -173,6 +197,33 @@ std::string thresholdJson(const q::Threshold& t) {
   return t.reached ? num(t.streamPercent) : "null";
 }
 
+std::string levelList(const std::vector<uint32_t>& levels) {
+  std::string j = "[";
+  for (size_t i = 0; i < levels.size(); ++i) j += (i ? ", " : "") + std::to_string(levels[i]);
+  return j + "]";
+}
+
+std::string interfacesJson(const q::LevelQuality& l) {
+  std::string j = ", \"interfaces\": [";
+  for (size_t i = 0; i < l.interfaces.size(); ++i) {
+    const q::InterfaceQuality& f = l.interfaces[i];
+    j += std::string(i ? ", " : "") + "{\"set\": " + quoted(f.set) +
+         ", \"hausdorff_percent\": " + (f.measured ? num(f.distance.hausdorff) : "null") +
+         ", \"rms_percent\": " + (f.measured ? num(f.distance.rms) : "null") +
+         ", \"within_boundary\": " + (f.withinBoundary ? "true" : "false") + "}";
+  }
+  return j + "]";
+}
+
+std::string interfaceSummaryJson(const MeshResult& m) {
+  const q::InterfaceSummary& s = m.summary.interfaces;
+  return ", \"quantization_floor_percent\": " + num(m.rd.quantizationFloor) +
+         ", \"interfaces_outside_boundary\": " + levelList(s.outside) +
+         ", \"interfaces_missing\": " + levelList(s.missing) +
+         ", \"interface_worst_ratio\": " + (s.any ? num(s.worstRatio) : "null") +
+         ", \"interface_worst_level\": " + (s.any ? std::to_string(s.worstLevel) : "null");
+}
+
 std::string meshJson(const MeshResult& m) {
   std::string j = "{\"mesh\": " + quoted(m.name) + ", \"tets\": " + std::to_string(m.tets) +
                   ", \"stream_bytes\": " + std::to_string(m.rd.streamBytes) +
@@ -181,6 +232,7 @@ std::string meshJson(const MeshResult& m) {
                   ", \"bytes_percent_within_0_5_percent\": " + thresholdJson(m.summary.within05) +
                   ", \"hausdorff_rises\": " + std::to_string(m.summary.rises.size()) +
                   ", \"targets_apply\": " + (hasTargets(m) ? "true" : "false") +
+                  interfaceSummaryJson(m) +
                   ", \"plot\": " + (m.plot.empty() ? "null" : quoted(m.plot)) + ", \"levels\": [";
   for (size_t i = 0; i < m.rd.levels.size(); ++i) {
     const q::LevelQuality& l = m.rd.levels[i];
@@ -189,7 +241,7 @@ std::string meshJson(const MeshResult& m) {
          ", \"stream_percent\": " + num(l.streamPercent) +
          ", \"vertices\": " + std::to_string(l.vertices) + ", \"tets\": " + std::to_string(l.tets) +
          ", \"hausdorff_percent\": " + num(l.hausdorff) + ", \"rms_percent\": " + num(l.rms) +
-         ", \"volume_difference_percent\": " + num(l.volumeDifference) + "}";
+         ", \"volume_difference_percent\": " + num(l.volumeDifference) + interfacesJson(l) + "}";
   }
   return j + "]}";
 }
@@ -210,6 +262,9 @@ const char* kHelp =
     "9's figures per mesh: % of the bytes at the first level, until Hausdorff <= 1 % and <= 0.5 %\n"
     "of the diagonal, and the levels whose Hausdorff rises above the previous level's upper\n"
     "bound. Verdicts (PASS/MISS) for meshes of at least 1,000 tets; misses are not errors.\n"
+    "For meshes with region label sets, issue 12's figures too: each set's interface measured\n"
+    "like the boundary at every level, the worst interface against the boundary and the levels\n"
+    "where an interface is not within the boundary's error.\n"
     "\n"
     "  --plots DIR  write DIR/<mesh>.png per mesh (gnuplot; bench/run uses build/bench/plots)\n"
     "  --samples N  random samples per surface and direction (default 100000)\n"

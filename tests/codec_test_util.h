@@ -338,6 +338,21 @@ inline std::string hex64(uint64_t v) {
   return buf;
 }
 
+// The largest distance between an input vertex and its place on the encoder's grid.
+inline double quantizationError(const TetMesh& m, unsigned bits) {
+  const Quantization qz = quantizePositions(m, bits);
+  double worst = 0;
+  for (size_t v = 0; v < m.vertexCount(); ++v) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double x = format::dequantize(uint32_t(qz.q[v][k]), qz.lo[k], qz.hi[k], bits);
+      d2 += (x - m.positions[v][k]) * (x - m.positions[v][k]);
+    }
+    worst = std::max(worst, std::sqrt(d2));
+  }
+  return worst;
+}
+
 inline TetMesh readMeshOrFail(const std::string& path) {
   try {
     return io::readMesh(path).mesh;

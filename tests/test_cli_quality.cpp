@@ -58,21 +58,6 @@ Json parsed(const CliRun& r) {
   }
 }
 
-// The largest distance between an input vertex and its place on the encoder's grid.
-double quantizationError(const TetMesh& m, unsigned bits) {
-  const Quantization qz = quantizePositions(m, bits);
-  double worst = 0;
-  for (size_t v = 0; v < m.vertexCount(); ++v) {
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double x = format::dequantize(uint32_t(qz.q[v][k]), qz.lo[k], qz.hi[k], bits);
-      d2 += (x - m.positions[v][k]) * (x - m.positions[v][k]);
-    }
-    worst = std::max(worst, std::sqrt(d2));
-  }
-  return worst;
-}
-
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
   std::istringstream in(text);
@@ -193,4 +178,113 @@ TEST_F(CliQuality, HelpAndBadUsage) {
   EXPECT_EQ(cut.code, 1);
   EXPECT_NE(cut.all.find("cut.spray"), std::string::npos) << cut.all;
   EXPECT_EQ(runCli("quality " + q(e.mesh) + " " + q(dir.file("none.spray"))).code, 1);
+}
+
+namespace {
+
+// The tetgen box of two regions, and the same mesh with every tet in region 1 (no interface).
+struct TwoRegions {
+  std::string node, oneRegionNode;
+};
+
+TwoRegions twoRegionFiles(const TempDir& dir) {
+  TwoRegions f;
+  f.node = tetgenTwoRegionBox(dir.path(), 0.02);  // small: the CLI runs twice per call
+  const std::string stem = f.node.substr(0, f.node.size() - 5);
+  f.oneRegionNode = dir.file("one.1.node");
+  writeText(f.oneRegionNode, readText(f.node));
+  // .ele lines are "index a b c d attribute" under a "tets 4 1" header: the attribute set to 1.
+  std::string ele;
+  std::vector<std::string> in = lines(readText(stem + ".ele"));
+  for (size_t i = 0; i < in.size(); ++i) {
+    std::istringstream fields(in[i]);
+    std::vector<std::string> w;
+    for (std::string x; fields >> x;) w.push_back(x);
+    if (i > 0 && w.size() == 6 && w[0][0] != '#') w[5] = "1";
+    for (size_t k = 0; k < w.size(); ++k) ele += (k ? " " : "") + w[k];
+    ele += "\n";
+  }
+  writeText(dir.file("one.1.ele"), ele);
+  return f;
+}
+
+}  // namespace
+
+TEST(CliQualityInterfaces, TwoRegionBoxJsonAndTable) {
+  TempDir dir;
+  const TwoRegions f = twoRegionFiles(dir);
+  const std::string spray = dir.file("two.spray");
+  ASSERT_EQ(runCli("encode " + q(f.node) + " " + q(spray) + " --quiet").code, 0);
+  const CliRun r = runCli("quality " + q(f.node) + " " + q(spray) + " --json --samples 2000");
+  ASSERT_EQ(r.code, 0) << r.all;
+  const Json j = parsed(r);
+  ASSERT_EQ(j["region_sets"].items.size(), 1u) << r.out;
+  EXPECT_EQ(j["region_sets"].items[0]["set"].str, "tetgen:region");
+  EXPECT_GT(j["region_sets"].items[0]["input_interface_triangles"].num, 10);
+  EXPECT_GT(j["quantization_floor_percent"].num, 0);
+  EXPECT_TRUE(j["interfaces_outside_boundary"].items.empty()) << r.out;
+  EXPECT_TRUE(j["interfaces_missing"].items.empty()) << r.out;
+  for (const Json& l : j["levels"].items) {
+    SCOPED_TRACE("level " + std::to_string(int(l["level"].num)));
+    ASSERT_EQ(l["interfaces"].items.size(), 1u);
+    const Json& i = l["interfaces"].items[0];
+    EXPECT_EQ(i["set"].str, "tetgen:region");
+    EXPECT_GT(i["triangles"].num, 0);
+    EXPECT_EQ(i["hausdorff_percent"].kind, Json::Number);
+    EXPECT_GE(i["hausdorff_percent"].num, i["rms_percent"].num);
+    EXPECT_GE(i["hausdorff_bound_percent"].num, i["hausdorff_percent"].num);
+    EXPECT_TRUE(i["within_boundary"].b);
+    EXPECT_TRUE(l["interfaces_within_boundary"].b);
+    EXPECT_TRUE(l.has("hausdorff_percent"));  // the boundary's keys keep their meaning
+  }
+  const CliRun t = runCli("quality " + q(f.node) + " " + q(spray) + " --samples 2000 --quiet");
+  ASSERT_EQ(t.code, 0) << t.all;
+  EXPECT_NE(t.out.find("tetgen:region%  iface_ok"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("interfaces within the boundary's error (Hausdorff <= the boundary's "
+                       "upper bound + 2 x the quantization floor"),
+            std::string::npos)
+      << t.out;
+  EXPECT_NE(t.out.find("): at every level"), std::string::npos) << t.out;
+}
+
+TEST(CliQualityInterfaces, LostInterfaceIsNoneAndOutside) {
+  // A stream of the one-region mesh measured against the two-region input: no level has the
+  // input's interface.
+  TempDir dir;
+  const TwoRegions f = twoRegionFiles(dir);
+  const std::string spray = dir.file("one.spray");
+  ASSERT_EQ(runCli("encode " + q(f.oneRegionNode) + " " + q(spray) + " --quiet").code, 0);
+  const CliRun r = runCli("quality " + q(f.node) + " " + q(spray) + " --json --samples 500");
+  ASSERT_EQ(r.code, 0) << r.all;
+  const Json j = parsed(r);
+  const std::vector<Json>& levels = j["levels"].items;
+  ASSERT_FALSE(levels.empty());
+  EXPECT_EQ(j["interfaces_missing"].items.size(), levels.size()) << r.out;
+  EXPECT_EQ(j["interfaces_outside_boundary"].items.size(), levels.size()) << r.out;
+  for (const Json& l : levels) {
+    const Json& i = l["interfaces"].items.at(0);
+    EXPECT_EQ(i["triangles"].num, 0);
+    EXPECT_EQ(i["hausdorff_percent"].kind, Json::Null);
+    EXPECT_EQ(i["rms_percent"].kind, Json::Null);
+    EXPECT_FALSE(i["within_boundary"].b);
+    EXPECT_FALSE(l["interfaces_within_boundary"].b);
+  }
+  const CliRun t = runCli("quality " + q(f.node) + " " + q(spray) + " --samples 500 --quiet");
+  ASSERT_EQ(t.code, 0) << t.all;
+  size_t none = 0;
+  for (const std::string& line : lines(t.out)) {
+    std::istringstream in(line);
+    std::vector<std::string> w;
+    for (std::string x; in >> x;) w.push_back(x);
+    none += w.size() == 10 && w[8] == "none" && w[9] == "NO";
+  }
+  EXPECT_EQ(none, levels.size()) << t.out;
+  EXPECT_NE(t.out.find("interfaces lost (none at a level, the input has one) at levels 0, 1"),
+            std::string::npos)
+      << t.out;
+  // An input without the stream's region set is an error that names the set.
+  const std::string plain = tetgenRandomPoints(dir.file("pts"), 40, 3) + ".node";
+  const CliRun other = runCli("quality " + q(plain) + " " + q(spray) + " --quiet");
+  EXPECT_EQ(other.code, 1);
+  EXPECT_NE(other.all.find("'tetgen:region'"), std::string::npos) << other.all;
 }

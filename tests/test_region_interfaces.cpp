@@ -20,53 +20,8 @@ namespace {
 
 using test::TempDir;
 
-// A 2 x 1 x 1 box cut at x = 1 by an inner facet; region 1 on the left, 2 on the right.
-const char* kTwoRegions = R"(12 3 0 0
-1 0 0 0
-2 1 0 0
-3 2 0 0
-4 0 1 0
-5 1 1 0
-6 2 1 0
-7 0 0 1
-8 1 0 1
-9 2 0 1
-10 0 1 1
-11 1 1 1
-12 2 1 1
-11 0
-1
-4 1 4 10 7
-1
-4 3 6 12 9
-1
-4 2 5 11 8
-1
-4 1 2 5 4
-1
-4 2 3 6 5
-1
-4 7 8 11 10
-1
-4 8 9 12 11
-1
-4 1 2 8 7
-1
-4 2 3 9 8
-1
-4 4 5 11 10
-1
-4 5 6 12 11
-0
-2
-1 0.5 0.5 0.5 1 0.002
-2 1.5 0.5 0.5 2 0.002
-)";
-
 TetMesh twoRegionBox(const TempDir& dir) {
-  test::writeText(dir.file("two.poly"), kTwoRegions);
-  EXPECT_TRUE(test::runTetgen(dir.file("two.poly"), "pq1.3Aa")) << "tetgen failed on two.poly";
-  return io::readMesh(dir.file("two.1.node")).mesh;
+  return io::readMesh(test::tetgenTwoRegionBox(dir.path())).mesh;
 }
 
 // The vertices of the faces between tets of different classes.

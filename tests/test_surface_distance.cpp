@@ -2,11 +2,15 @@
 // an independent computation, the Hausdorff distance of surfaces whose distance is known exactly
 // (a cube and a scaled cube; a cube and a cube with dented faces, whose farthest point is inside
 // a triangle's edge, which no vertex or centroid sample finds), and every level of an encoded
-// mesh against an all-pairs brute force over dense samples of both surfaces.
+// mesh against an all-pairs brute force over dense samples of both surfaces: its boundary, and
+// the interface between two regions (issue 12), on a tetgen box of two regions and on a Delaunay
+// mesh labelled by a sphere. On the box, every level's interface is also within the boundary's
+// error and the last level's at the quantization floor.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -15,6 +19,7 @@
 #include "encoder/encode.h"
 #include "encoder/quality/point_triangle.h"
 #include "encoder/quality/rate_distortion.h"
+#include "encoder/quality/rd_summary.h"
 #include "encoder/quality/surface.h"
 #include "encoder/quality/surface_distance.h"
 #include "encoder/quality/triangle_bvh.h"
@@ -117,6 +122,74 @@ Surface dentedCube(double h) {
     for (int k = 0; k < 4; ++k) s.tris.push_back({ring[k], ring[(k + 1) % 4], m});
   }
   return s;
+}
+
+// ---- Region interfaces ----
+
+// The faces between two tets of different labels, found without the tool's code: every face by
+// its sorted corners in a map, kept when exactly two tets of different labels share it.
+Surface bruteInterface(const TetMesh& m, const std::vector<int32_t>& labels) {
+  std::map<std::array<uint32_t, 3>, std::vector<size_t>> faces;
+  for (size_t t = 0; t < m.tets.size(); ++t)
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<uint32_t, 3> f{};
+      for (int k = 0, n = 0; k < 4; ++k)
+        if (k != skip) f[n++] = m.tets[t][k];
+      std::sort(f.begin(), f.end());
+      faces[f].push_back(t);
+    }
+  Surface s;
+  for (const Vec3& p : m.positions) s.points.push_back({p[0], p[1], p[2]});
+  for (const auto& [f, tets] : faces)
+    if (tets.size() == 2 && labels[tets[0]] != labels[tets[1]])
+      s.tris.push_back({f[0], f[1], f[2]});
+  return s;
+}
+
+// A Delaunay mesh of random points in the unit cube, its tets labelled 1 inside a sphere (by
+// their centroids) and 2 outside: a jagged, closed interface.
+TetMesh sphereLabelled(const test::TempDir& dir) {
+  TetMesh m = test::readMeshOrFail(test::tetgenRandomPoints(dir.file("pts"), 200, 23) + ".node");
+  CellLabels side{"sphere", {}};
+  for (const Tet& t : m.tets) {
+    double r2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      double c = 0;
+      for (uint32_t v : t) c += m.positions[v][k] / 4;
+      r2 += (c - 0.5) * (c - 0.5);
+    }
+    side.labels.push_back(r2 < 0.35 * 0.35 ? 1 : 2);
+  }
+  m.regions = {side};
+  return m;
+}
+
+// The tool's interface distance at every level against the brute force over dense grids.
+void expectInterfacesMatchBruteForce(const TetMesh& input, const std::string& stream,
+                                     const RateDistortion& rd) {
+  const Surface in = bruteInterface(input, input.regions.at(0).labels);
+  ASSERT_GT(in.tris.size(), 20u);
+  ASSERT_EQ(rd.regionSets.size(), 1u);
+  EXPECT_EQ(rd.inputInterfaceTriangles[0], in.tris.size());
+  const int n = test::kSanitized ? 4 : 8;
+  for (const LevelQuality& q : rd.levels) {
+    SCOPED_TRACE("level " + std::to_string(q.level));
+    Decoder d(q.level);
+    d.append(test::bytesOf(stream), stream.size());
+    const TetMesh mesh = d.toMesh();
+    const Surface level = bruteInterface(mesh, mesh.regions.at(0).labels);
+    ASSERT_EQ(q.interfaces.size(), 1u);
+    const InterfaceQuality& i = q.interfaces[0];
+    EXPECT_EQ(i.triangles, level.tris.size());
+    ASSERT_TRUE(i.measured);
+    const double brute = std::max(bruteOneSided(level, in, n), bruteOneSided(in, level, n));
+    const double spacing = std::max(gridSpacing(level, n), gridSpacing(in, n));
+    const double tool = i.distance.hausdorff * rd.diagonal / 100;
+    EXPECT_GE(tool, brute / 1.001 - 1e-12);
+    EXPECT_LE(tool, brute + spacing);
+    EXPECT_GE(i.distance.bound * rd.diagonal / 100, brute - 1e-12);
+    EXPECT_LE(i.distance.rms, i.distance.hausdorff);
+  }
 }
 
 DistanceOptions options(uint64_t samples) {
@@ -225,4 +298,64 @@ TEST(SurfaceDistance, EveryLevelMatchesBruteForce) {
     EXPECT_LE(tool, brute + spacing);        // and no sample exceeds the true distance
     EXPECT_GE(q.hausdorffBound * rd.diagonal / 100, brute - 1e-12);
   }
+}
+
+TEST(SurfaceDistance, TwoRegionBoxInterfaceWithinTheBoundarysError) {
+  test::TempDir dir;
+  const TetMesh input = test::readMeshOrFail(test::tetgenTwoRegionBox(dir.path()));
+  ASSERT_EQ(input.regions.size(), 1u);
+  const std::string stream = encodeMesh(input, EncodeOptions{});
+  QualityOptions o;
+  o.distance.randomSamples = 2000;
+  const RateDistortion rd = rateDistortion(input, stream, o);
+  ASSERT_GE(rd.levels.size(), 3u);
+  expectInterfacesMatchBruteForce(input, stream, rd);
+  // The floor the tool reports is a bound of every vertex's move onto the grid.
+  const double error = test::quantizationError(input, 16);
+  EXPECT_GE(rd.quantizationFloor * rd.diagonal / 100, error);
+  for (const LevelQuality& q : rd.levels) {
+    SCOPED_TRACE("level " + std::to_string(q.level) + ": interface " +
+                 std::to_string(q.interfaces[0].distance.hausdorff) + " %, boundary " +
+                 std::to_string(q.hausdorff) + " % (bound " + std::to_string(q.hausdorffBound) +
+                 " %), floor " + std::to_string(rd.quantizationFloor) + " %");
+    EXPECT_TRUE(q.interfacesWithinBoundary);
+    // The rule itself, so that the test does not follow a change of withinBoundaryError().
+    EXPECT_LE(q.interfaces[0].distance.hausdorff, q.hausdorffBound + 2 * rd.quantizationFloor);
+  }
+  // The last level has the input's tets on the grid: its interface is no farther than the
+  // largest vertex move, and not exact (x = 1 falls between two grid planes).
+  const InterfaceQuality& last = rd.levels.back().interfaces[0];
+  EXPECT_LE(last.distance.hausdorff * rd.diagonal / 100, error * (1 + 1e-5));
+  EXPECT_GT(last.distance.hausdorff, 0);
+}
+
+TEST(SurfaceDistance, SphereInterfaceMatchesBruteForce) {
+  test::TempDir dir;
+  const TetMesh input = sphereLabelled(dir);
+  const std::string stream = encodeMesh(input, EncodeOptions{});
+  QualityOptions o;
+  o.distance.randomSamples = 2000;
+  const RateDistortion rd = rateDistortion(input, stream, o);
+  ASSERT_GE(rd.levels.size(), 3u);
+  expectInterfacesMatchBruteForce(input, stream, rd);
+  // A coarse level moves this interface by far more than the grid does, so the comparison above
+  // is not only of the quantization error.
+  EXPECT_GT(rd.levels.front().interfaces[0].distance.hausdorff, 100 * rd.quantizationFloor);
+}
+
+TEST(SurfaceDistance, NoRegionSetsNoInterfaces) {
+  test::TempDir dir;
+  const TetMesh input =
+      test::readMeshOrFail(test::tetgenRandomPoints(dir.file("pts"), 60, 3) + ".node");
+  ASSERT_TRUE(input.regions.empty());
+  const std::string stream = encodeMesh(input, EncodeOptions{});
+  QualityOptions o;
+  o.distance.randomSamples = 500;
+  const RateDistortion rd = rateDistortion(input, stream, o);
+  EXPECT_TRUE(rd.regionSets.empty());
+  for (const LevelQuality& q : rd.levels) {
+    EXPECT_TRUE(q.interfaces.empty());
+    EXPECT_TRUE(q.interfacesWithinBoundary);
+  }
+  EXPECT_FALSE(summarize(rd).interfaces.any);
 }

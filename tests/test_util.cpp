@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -97,6 +98,59 @@ std::string tetgenRandomPoints(const std::string& stem, size_t count, uint64_t s
   writeText(stem + ".node", ss.str());
   if (!runTetgen(stem + ".node", flags)) ADD_FAILURE() << "tetgen failed on " << stem << ".node";
   return stem + ".1";
+}
+
+// A 2 x 1 x 1 box cut at x = 1 by an inner facet; region 1 on the left, 2 on the right, each with
+// its largest tet volume (%g).
+const char* const kTwoRegions = R"(12 3 0 0
+1 0 0 0
+2 1 0 0
+3 2 0 0
+4 0 1 0
+5 1 1 0
+6 2 1 0
+7 0 0 1
+8 1 0 1
+9 2 0 1
+10 0 1 1
+11 1 1 1
+12 2 1 1
+11 0
+1
+4 1 4 10 7
+1
+4 3 6 12 9
+1
+4 2 5 11 8
+1
+4 1 2 5 4
+1
+4 2 3 6 5
+1
+4 7 8 11 10
+1
+4 8 9 12 11
+1
+4 1 2 8 7
+1
+4 2 3 9 8
+1
+4 4 5 11 10
+1
+4 5 6 12 11
+0
+2
+1 0.5 0.5 0.5 1 %g
+2 1.5 0.5 0.5 2 %g
+)";
+
+std::string tetgenTwoRegionBox(const std::string& dir, double maxVolume) {
+  const std::string poly = (std::filesystem::path(dir) / "two.poly").string();
+  std::vector<char> text(std::strlen(kTwoRegions) + 64);
+  std::snprintf(text.data(), text.size(), kTwoRegions, maxVolume, maxVolume);
+  writeText(poly, text.data());
+  if (!runTetgen(poly, "pq1.3Aa")) ADD_FAILURE() << "tetgen failed on " << poly;
+  return (std::filesystem::path(dir) / "two.1.node").string();
 }
 
 CliRun runCli(const std::string& args, const std::string& prefix) {

@@ -27,6 +27,15 @@ const char* kQualityHelp =
     "bytes at the first level, until the Hausdorff distance is within 1 % and 0.5 % of the\n"
     "diagonal, and the levels where it rises beyond the sampling noise.\n"
     "\n"
+    "With region label sets in the stream (materials, subdomains, physical groups), each set's\n"
+    "interface surface too: the faces between two tets whose labels in that set differ, against\n"
+    "the input's for the same set, by the same Hausdorff distance (a column per set, % of the\n"
+    "diagonal; \"none\" at a level that has no interface while the input has one). A level's\n"
+    "interfaces are within the boundary's error (iface_ok) when each set's Hausdorff distance is\n"
+    "at most the boundary's upper bound at that level + twice the quantization floor (half a grid\n"
+    "step along each axis: the grid moves each surface by at most that); a lost interface is not.\n"
+    "Then the levels where they are not, and the worst interface against the boundary.\n"
+    "\n"
     "Distances are exact point-triangle distances (through a bounding volume hierarchy) from\n"
     "samples of each surface to the other: every vertex, every triangle's centroid, N random\n"
     "points spread by area, then points on the triangles with the largest distances, added until\n"
@@ -53,6 +62,24 @@ double nanUnless(bool reached, double v) {
   return reached ? v : std::nan("");
 }
 
+// interfaces: [{set, triangles, hausdorff_percent, rms_percent, ...}] (null distances for a
+// set without a distance).
+void interfacesJson(Json& j, const quality::LevelQuality& q) {
+  j.beginArray("interfaces");
+  for (const quality::InterfaceQuality& i : q.interfaces)
+    j.beginObject()
+        .value("set", i.set)
+        .value("triangles", i.triangles)
+        .value("hausdorff_percent", i.distance.hausdorff)
+        .value("rms_percent", i.distance.rms)
+        .value("hausdorff_to_input_percent", i.distance.toInput)
+        .value("hausdorff_from_input_percent", i.distance.fromInput)
+        .value("hausdorff_bound_percent", i.distance.bound)
+        .value("within_boundary", i.withinBoundary)
+        .endObject();
+  j.endArray().value("interfaces_within_boundary", q.interfacesWithinBoundary);
+}
+
 void levelJson(Json& j, const quality::LevelQuality& q) {
   j.newline()
       .beginObject()
@@ -68,8 +95,32 @@ void levelJson(Json& j, const quality::LevelQuality& q) {
       .value("hausdorff_from_input_percent", q.fromInput)
       .value("hausdorff_bound_percent", q.hausdorffBound)
       .value("volume_difference_percent", q.volumeDifference)
-      .value("distance_queries", q.queries)
-      .endObject();
+      .value("distance_queries", q.queries);
+  interfacesJson(j, q);
+  j.endObject();
+}
+
+void levelListJson(Json& j, const char* key, const std::vector<uint32_t>& levels) {
+  j.beginArray(key);
+  for (uint32_t level : levels) j.value(nullptr, uint64_t(level));
+  j.endArray();
+}
+
+// The region sets, their input interfaces and the issue-12 summary.
+void interfaceSummaryJson(Json& j, const quality::RateDistortion& rd,
+                          const quality::InterfaceSummary& s) {
+  j.value("quantization_floor_percent", rd.quantizationFloor).beginArray("region_sets");
+  for (size_t i = 0; i < rd.regionSets.size(); ++i)
+    j.beginObject()
+        .value("set", rd.regionSets[i])
+        .value("input_interface_triangles", rd.inputInterfaceTriangles[i])
+        .endObject();
+  j.endArray();
+  levelListJson(j, "interfaces_outside_boundary", s.outside);
+  levelListJson(j, "interfaces_missing", s.missing);
+  j.value("interface_worst_ratio", nanUnless(s.any, s.worstRatio))
+      .value("interface_worst_level", nanUnless(s.any, double(s.worstLevel)))
+      .value("interface_worst_set", s.worstSet);
 }
 
 void thresholdJson(Json& j, const char* levelKey, const char* percentKey,
@@ -95,9 +146,9 @@ void printJson(const std::string& input, const std::string& stream, uint64_t sam
   thresholdJson(j, "level_within_1_percent", "bytes_percent_within_1_percent", s.within1);
   thresholdJson(j, "level_within_0_5_percent", "bytes_percent_within_0_5_percent", s.within05);
   j.value("hausdorff_worst_gap", s.worstGap);
-  j.beginArray("hausdorff_rises");
-  for (uint32_t level : s.rises) j.value(nullptr, uint64_t(level));
-  j.endArray().beginArray("levels");
+  levelListJson(j, "hausdorff_rises", s.rises);
+  interfaceSummaryJson(j, rd, s.interfaces);
+  j.beginArray("levels");
   for (const quality::LevelQuality& q : rd.levels) levelJson(j, q);
   j.newline().endArray().endObject();
   std::printf("%s\n", j.str().c_str());

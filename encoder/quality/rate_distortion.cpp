@@ -45,16 +45,14 @@ LevelQuality levelCounts(const Reference& ref, const TetMesh& level, const Surfa
 void measureDistances(const Reference& ref, const Surface& s, const DistanceOptions& options,
                       LevelQuality& q) {
   if (s.tris.empty()) throw std::runtime_error("a level of the stream has no boundary");
-  const TriangleBvh bvh(s);
-  const SurfaceDistance d = surfaceDistance(s, bvh, ref.surface, *ref.bvh, options);
-  const double toPercent = 100 / ref.diagonal;
-  q.hausdorff = d.hausdorff() * toPercent;
-  q.rms = d.rms() * toPercent;
-  q.toInput = d.ab.hausdorff * toPercent;
-  q.fromInput = d.ba.hausdorff * toPercent;
-  q.hausdorffBound = std::max(d.ab.bound, d.ba.bound) * toPercent;
-  q.queries = d.ab.queries + d.ba.queries;
-  q.splits = d.ab.splits + d.ba.splits;
+  const PercentDistance d = percentDistance(s, ref.surface, *ref.bvh, options, ref.diagonal);
+  q.hausdorff = d.hausdorff;
+  q.rms = d.rms;
+  q.toInput = d.toInput;
+  q.fromInput = d.fromInput;
+  q.hausdorffBound = d.bound;
+  q.queries = d.queries;
+  q.splits = d.splits;
 }
 
 // Levels whose splits are all inside keep the previous level's boundary: its distances are reused.
@@ -100,21 +98,36 @@ void checkDecoder(const Decoder& d) {
 }
 
 // Decodes the whole stream first (it is fast), so that a bad one fails before any measuring.
-void checkWholeStream(const std::string& stream) {
+// Returns its header.
+format::Header checkWholeStream(const std::string& stream) {
   Decoder d;
   d.append(reinterpret_cast<const uint8_t*>(stream.data()), stream.size());
   checkDecoder(d);
   if (d.status() != DecodeStatus::Complete)
     throw std::runtime_error("the stream is cut short (" + std::to_string(d.levelCount()) +
                              " complete levels)");
+  return d.header();
+}
+
+// The interfaces of a level, each judged against the level's boundary (withinBoundaryError()).
+void addInterfaces(InterfaceMeasurer& measurer, const TetMesh& level, double floorPercent,
+                   LevelQuality& q) {
+  q.interfaces = measurer.measure(level);
+  q.interfacesWithinBoundary = true;
+  for (InterfaceQuality& i : q.interfaces) {
+    i.withinBoundary = withinBoundaryError(i, q.hausdorffBound, floorPercent);
+    q.interfacesWithinBoundary = q.interfacesWithinBoundary && i.withinBoundary;
+  }
 }
 
 }  // namespace
 
 RateDistortion rateDistortion(const TetMesh& input, const std::string& stream,
                               const QualityOptions& options) {
-  checkWholeStream(stream);
+  const format::Header header = checkWholeStream(stream);
   const Reference ref = reference(input);
+  const std::vector<InterfaceReference> interfaceRefs =
+      interfaceReferences(input, header.regionSets);
   RateDistortion rd;
   rd.streamBytes = stream.size();
   rd.diagonal = ref.diagonal;
@@ -122,7 +135,13 @@ RateDistortion rateDistortion(const TetMesh& input, const std::string& stream,
   rd.inputVertices = input.vertexCount();
   rd.inputTets = input.tetCount();
   rd.inputBoundaryTriangles = ref.surface.tris.size();
+  rd.quantizationFloor = 100 * quantizationFloor(header) / ref.diagonal;
+  for (const InterfaceReference& r : interfaceRefs) {
+    rd.regionSets.push_back(r.set);
+    rd.inputInterfaceTriangles.push_back(r.surface.tris.size());
+  }
   Measurer measurer(ref, options.distance);
+  InterfaceMeasurer interfaces(interfaceRefs, options.distance, ref.diagonal);
   Decoder d;
   const uint8_t* bytes = reinterpret_cast<const uint8_t*>(stream.data());
   for (size_t fed = 0; fed < stream.size(); ++fed) {
@@ -130,7 +149,9 @@ RateDistortion rateDistortion(const TetMesh& input, const std::string& stream,
     d.append(bytes + fed, 1);
     checkDecoder(d);
     if (d.levelCount() == before) continue;
-    LevelQuality q = measurer.measure(d.toMesh());
+    const TetMesh level = d.toMesh();
+    LevelQuality q = measurer.measure(level);
+    addInterfaces(interfaces, level, rd.quantizationFloor, q);
     q.level = d.levelCount() - 1;
     q.bytes = fed + 1;
     q.streamPercent = 100.0 * double(q.bytes) / double(stream.size());

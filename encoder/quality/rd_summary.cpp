@@ -19,6 +19,35 @@ Threshold firstWithin(const RateDistortion& rd, double percent) {
   return t;
 }
 
+void noteWorst(const LevelQuality& q, const InterfaceQuality& i, double floor,
+               InterfaceSummary& s) {
+  const double scale = q.hausdorff + 2 * floor;
+  const double ratio = scale > 0 ? i.distance.hausdorff / scale : 0;
+  if (ratio <= s.worstRatio) return;
+  s.worstRatio = ratio;
+  s.worstLevel = q.level;
+  s.worstSet = i.set;
+  s.worstHausdorff = i.distance.hausdorff;
+}
+
+InterfaceSummary summarizeInterfaces(const RateDistortion& rd) {
+  InterfaceSummary s;
+  s.any = !rd.regionSets.empty();
+  s.floor = rd.quantizationFloor;
+  for (const LevelQuality& q : rd.levels) {
+    if (!q.interfacesWithinBoundary) s.outside.push_back(q.level);
+    bool missing = false;
+    for (const InterfaceQuality& i : q.interfaces) {
+      if (i.measured)
+        noteWorst(q, i, rd.quantizationFloor, s);
+      else
+        missing = true;
+    }
+    if (missing) s.missing.push_back(q.level);
+  }
+  return s;
+}
+
 }  // namespace
 
 RdSummary summarize(const RateDistortion& rd) {
@@ -33,6 +62,7 @@ RdSummary summarize(const RateDistortion& rd) {
       s.worstGap = std::max(s.worstGap, (q.hausdorffBound - q.hausdorff) / q.hausdorff);
     if (i > 0 && q.hausdorff > rd.levels[i - 1].hausdorffBound) s.rises.push_back(q.level);
   }
+  s.interfaces = summarizeInterfaces(rd);
   return s;
 }
 

@@ -2,10 +2,13 @@
 // stream's bytes at the first level, the share until the boundary is within 1 % and 0.5 % of the
 // diagonal, and the levels whose Hausdorff distance rises above the level before beyond the
 // sampling noise: a level whose distance found exceeds the previous level's upper bound (the
-// refinement bounds the true distance, within 0.1 % where it converged; refine_worst.h).
+// refinement bounds the true distance, within 0.1 % where it converged; refine_worst.h). With
+// region sets, issue 12's: the levels whose interfaces are not within the boundary's error
+// (withinBoundaryError(), interface_quality.h) and the worst interface against the boundary.
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "encoder/quality/rate_distortion.h"
@@ -19,11 +22,27 @@ struct Threshold {
   double streamPercent = 0;  // its bytes, % of the stream
 };
 
+struct InterfaceSummary {
+  bool any = false;  // the stream has region sets
+  double floor = 0;  // the quantization floor, % of the diagonal (RateDistortion's)
+  // Levels where some set's interface is outside the boundary's error, and among them those
+  // where a set has no interface while the input has one (no distance).
+  std::vector<uint32_t> outside, missing;
+  // The largest interface Hausdorff / (boundary Hausdorff + 2 quantization floors: the tolerance
+  // of withinBoundaryError()) over the levels and sets that have a distance, where it is, and
+  // that interface's Hausdorff in %. Above 1: farther than the boundary (found against found).
+  double worstRatio = 0;
+  uint32_t worstLevel = 0;
+  std::string worstSet;
+  double worstHausdorff = 0;
+};
+
 struct RdSummary {
   double firstLevelPercent = 0;
   Threshold within1, within05;
   std::vector<uint32_t> rises;  // levels whose Hausdorff rises beyond the noise
   double worstGap = 0;  // the largest (bound - found) / found over the levels: the sampling noise
+  InterfaceSummary interfaces;
 };
 
 RdSummary summarize(const RateDistortion& rd);

@@ -1,5 +1,6 @@
 #include "encoder/quality/rd_table.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace tetspray::quality {
@@ -19,17 +20,83 @@ std::string thresholdLine(const Threshold& t) {
   return line;
 }
 
+// The interface columns: one per region set, headed by its name and "%" after a space, at least
+// 11 wide.
+int columnWidth(const std::string& set) {
+  return std::max(11, int(set.size()) + 2);
+}
+
+std::string interfaceHeader(const RateDistortion& rd) {
+  if (rd.regionSets.empty()) return "";
+  std::string out;
+  for (const std::string& set : rd.regionSets) {
+    const std::string name = set + "%";
+    out += std::string(size_t(columnWidth(set)) - name.size(), ' ') + name;
+  }
+  return out + "  iface_ok";
+}
+
+// An interface's Hausdorff distance; "none" when the level has no interface for the set (while
+// the input has one), "n/a" when only the input has none.
+std::string interfaceCell(const InterfaceQuality& i) {
+  char cell[64];
+  if (i.measured)
+    std::snprintf(cell, sizeof cell, "%*.5f", columnWidth(i.set), i.distance.hausdorff);
+  else
+    std::snprintf(cell, sizeof cell, "%*s", columnWidth(i.set), i.triangles ? "n/a" : "none");
+  return cell;
+}
+
+std::string interfaceCells(const LevelQuality& q) {
+  if (q.interfaces.empty()) return "";
+  std::string out;
+  for (const InterfaceQuality& i : q.interfaces) out += interfaceCell(i);
+  return out + (q.interfacesWithinBoundary ? "       yes" : "        NO");
+}
+
+std::string interfaceSummaryText(const InterfaceSummary& s) {
+  if (!s.any) return "";
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "interfaces within the boundary's error (Hausdorff <= the boundary's upper bound "
+                "+ 2 x the quantization floor %.2g %%): ",
+                s.floor);
+  std::string out = line;
+  if (s.outside.empty()) {
+    out += "at every level\n";
+  } else {
+    out += "not at level";
+    out += s.outside.size() > 1 ? "s" : "";
+    for (size_t i = 0; i < s.outside.size(); ++i)
+      out += (i ? ", " : " ") + std::to_string(s.outside[i]);
+    out += "\n";
+  }
+  if (!s.missing.empty()) {
+    out += "interfaces lost (none at a level, the input has one) at level";
+    out += s.missing.size() > 1 ? "s" : "";
+    for (size_t i = 0; i < s.missing.size(); ++i)
+      out += (i ? ", " : " ") + std::to_string(s.missing[i]);
+    out += "\n";
+  }
+  std::snprintf(
+      line, sizeof line,
+      "worst interface / (boundary + 2 x floor) Hausdorff: %.3g (level %u, %s: %.5f %%)\n",
+      s.worstRatio, s.worstLevel, s.worstSet.c_str(), s.worstHausdorff);
+  return out + line;
+}
+
 }  // namespace
 
 std::string rdTable(const RateDistortion& rd) {
   std::string out =
-      "level      bytes  %stream  vertices      tets  hausdorff%      rms%  volume_diff%\n";
+      "level      bytes  %stream  vertices      tets  hausdorff%      rms%  volume_diff%" +
+      interfaceHeader(rd) + "\n";
   char line[160];
   for (const LevelQuality& q : rd.levels) {
-    std::snprintf(line, sizeof line, "%5u %10llu %8.2f %9llu %9llu %11.5f %9.5f %13.5f\n", q.level,
+    std::snprintf(line, sizeof line, "%5u %10llu %8.2f %9llu %9llu %11.5f %9.5f %13.5f", q.level,
                   (unsigned long long)q.bytes, q.streamPercent, (unsigned long long)q.vertices,
                   (unsigned long long)q.tets, q.hausdorff, q.rms, q.volumeDifference);
-    out += line;
+    out += line + interfaceCells(q) + "\n";
   }
   return out;
 }
@@ -53,7 +120,7 @@ std::string rdSummaryText(const RdSummary& s) {
       out += (i ? ", " : " ") + std::to_string(s.rises[i]);
     out += "\n";
   }
-  return out;
+  return out + interfaceSummaryText(s.interfaces);
 }
 
 }  // namespace tetspray::quality

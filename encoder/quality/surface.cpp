@@ -4,11 +4,21 @@
 #include <cmath>
 #include <tuple>
 
+#include "encoder/region_interfaces.h"
+
 namespace tetspray::quality {
 
 namespace {
 glm::dvec3 vec(const Vec3& p) {
   return {p[0], p[1], p[2]};
+}
+
+// All of the mesh's positions, no triangles yet.
+Surface positionsOf(const TetMesh& mesh) {
+  Surface s;
+  s.points.reserve(mesh.positions.size());
+  for (const Vec3& p : mesh.positions) s.points.push_back(vec(p));
+  return s;
 }
 }  // namespace
 
@@ -22,10 +32,16 @@ glm::dvec3 Surface::centroid(size_t t) const {
 }
 
 Surface boundarySurface(const TetMesh& mesh) {
-  Surface s;
-  s.points.reserve(mesh.positions.size());
-  for (const Vec3& p : mesh.positions) s.points.push_back(vec(p));
+  Surface s = positionsOf(mesh);
   s.tris = boundaryTriangles(mesh);
+  return s;
+}
+
+Surface interfaceSurface(const TetMesh& mesh, const std::vector<int32_t>& labels) {
+  Surface s = positionsOf(mesh);
+  // interfaceFaces() compares classes; distinct int32 labels are distinct uint32 classes.
+  const std::vector<uint32_t> cls(labels.begin(), labels.end());
+  s.tris = interfaceFaces(mesh.tets, cls);
   return s;
 }
 

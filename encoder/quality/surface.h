@@ -23,6 +23,11 @@ struct Surface {
 // The boundary triangles of `mesh` (tetspray::boundaryTriangles) over all of its positions.
 Surface boundarySurface(const TetMesh& mesh);
 
+// The interface surface of one region label set: the faces shared by two tets whose labels
+// differ (each once, encoder/region_interfaces.h), over all of the mesh's positions. Empty when
+// every tet has the same label. labels: one per tet of `mesh`.
+Surface interfaceSurface(const TetMesh& mesh, const std::vector<int32_t>& labels);
+
 // The triangles as their corners' coordinates, each rotated to start at its smallest corner (in
 // lexicographic order; orientation kept), sorted: equal for two surfaces exactly when they hold
 // the same oriented triangles, whatever the vertex numbering and triangle order.

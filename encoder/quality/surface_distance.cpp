@@ -81,4 +81,21 @@ SurfaceDistance surfaceDistance(const Surface& a, const TriangleBvh& aBvh, const
   return s;
 }
 
+PercentDistance percentDistance(const Surface& level, const Surface& input,
+                                const TriangleBvh& inputBvh, const DistanceOptions& options,
+                                double diagonal) {
+  const TriangleBvh bvh(level);
+  const SurfaceDistance d = surfaceDistance(level, bvh, input, inputBvh, options);
+  const double toPercent = 100 / diagonal;
+  PercentDistance p;
+  p.hausdorff = d.hausdorff() * toPercent;
+  p.rms = d.rms() * toPercent;
+  p.toInput = d.ab.hausdorff * toPercent;
+  p.fromInput = d.ba.hausdorff * toPercent;
+  p.bound = std::max(d.ab.bound, d.ba.bound) * toPercent;
+  p.queries = d.ab.queries + d.ba.queries;
+  p.splits = d.ab.splits + d.ba.splits;
+  return p;
+}
+
 }  // namespace tetspray::quality

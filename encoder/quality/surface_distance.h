@@ -42,4 +42,18 @@ struct SurfaceDistance {
 SurfaceDistance surfaceDistance(const Surface& a, const TriangleBvh& aBvh, const Surface& b,
                                 const TriangleBvh& bBvh, const DistanceOptions& options);
 
+// A level's surface against the input's as the rate-distortion tool reports it (the boundary and
+// every region interface alike), in % of the input's bounding-box diagonal.
+struct PercentDistance {
+  double hausdorff = 0, rms = 0;      // symmetric (SurfaceDistance::hausdorff(), rms())
+  double toInput = 0, fromInput = 0;  // one-sided Hausdorff: level -> input, input -> level
+  double bound = 0;                   // the true Hausdorff distance is at most this
+  uint64_t queries = 0, splits = 0;   // both directions
+};
+
+// `level` must have triangles; its BVH is built here.
+PercentDistance percentDistance(const Surface& level, const Surface& input,
+                                const TriangleBvh& inputBvh, const DistanceOptions& options,
+                                double diagonal);
+
 }  // namespace tetspray::quality
