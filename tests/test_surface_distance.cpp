@@ -302,7 +302,7 @@ TEST(SurfaceDistance, EveryLevelMatchesBruteForce) {
 
 TEST(SurfaceDistance, TwoRegionBoxInterfaceWithinTheBoundarysError) {
   test::TempDir dir;
-  const TetMesh input = test::readMeshOrFail(test::tetgenTwoRegionBox(dir.path()));
+  const TetMesh input = test::readMeshOrFail(test::tetgenTwoRegionBox(dir.path(), 0.005));
   ASSERT_EQ(input.regions.size(), 1u);
   const std::string stream = encodeMesh(input, EncodeOptions{});
   QualityOptions o;
