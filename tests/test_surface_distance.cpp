@@ -359,3 +359,16 @@ TEST(SurfaceDistance, NoRegionSetsNoInterfaces) {
   }
   EXPECT_FALSE(summarize(rd).interfaces.any);
 }
+
+TEST(SurfaceDistance, WithinTheBoundarysErrorRule) {
+  InterfaceQuality i;
+  i.distance.hausdorff = 1.0;
+  EXPECT_TRUE(withinBoundaryError(i, 1.0, 0));
+  EXPECT_FALSE(withinBoundaryError(i, 0.99, 0));
+  // Two floors of slack: the grid may move either surface by one.
+  EXPECT_TRUE(withinBoundaryError(i, 0.8, 0.1));
+  EXPECT_FALSE(withinBoundaryError(i, 0.79, 0.1));
+  i.measured = false;  // a lost interface, whatever its (NaN) figures
+  i.distance.hausdorff = std::nan("");
+  EXPECT_FALSE(withinBoundaryError(i, 100, 1));
+}

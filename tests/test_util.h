@@ -62,9 +62,9 @@ std::string tetgenRandomPoints(const std::string& stem, size_t count, uint64_t s
 // Runs `tetgen -Q <flags> <file>` (e.g. a .poly); returns true on success.
 bool runTetgen(const std::string& file, const std::string& flags);
 // A 2 x 1 x 1 box cut at x = 1 by an inner facet, region attribute 1 on the left and 2 on the
-// right, meshed by `tetgen -pq1.3Aa` with tets of at most `maxVolume` (0.002: 2,375 tets; 0.02:
-// a few hundred) in `dir`: returns the path of its .node (`dir`/two.1.node). Fails the test
-// (ADD_FAILURE) if tetgen fails.
+// right, meshed by `tetgen -pq1.3Aa` with tets of at most `maxVolume` (0.002: 2,375 tets, 0.005:
+// 1,351, 0.02: 273 with tetgen 1.5.0) in `dir`: returns the path of its .node (`dir`/two.1.node).
+// Fails the test (ADD_FAILURE) if tetgen fails.
 std::string tetgenTwoRegionBox(const std::string& dir, double maxVolume = 0.002);
 // The message of the io::MeshIoError that `f` throws, or "" (and a test failure) if it throws
 // nothing.
