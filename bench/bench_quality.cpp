@@ -153,6 +153,11 @@ void printInterfaceTable(const std::vector<MeshResult>& all) {
   for (const MeshResult& m : all) {
     const q::InterfaceSummary& s = m.summary.interfaces;
     if (!s.any) continue;
+    if (!s.inputHasInterfaces && s.outside.empty()) {
+      std::printf("%-28s %6zu %5zu %10.5f   no interface: one label in every set\n", m.name.c_str(),
+                  m.rd.levels.size(), m.rd.regionSets.size(), m.rd.quantizationFloor);
+      continue;
+    }
     char worst[48];
     std::snprintf(worst, sizeof worst, "%.5f (%u)", s.worstHausdorff, s.worstLevel);
     std::string outside = s.outside.empty() ? "none" : "";
@@ -220,8 +225,9 @@ std::string interfaceSummaryJson(const MeshResult& m) {
   return ", \"quantization_floor_percent\": " + num(m.rd.quantizationFloor) +
          ", \"interfaces_outside_boundary\": " + levelList(s.outside) +
          ", \"interfaces_missing\": " + levelList(s.missing) +
-         ", \"interface_worst_ratio\": " + (s.any ? num(s.worstRatio) : "null") +
-         ", \"interface_worst_level\": " + (s.any ? std::to_string(s.worstLevel) : "null");
+         ", \"interface_worst_ratio\": " + (s.inputHasInterfaces ? num(s.worstRatio) : "null") +
+         ", \"interface_worst_level\": " +
+         (s.inputHasInterfaces ? std::to_string(s.worstLevel) : "null");
 }
 
 std::string meshJson(const MeshResult& m) {

@@ -118,8 +118,10 @@ void interfaceSummaryJson(Json& j, const quality::RateDistortion& rd,
   j.endArray();
   levelListJson(j, "interfaces_outside_boundary", s.outside);
   levelListJson(j, "interfaces_missing", s.missing);
-  j.value("interface_worst_ratio", nanUnless(s.any, s.worstRatio))
-      .value("interface_worst_level", nanUnless(s.any, double(s.worstLevel)))
+  // null without an interface to measure
+  const bool measured = s.inputHasInterfaces;
+  j.value("interface_worst_ratio", nanUnless(measured, s.worstRatio))
+      .value("interface_worst_level", nanUnless(measured, double(s.worstLevel)))
       .value("interface_worst_set", s.worstSet);
 }
 

@@ -34,6 +34,8 @@ InterfaceSummary summarizeInterfaces(const RateDistortion& rd) {
   InterfaceSummary s;
   s.any = !rd.regionSets.empty();
   s.floor = rd.quantizationFloor;
+  for (uint64_t n : rd.inputInterfaceTriangles)
+    s.inputHasInterfaces = s.inputHasInterfaces || n > 0;
   for (const LevelQuality& q : rd.levels) {
     if (!q.interfacesWithinBoundary) s.outside.push_back(q.level);
     bool missing = false;

@@ -24,6 +24,8 @@ struct Threshold {
 
 struct InterfaceSummary {
   bool any = false;  // the stream has region sets
+  // Some set has an interface in the input (sets of one label have none: nothing to measure).
+  bool inputHasInterfaces = false;
   double floor = 0;  // the quantization floor, % of the diagonal (RateDistortion's)
   // Levels where some set's interface is outside the boundary's error, and among them those
   // where a set has no interface while the input has one (no distance).

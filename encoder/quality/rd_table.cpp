@@ -56,6 +56,8 @@ std::string interfaceCells(const LevelQuality& q) {
 
 std::string interfaceSummaryText(const InterfaceSummary& s) {
   if (!s.any) return "";
+  if (!s.inputHasInterfaces && s.outside.empty())
+    return "interfaces: none in the input (one label in every region set) nor at any level\n";
   char line[256];
   std::snprintf(line, sizeof line,
                 "interfaces within the boundary's error (Hausdorff <= the boundary's upper bound "
