@@ -20,6 +20,13 @@ std::string thresholdLine(const Threshold& t) {
   return line;
 }
 
+// "level 3" or "levels 2, 5".
+std::string levelsText(const std::vector<uint32_t>& levels) {
+  std::string out = levels.size() > 1 ? "levels" : "level";
+  for (size_t i = 0; i < levels.size(); ++i) out += (i ? ", " : " ") + std::to_string(levels[i]);
+  return out;
+}
+
 // The interface columns: one per region set, headed by its name and "%" after a space, at least
 // 11 wide.
 int columnWidth(const std::string& set) {
@@ -64,22 +71,11 @@ std::string interfaceSummaryText(const InterfaceSummary& s) {
                 "+ 2 x the quantization floor %.2g %%): ",
                 s.floor);
   std::string out = line;
-  if (s.outside.empty()) {
-    out += "at every level\n";
-  } else {
-    out += "not at level";
-    out += s.outside.size() > 1 ? "s" : "";
-    for (size_t i = 0; i < s.outside.size(); ++i)
-      out += (i ? ", " : " ") + std::to_string(s.outside[i]);
-    out += "\n";
-  }
-  if (!s.missing.empty()) {
-    out += "interfaces lost (none at a level, the input has one) at level";
-    out += s.missing.size() > 1 ? "s" : "";
-    for (size_t i = 0; i < s.missing.size(); ++i)
-      out += (i ? ", " : " ") + std::to_string(s.missing[i]);
-    out += "\n";
-  }
+  out += s.outside.empty() ? "at every level\n" : "not at " + levelsText(s.outside) + "\n";
+  if (!s.missing.empty())
+    out +=
+        "interfaces lost (none at a level, the input has one) at " + levelsText(s.missing) + "\n";
+  if (s.worstSet.empty()) return out;  // no level has an interface to measure
   std::snprintf(
       line, sizeof line,
       "worst interface / (boundary + 2 x floor) Hausdorff: %.3g (level %u, %s: %.5f %%)\n",
@@ -116,11 +112,7 @@ std::string rdSummaryText(const RdSummary& s) {
   if (s.rises.empty()) {
     out += "Hausdorff rises beyond sampling noise: at no level\n";
   } else {
-    out += "Hausdorff rises beyond sampling noise at level";
-    out += s.rises.size() > 1 ? "s" : "";
-    for (size_t i = 0; i < s.rises.size(); ++i)
-      out += (i ? ", " : " ") + std::to_string(s.rises[i]);
-    out += "\n";
+    out += "Hausdorff rises beyond sampling noise at " + levelsText(s.rises) + "\n";
   }
   return out + interfaceSummaryText(s.interfaces);
 }
