@@ -146,8 +146,8 @@ void printSummaryTable(const std::vector<MeshResult>& all) {
 void printInterfaceTable(const std::vector<MeshResult>& all) {
   std::printf(
       "\nissue 12: region interfaces within the boundary's error at every level (interface\n"
-      "Hausdorff <= the boundary's upper bound + 2 x the quantization floor); ratio: the worst\n"
-      "interface Hausdorff / (boundary Hausdorff + 2 x floor) over the levels and sets\n\n");
+      "Hausdorff <= the boundary's, within the refinement's tolerance, + 2 x the quantization\n"
+      "floor); ratio: the worst interface Hausdorff / that allowance over the levels and sets\n\n");
   std::printf("%-28s %6s %5s %10s %22s %9s %8s  %s\n", "mesh", "levels", "sets", "floor %",
               "worst iface % (level)", "ratio", "lost", "levels outside");
   for (const MeshResult& m : all) {

@@ -240,8 +240,8 @@ TEST(CliQualityInterfaces, TwoRegionBoxJsonAndTable) {
   const CliRun t = runCli("quality " + q(f.node) + " " + q(spray) + " --samples 2000 --quiet");
   ASSERT_EQ(t.code, 0) << t.all;
   EXPECT_NE(t.out.find("tetgen:region%  iface_ok"), std::string::npos) << t.out;
-  EXPECT_NE(t.out.find("interfaces within the boundary's error (Hausdorff <= the boundary's "
-                       "upper bound + 2 x the quantization floor"),
+  EXPECT_NE(t.out.find("interfaces within the boundary's error (Hausdorff <= the boundary's, "
+                       "within the refinement's tolerance, + 2 x the quantization floor"),
             std::string::npos)
       << t.out;
   EXPECT_NE(t.out.find("): at every level"), std::string::npos) << t.out;

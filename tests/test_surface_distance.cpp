@@ -319,8 +319,10 @@ TEST(SurfaceDistance, TwoRegionBoxInterfaceWithinTheBoundarysError) {
                  std::to_string(q.hausdorff) + " % (bound " + std::to_string(q.hausdorffBound) +
                  " %), floor " + std::to_string(rd.quantizationFloor) + " %");
     EXPECT_TRUE(q.interfacesWithinBoundary);
-    // The rule itself, so that the test does not follow a change of withinBoundaryError().
-    EXPECT_LE(q.interfaces[0].distance.hausdorff, q.hausdorffBound + 2 * rd.quantizationFloor);
+    // The rule itself, so that the test does not follow a change of boundaryAllowance().
+    const double tolerance = o.distance.refine.tolerance;
+    EXPECT_LE(q.interfaces[0].distance.hausdorff,
+              std::min(q.hausdorffBound, q.hausdorff * (1 + tolerance)) + 2 * rd.quantizationFloor);
   }
   // The last level has the input's tets on the grid: its interface is no farther than the
   // largest vertex move, and not exact (x = 1 falls between two grid planes).
@@ -361,14 +363,16 @@ TEST(SurfaceDistance, NoRegionSetsNoInterfaces) {
 }
 
 TEST(SurfaceDistance, WithinTheBoundarysErrorRule) {
+  // The boundary's figure within the refinement's tolerance, or its bound if that is closer.
+  EXPECT_DOUBLE_EQ(boundaryAllowance(1.0, 5.0, 1e-3, 0), 1.001);
+  EXPECT_DOUBLE_EQ(boundaryAllowance(1.0, 1.0005, 1e-3, 0), 1.0005);
+  // An exact boundary with a loose bound allows the two floors only.
+  EXPECT_DOUBLE_EQ(boundaryAllowance(0, 0.3, 1e-3, 0.1), 0.2);
   InterfaceQuality i;
   i.distance.hausdorff = 1.0;
-  EXPECT_TRUE(withinBoundaryError(i, 1.0, 0));
-  EXPECT_FALSE(withinBoundaryError(i, 0.99, 0));
-  // Two floors of slack: the grid may move either surface by one.
-  EXPECT_TRUE(withinBoundaryError(i, 0.8, 0.1));
-  EXPECT_FALSE(withinBoundaryError(i, 0.79, 0.1));
+  EXPECT_TRUE(withinBoundaryError(i, 1.0));
+  EXPECT_FALSE(withinBoundaryError(i, 0.99));
   i.measured = false;  // a lost interface, whatever its (NaN) figures
   i.distance.hausdorff = std::nan("");
-  EXPECT_FALSE(withinBoundaryError(i, 100, 1));
+  EXPECT_FALSE(withinBoundaryError(i, 100));
 }

@@ -32,9 +32,10 @@ const char* kQualityHelp =
     "the input's for the same set, by the same Hausdorff distance (a column per set, % of the\n"
     "diagonal; \"none\" at a level that has no interface while the input has one). A level's\n"
     "interfaces are within the boundary's error (iface_ok) when each set's Hausdorff distance is\n"
-    "at most the boundary's upper bound at that level + twice the quantization floor (half a grid\n"
-    "step along each axis: the grid moves each surface by at most that); a lost interface is not.\n"
-    "Then the levels where they are not, and the worst interface against the boundary.\n"
+    "at most the boundary's at that level, within the refinement's tolerance (0.1 %, or less\n"
+    "than that if its upper bound is closer), + twice the quantization floor (half a grid step\n"
+    "along each axis: the grid moves each surface by at most that); a lost interface is not.\n"
+    "Then the levels where they are not, and the worst interface against that allowance.\n"
     "\n"
     "Distances are exact point-triangle distances (through a bounding volume hierarchy) from\n"
     "samples of each surface to the other: every vertex, every triangle's centroid, N random\n"
@@ -77,7 +78,9 @@ void interfacesJson(Json& j, const quality::LevelQuality& q) {
         .value("hausdorff_bound_percent", i.distance.bound)
         .value("within_boundary", i.withinBoundary)
         .endObject();
-  j.endArray().value("interfaces_within_boundary", q.interfacesWithinBoundary);
+  j.endArray()
+      .value("interfaces_within_boundary", q.interfacesWithinBoundary)
+      .value("interface_allowance_percent", q.interfaceAllowance);
 }
 
 void levelJson(Json& j, const quality::LevelQuality& q) {

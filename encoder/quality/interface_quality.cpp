@@ -54,9 +54,13 @@ double quantizationFloor(const format::Header& header) {
   return std::sqrt(d2);
 }
 
-bool withinBoundaryError(const InterfaceQuality& q, double boundaryBoundPercent,
+double boundaryAllowance(double boundaryPercent, double boundaryBoundPercent, double tolerance,
                          double floorPercent) {
-  return q.measured && q.distance.hausdorff <= boundaryBoundPercent + 2 * floorPercent;
+  return std::min(boundaryBoundPercent, boundaryPercent * (1 + tolerance)) + 2 * floorPercent;
+}
+
+bool withinBoundaryError(const InterfaceQuality& q, double allowance) {
+  return q.measured && q.distance.hausdorff <= allowance;
 }
 
 InterfaceMeasurer::InterfaceMeasurer(const std::vector<InterfaceReference>& refs,

@@ -45,12 +45,16 @@ std::vector<InterfaceReference> interfaceReferences(const TetMesh& input,
 // general. In the input's units.
 double quantizationFloor(const format::Header& header);
 
-// Whether an interface is within the boundary's error at a level, all in % of the diagonal:
-// measured, and its Hausdorff distance found at most the boundary's upper bound + 2 floors.
-//  - The boundary's upper bound, not its distance found: both figures are sampled, the found ones
-//    up to the refinement's tolerance below the truth, so only "found > the boundary's bound"
-//    shows that the interface is farther (the rule of a Hausdorff rise beyond the sampling noise,
-//    rd_summary.h).
+// The boundary's error at a level as withinBoundaryError() allows it, all in % of the diagonal:
+// min(its upper bound, its distance found * (1 + the refinement's tolerance)) + 2 floors.
+//  - Found distances are sampled, up to the refinement's tolerance below the truth where it
+//    converged (the bound is then within that tolerance): the interface may exceed the boundary's
+//    found distance by that much before it is farther beyond the sampling noise.
+//  - Not the bound alone: where the refinement stopped on its query budget the bound is loose.
+//    Flat faces at distance 0 keep bounds of 0.3 % of the diagonal (the two-region box with a
+//    bent interface at its exact levels), which would pass an interface 400 floors away as
+//    within the error of an exact boundary. The verdict thus compares the figures the table
+//    shows, the boundary's with the tolerance the refinement certifies.
 //  - 2 floors: the simplifier's error is that of the level at the input's positions (half-edge
 //    collapses keep them); the grid then moves every vertex by at most a floor, which changes a
 //    surface's Hausdorff distance by at most a floor (every point of a triangle moves by at most
@@ -59,8 +63,11 @@ double quantizationFloor(const format::Header& header);
 //    x = 1, between two planes, is a floor away at every level (the last level is at most a floor
 //    away from the input, boundary and interfaces alike). max(boundary, floor) would call such a
 //    level's interface outside the boundary's error by less than the grid's own error.
-bool withinBoundaryError(const InterfaceQuality& q, double boundaryBoundPercent,
+double boundaryAllowance(double boundaryPercent, double boundaryBoundPercent, double tolerance,
                          double floorPercent);
+// Whether an interface is within the boundary's error at a level: it has a distance, at most
+// `allowance` (boundaryAllowance()).
+bool withinBoundaryError(const InterfaceQuality& q, double allowance);
 
 // Measures the interfaces of successive levels; a set whose interface is the same as at the
 // previous level keeps that level's distances (as the boundary does, rate_distortion.cpp).

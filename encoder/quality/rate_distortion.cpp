@@ -111,11 +111,13 @@ format::Header checkWholeStream(const std::string& stream) {
 
 // The interfaces of a level, each judged against the level's boundary (withinBoundaryError()).
 void addInterfaces(InterfaceMeasurer& measurer, const TetMesh& level, double floorPercent,
-                   LevelQuality& q) {
+                   const DistanceOptions& options, LevelQuality& q) {
   q.interfaces = measurer.measure(level);
+  q.interfaceAllowance =
+      boundaryAllowance(q.hausdorff, q.hausdorffBound, options.refine.tolerance, floorPercent);
   q.interfacesWithinBoundary = true;
   for (InterfaceQuality& i : q.interfaces) {
-    i.withinBoundary = withinBoundaryError(i, q.hausdorffBound, floorPercent);
+    i.withinBoundary = withinBoundaryError(i, q.interfaceAllowance);
     q.interfacesWithinBoundary = q.interfacesWithinBoundary && i.withinBoundary;
   }
 }
@@ -151,7 +153,7 @@ RateDistortion rateDistortion(const TetMesh& input, const std::string& stream,
     if (d.levelCount() == before) continue;
     const TetMesh level = d.toMesh();
     LevelQuality q = measurer.measure(level);
-    addInterfaces(interfaces, level, rd.quantizationFloor, q);
+    addInterfaces(interfaces, level, rd.quantizationFloor, options.distance, q);
     q.level = d.levelCount() - 1;
     q.bytes = fed + 1;
     q.streamPercent = 100.0 * double(q.bytes) / double(stream.size());

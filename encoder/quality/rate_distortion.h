@@ -33,6 +33,7 @@ struct LevelQuality {
   // One per region set of the stream, in its order (empty without sets); withinBoundary set.
   std::vector<InterfaceQuality> interfaces;
   bool interfacesWithinBoundary = true;  // every set's
+  double interfaceAllowance = 0;  // the boundary's error, % (boundaryAllowance()); 0 without sets
 };
 
 struct RateDistortion {

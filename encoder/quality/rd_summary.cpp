@@ -19,9 +19,8 @@ Threshold firstWithin(const RateDistortion& rd, double percent) {
   return t;
 }
 
-void noteWorst(const LevelQuality& q, const InterfaceQuality& i, double floor,
-               InterfaceSummary& s) {
-  const double scale = q.hausdorff + 2 * floor;
+void noteWorst(const LevelQuality& q, const InterfaceQuality& i, InterfaceSummary& s) {
+  const double scale = q.interfaceAllowance;
   const double ratio = scale > 0 ? i.distance.hausdorff / scale : 0;
   if (ratio <= s.worstRatio) return;
   s.worstRatio = ratio;
@@ -41,7 +40,7 @@ InterfaceSummary summarizeInterfaces(const RateDistortion& rd) {
     bool missing = false;
     for (const InterfaceQuality& i : q.interfaces) {
       if (i.measured)
-        noteWorst(q, i, rd.quantizationFloor, s);
+        noteWorst(q, i, s);
       else
         missing = true;
     }

@@ -30,9 +30,9 @@ struct InterfaceSummary {
   // Levels where some set's interface is outside the boundary's error, and among them those
   // where a set has no interface while the input has one (no distance).
   std::vector<uint32_t> outside, missing;
-  // The largest interface Hausdorff / (boundary Hausdorff + 2 quantization floors: the tolerance
-  // of withinBoundaryError()) over the levels and sets that have a distance, where it is, and
-  // that interface's Hausdorff in %. Above 1: farther than the boundary (found against found).
+  // The largest interface Hausdorff / the boundary's error as allowed (interfaceAllowance) over
+  // the levels and sets that have a distance (above 1: outside), where it is, and that
+  // interface's Hausdorff distance in %.
   double worstRatio = 0;
   uint32_t worstLevel = 0;
   std::string worstSet;

@@ -67,8 +67,8 @@ std::string interfaceSummaryText(const InterfaceSummary& s) {
     return "interfaces: none in the input (one label in every region set) nor at any level\n";
   char line[256];
   std::snprintf(line, sizeof line,
-                "interfaces within the boundary's error (Hausdorff <= the boundary's upper bound "
-                "+ 2 x the quantization floor %.2g %%): ",
+                "interfaces within the boundary's error (Hausdorff <= the boundary's, within the "
+                "refinement's tolerance, + 2 x the quantization floor %.2g %%): ",
                 s.floor);
   std::string out = line;
   out += s.outside.empty() ? "at every level\n" : "not at " + levelsText(s.outside) + "\n";
@@ -78,7 +78,7 @@ std::string interfaceSummaryText(const InterfaceSummary& s) {
   if (s.worstSet.empty()) return out;  // no level has an interface to measure
   std::snprintf(
       line, sizeof line,
-      "worst interface / (boundary + 2 x floor) Hausdorff: %.3g (level %u, %s: %.5f %%)\n",
+      "worst interface Hausdorff / the boundary's error so allowed: %.3g (level %u, %s: %.5f %%)\n",
       s.worstRatio, s.worstLevel, s.worstSet.c_str(), s.worstHausdorff);
   return out + line;
 }
