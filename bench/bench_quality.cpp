@@ -149,7 +149,7 @@ void printInterfaceTable(const std::vector<MeshResult>& all) {
       "Hausdorff <= the boundary's, within the refinement's tolerance, + 2 x the quantization\n"
       "floor); ratio: the worst interface Hausdorff / that allowance over the levels and sets\n\n");
   std::printf("%-28s %6s %5s %10s %22s %9s %8s  %s\n", "mesh", "levels", "sets", "floor %",
-              "worst iface % (level)", "ratio", "lost", "levels outside");
+              "iface % at worst (lvl)", "ratio", "lost", "levels outside");
   for (const MeshResult& m : all) {
     const q::InterfaceSummary& s = m.summary.interfaces;
     if (!s.any) continue;

@@ -52,7 +52,7 @@ double quantizationFloor(const format::Header& header);
 //    found distance by that much before it is farther beyond the sampling noise.
 //  - Not the bound alone: where the refinement stopped on its query budget the bound is loose.
 //    Flat faces at distance 0 keep bounds of 0.3 % of the diagonal (the two-region box with a
-//    bent interface at its exact levels), which would pass an interface 400 floors away as
+//    bent interface at its exact levels), which would pass interfaces up to 400 floors away as
 //    within the error of an exact boundary. The verdict thus compares the figures the table
 //    shows, the boundary's with the tolerance the refinement certifies.
 //  - 2 floors: the simplifier's error is that of the level at the input's positions (half-edge
