@@ -163,7 +163,8 @@ TEST_F(CliQuality, Plot) {
 TEST_F(CliQuality, HelpAndBadUsage) {
   const CliRun help = runCli("quality --help");
   EXPECT_EQ(help.code, 0);
-  for (const char* opt : {"--plot", "--samples", "--json", "--quiet", "Hausdorff"})
+  for (const char* opt :
+       {"--plot", "--samples", "--json", "--quiet", "Hausdorff", "interface surface", "iface_ok"})
     EXPECT_NE(help.out.find(opt), std::string::npos) << opt;
   EXPECT_NE(runCli("--help").out.find("quality"), std::string::npos);
   TempDir dir;
