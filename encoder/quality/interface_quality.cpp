@@ -16,11 +16,16 @@ PercentDistance noDistance() {
   return d;
 }
 
+// The labels of region set `set`, one per tet, or an error naming the set (`what`: the mesh).
 const std::vector<int32_t>& labelsOf(const TetMesh& mesh, size_t set, const char* what) {
-  if (set >= mesh.regions.size() || mesh.regions[set].labels.size() != mesh.tetCount())
-    throw std::runtime_error(std::string(what) + " has no labels for every tet in region set " +
-                             std::to_string(set));
-  return mesh.regions[set].labels;
+  if (set >= mesh.regions.size())
+    throw std::runtime_error(std::string(what) + " has no region set " + std::to_string(set));
+  const CellLabels& r = mesh.regions[set];
+  if (r.labels.size() != mesh.tetCount())
+    throw std::runtime_error(std::string(what) + ": region set '" + r.name + "' has " +
+                             std::to_string(r.labels.size()) + " labels for " +
+                             std::to_string(mesh.tetCount()) + " tets");
+  return r.labels;
 }
 
 }  // namespace
