@@ -1,4 +1,4 @@
-// Feature edges and corners of the boundary: see feature_edges.h.
+// Feature edges and corners of a surface: see feature_edges.h.
 #include "encoder/feature_edges.h"
 
 #include <algorithm>
@@ -22,14 +22,14 @@ double dot(const std::array<double, 3>& a, const std::array<double, 3>& b) {
 
 }  // namespace
 
-FeatureEdges::FeatureEdges(uint32_t vertexSlots, const std::vector<Tri>& boundary,
+FeatureEdges::FeatureEdges(uint32_t vertexSlots, const std::vector<Tri>& surface,
                            const std::vector<std::array<double, 3>>& normals,
                            double featureAngleDeg)
     : feat_(vertexSlots) {
-  // Edge -> boundary faces, for dihedral angles.
+  // Edge -> surface faces, for dihedral angles.
   std::vector<std::pair<Edge, uint32_t>> edgeFaces;
-  for (uint32_t i = 0; i < boundary.size(); ++i) {
-    const Tri& f = boundary[i];
+  for (uint32_t i = 0; i < surface.size(); ++i) {
+    const Tri& f = surface[i];
     for (int e = 0; e < 3; ++e) {
       uint32_t a = f[e], b = f[(e + 1) % 3];
       edgeFaces.push_back({{std::min(a, b), std::max(a, b)}, i});
@@ -40,7 +40,9 @@ FeatureEdges::FeatureEdges(uint32_t vertexSlots, const std::vector<Tri>& boundar
   for (size_t i = 0; i < edgeFaces.size();) {
     size_t j = i + 1;
     while (j < edgeFaces.size() && edgeFaces[j].first == edgeFaces[i].first) ++j;
-    bool feature = j - i != 2;  // a non-manifold boundary edge is kept as a feature
+    // A non-manifold edge is kept as a feature: of the boundary, or where an interface meets the
+    // boundary or another interface.
+    bool feature = j - i != 2;
     if (j - i == 2)
       feature = dot(normals[edgeFaces[i].second], normals[edgeFaces[i + 1].second]) < cosLimit;
     if (feature) {

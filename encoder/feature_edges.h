@@ -1,7 +1,10 @@
-// The sharp edges of the boundary surface (dihedral angle beyond a limit, or non-manifold) and
-// the corners where they meet (one, or three or more, feature edges at a vertex), followed through
-// collapses. Paper mode forbids collapses that would wear them away; default mode prices them
-// (collapse_cost.h) and only keeps them until their error is the cheapest left.
+// The sharp edges of a surface (dihedral angle beyond a limit, or non-manifold) and the corners
+// where they meet (one, or three or more, feature edges at a vertex), followed through collapses.
+// Paper mode's surface is the boundary; default mode's is the boundary and the region interfaces
+// (issue 12), so that the interfaces' creases, the junctions of three or more regions and the
+// curves where an interface meets the boundary (edges of three or more surface faces) are feature
+// edges as the boundary's are. Paper mode forbids collapses that would wear them away; default mode
+// prices them (collapse_cost.h) and only keeps them until their error is the cheapest left.
 #pragma once
 
 #include <cstdint>
@@ -14,8 +17,9 @@ namespace tetspray {
 
 class FeatureEdges {
  public:
-  // `boundary`: every boundary face; `normals`: their unit normals (zero for flat faces).
-  FeatureEdges(uint32_t vertexSlots, const std::vector<Tri>& boundary,
+  // `surface`: every face of the surface (each interface oriented consistently, so that its
+  // normals tell its dihedral angles); `normals`: their unit normals (zero for flat faces).
+  FeatureEdges(uint32_t vertexSlots, const std::vector<Tri>& surface,
                const std::vector<std::array<double, 3>>& normals, double featureAngleDeg);
 
   uint64_t edgeCount() const { return edgeCount_; }

@@ -35,7 +35,10 @@ std::vector<Tri> interfaceFaces(const std::vector<Tet>& tets,
   for (size_t i = 0; i + 1 < keyed.size(); ++i) {
     if (keyed[i].first != keyed[i + 1].first) continue;
     const uint32_t a = keyed[i].second / 4, b = keyed[i + 1].second / 4;
-    if (tetClass[a] != tetClass[b]) out.push_back(tetFace(tets[a], int(keyed[i].second % 4)));
+    if (tetClass[a] != tetClass[b]) {
+      const uint32_t from = tetClass[a] < tetClass[b] ? keyed[i].second : keyed[i + 1].second;
+      out.push_back(tetFace(tets[from / 4], int(from % 4)));
+    }
     ++i;
   }
   return out;

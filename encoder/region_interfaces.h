@@ -22,8 +22,9 @@ namespace tetspray {
 // appearance); empty when there are no region sets or all tets share one class.
 std::vector<uint32_t> regionClasses(const std::vector<CellLabels>& regions, size_t tetCount);
 
-// The faces shared by two tets of different classes, each once, oriented outward from the
-// lower-numbered tet (tetFace()). Empty when tetClass is.
+// The faces shared by two tets of different classes, each once, oriented outward from the tet of
+// the lower class (tetFace()), so that the interface between two classes is oriented consistently
+// and its dihedral angles can be told from its normals (FeatureEdges). Empty when tetClass is.
 std::vector<Tri> interfaceFaces(const std::vector<Tet>& tets,
                                 const std::vector<uint32_t>& tetClass);
 

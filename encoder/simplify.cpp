@@ -116,14 +116,19 @@ class Simplifier {
       paperCost_ = std::make_unique<PaperCost>(mesh_, m.q, normals, doubleAreas);
     } else {
       std::vector<glm::dvec3> shape = shapePositions(m, mesh_);
-      faceNormals(mesh_.inputBoundary(), shape, normals, doubleAreas);
-      features_ = std::make_unique<FeatureEdges>(nv, mesh_.inputBoundary(), toArrays(normals),
-                                                 opt_.featureAngleDeg);
-      // The error quadrics see the region interfaces as they see the boundary.
+      // The error quadrics and the feature edges see the region interfaces as they see the
+      // boundary (issue 12): without the interface's creases, junctions of three regions and the
+      // curves where it meets the boundary among the feature edges, their feature planes were
+      // missing and coarse levels cut an interface's ridge while the boundary stayed exact. The
+      // surface is the boundary and the interfaces (each oriented from its lower class, so that
+      // the dihedral angles across an interface are those of its normals); an edge of three or
+      // more of its faces is a junction, a feature edge as a non-manifold boundary edge is. With
+      // one region the surface is the boundary: nothing changes.
       std::vector<Tri> seen = mesh_.inputBoundary();
       const std::vector<Tri> inner = interfaceFaces(m.tets, m.tetClass);
       seen.insert(seen.end(), inner.begin(), inner.end());
       faceNormals(seen, shape, normals, doubleAreas);
+      features_ = std::make_unique<FeatureEdges>(nv, seen, toArrays(normals), opt_.featureAngleDeg);
       visibleCost_ = std::make_unique<VisibleCost>(m, std::move(shape), seen, normals, *features_);
     }
   }
