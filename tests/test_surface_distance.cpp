@@ -331,6 +331,77 @@ TEST(SurfaceDistance, TwoRegionBoxInterfaceWithinTheBoundarysError) {
   EXPECT_GT(last.distance.hausdorff, 0);
 }
 
+// The two-region box with its inner facet bent into a ridge: x = 1 at z = 0 and z = 1, x = 1.3
+// at z = 0.5 (issue 12). The ridge and the curves where the interface meets the box are creases
+// of the interface, feature edges like the box's own; before they were, coarse levels cut the
+// ridge (4.5 % of the diagonal) while the boundary was exact.
+const char* const kRidge = R"(14 3 0 0
+1 0 0 0
+2 1 0 0
+3 2 0 0
+4 0 1 0
+5 1 1 0
+6 2 1 0
+7 0 0 1
+8 1 0 1
+9 2 0 1
+10 0 1 1
+11 1 1 1
+12 2 1 1
+13 1.3 0 0.5
+14 1.3 1 0.5
+12 0
+1
+4 1 4 10 7
+1
+4 3 6 12 9
+1
+4 1 2 5 4
+1
+4 2 3 6 5
+1
+4 7 8 11 10
+1
+4 8 9 12 11
+1
+5 1 2 13 8 7
+1
+5 2 3 9 8 13
+1
+5 4 5 14 11 10
+1
+5 5 6 12 11 14
+1
+4 2 5 14 13
+1
+4 13 14 11 8
+0
+2
+1 0.5 0.5 0.5 1 0.005
+2 1.7 0.5 0.5 2 0.005
+)";
+
+TEST(SurfaceDistance, RidgeInterfaceWithinTheBoundarysError) {
+  test::TempDir dir;
+  const std::string poly = dir.file("roof.poly");
+  test::writeText(poly, kRidge);
+  ASSERT_TRUE(test::runTetgen(poly, "pq1.3Aa"));
+  const TetMesh input = test::readMeshOrFail(dir.file("roof.1.node"));
+  ASSERT_EQ(input.regions.size(), 1u);
+  const std::string stream = encodeMesh(input, EncodeOptions{});
+  QualityOptions o;
+  o.distance.randomSamples = 2000;
+  const RateDistortion rd = rateDistortion(input, stream, o);
+  ASSERT_GE(rd.levels.size(), 3u);
+  for (const LevelQuality& q : rd.levels) {
+    SCOPED_TRACE("level " + std::to_string(q.level) + ": interface " +
+                 std::to_string(q.interfaces[0].distance.hausdorff) + " %, boundary " +
+                 std::to_string(q.hausdorff) + " % (allowed " +
+                 std::to_string(q.interfaceAllowance) + " %)");
+    EXPECT_TRUE(q.interfacesWithinBoundary);
+  }
+}
+
 TEST(SurfaceDistance, SphereInterfaceMatchesBruteForce) {
   test::TempDir dir;
   const TetMesh input = sphereLabelled(dir);
