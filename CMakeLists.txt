@@ -31,9 +31,22 @@ if(EMSCRIPTEN)
   # exceptions, no filesystem; an ES module factory that the npm package wraps (web/lib/). The
   # glue is built for web and worker only: in Node, web/lib/index.node.js hands it the .wasm
   # bytes, and the glue's own Node code (require, __dirname, process handlers) is not wanted.
+  #
+  # Size against speed: a page downloads the .wasm before it shows anything (bench/run-wasm prints
+  # its size and its speed against native). -O3 everywhere inlined the whole chunk decoder into
+  # one 50 KB function, most of it code that runs once per stream. So only the inner loop -- the
+  # splits, the walks, the LOD chunks, the level checks and the boundary -- is compiled for speed,
+  # the rest (the C API, the header, the paper mode, per-tet data) for size, and the allocator is
+  # emmalloc, smaller than dlmalloc. -Oz goes on those files only: emcc adds
+  # -fno-inline-functions to a command line that has -Oz anywhere, whatever follows it.
   add_executable(tetspray_wasm ${TETSPRAY_DECODER_SOURCES})
   target_include_directories(tetspray_wasm PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(tetspray_wasm PRIVATE -fno-exceptions -O3)
+  set(TETSPRAY_WASM_COLD_SOURCES ${TETSPRAY_DECODER_SOURCES})
+  foreach(hot refine.cpp model_walk.cpp decode_v2.cpp level_check.cpp mesh.cpp)
+    list(REMOVE_ITEM TETSPRAY_WASM_COLD_SOURCES ${PROJECT_SOURCE_DIR}/decoder/${hot})
+  endforeach()
+  set_source_files_properties(${TETSPRAY_WASM_COLD_SOURCES} PROPERTIES COMPILE_OPTIONS -Oz)
   set(TETSPRAY_WASM_EXPORTS
       _malloc _free _tetspray_decoder_create _tetspray_decoder_destroy _tetspray_decoder_append
       _tetspray_decoder_status _tetspray_decoder_error _tetspray_decoder_error_message
@@ -50,7 +63,7 @@ if(EMSCRIPTEN)
       _tetspray_decoder_cell_field_values)
   string(REPLACE ";" "," TETSPRAY_WASM_EXPORTS_CSV "${TETSPRAY_WASM_EXPORTS}")
   target_link_options(tetspray_wasm PRIVATE
-    -O3 -fno-exceptions
+    -O3 -fno-exceptions -sMALLOC=emmalloc
     -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createTetsprayModule
     -sENVIRONMENT=web,worker -sFILESYSTEM=0
     -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB

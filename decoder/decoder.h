@@ -109,12 +109,16 @@ class Decoder {
   void recoverFromAllocationFailure();
 
  private:
-  bool parseHeader();
+  // [[gnu::cold]] marks what runs once per stream (the header, the base) or only in paper mode,
+  // a reference mode rather than a fast one: compilers optimise it for size and keep it out of
+  // its callers, so that the inner loop's code stays small (a smaller WebAssembly module).
+  [[gnu::cold]] bool parseHeader();
   bool decodeChunk(uint8_t type, const uint8_t* p, uint32_t size);
   bool decodeChunkBody(uint8_t type, const uint8_t* p, uint32_t size);
-  bool decodeBasePaper(const uint8_t* p, uint32_t size);  // decoder/decode_paper.cpp
-  bool decodeLodPaper(const uint8_t* p, uint32_t size);
-  bool decodeBaseV2(const uint8_t* p, uint32_t size);  // decoder/decode_v2.cpp (versions 2, 3)
+  [[gnu::cold]] bool decodeBasePaper(const uint8_t* p, uint32_t size);  // decoder/decode_paper.cpp
+  [[gnu::cold]] bool decodeLodPaper(const uint8_t* p, uint32_t size);
+  // decoder/decode_v2.cpp (versions 2, 3)
+  [[gnu::cold]] bool decodeBaseV2(const uint8_t* p, uint32_t size);
   bool decodeLodV2(const uint8_t* p, uint32_t size);
   bool parsePayload(const uint8_t* p, uint32_t size, unsigned counts, bool base, Payload& out);
   void countSections(const Payload& pl, uint64_t conn, uint64_t geom, uint64_t fld);
@@ -126,7 +130,7 @@ class Decoder {
   void prepareCells();
   bool decodeCells(const uint8_t* s, uint32_t bytes, uint32_t from, bool base);
   void truncateCells(size_t tets);  // shrinks only, so it never allocates
-  bool checkBase();
+  [[gnu::cold]] bool checkBase();
   uint32_t gridMax(int axis) const;
   bool checkSplits(size_t tetsBefore);
   bool fail(DecodeError e, const std::string& message);            // sets the error; returns false

@@ -2,7 +2,9 @@
 #include "decoder/level_check.h"
 
 #include <algorithm>
+#include <limits>
 
+#include "decoder/faces.h"
 #include "decoder/orient.h"
 
 namespace tetspray {
@@ -13,29 +15,14 @@ bool positive(const Tet& t, const QuantizedPositions& q) {
   return orient3dExact(q[t[0]], q[t[1]], q[t[2]], q[t[3]]) > 0;
 }
 
-// A face as its sorted vertices and the parity of the sort: two tets on opposite sides of a face
-// list it with opposite parities (tetFace orients it outward from each).
-struct FaceKey {
-  uint32_t v[3];
-  uint32_t tetAndParity;  // tet * 2 + parity
-  bool operator<(const FaceKey& o) const {
-    if (v[0] != o.v[0]) return v[0] < o.v[0];
-    if (v[1] != o.v[1]) return v[1] < o.v[1];
-    if (v[2] != o.v[2]) return v[2] < o.v[2];
-    return tetAndParity < o.tetAndParity;
-  }
-  bool sameFace(const FaceKey& o) const {
-    return v[0] == o.v[0] && v[1] == o.v[1] && v[2] == o.v[2];
-  }
-};
+// The parity of the permutation that sorts the face as tetFace() lists it: two tets on opposite
+// sides of a face list it with opposite parities (tetFace orients it outward from each).
+uint32_t parity(const Tri& f) {
+  return uint32_t(f[0] > f[1]) ^ uint32_t(f[1] > f[2]) ^ uint32_t(f[0] > f[2]);
+}
 
-FaceKey keyOf(const Tri& f, uint32_t tet) {
-  uint32_t a = f[0], b = f[1], c = f[2], parity = 0;
-  // Three compare-and-swaps sort the triangle; each swap flips the parity.
-  if (a > b) std::swap(a, b), parity ^= 1;
-  if (b > c) std::swap(b, c), parity ^= 1;
-  if (a > b) std::swap(a, b), parity ^= 1;
-  return {{a, b, c}, tet * 2 + parity};
+uint32_t parityOf(const std::vector<Tet>& tets, const FaceRef& f) {
+  return parity(tetFace(tets[f.tet()], f.face()));
 }
 
 }  // namespace
@@ -55,19 +42,15 @@ uint32_t firstNonPositiveFrom(const std::vector<Tet>& tets, const QuantizedPosit
 }
 
 std::string checkManifoldFaces(const std::vector<Tet>& tets) {
-  std::vector<FaceKey> faces;
-  faces.reserve(tets.size() * 4);
-  for (size_t t = 0; t < tets.size(); ++t)
-    for (int f = 0; f < 4; ++f) faces.push_back(keyOf(tetFace(tets[t], f), uint32_t(t)));
-  std::sort(faces.begin(), faces.end());
+  const std::vector<FaceRef> faces = sortedFaces(tets, std::numeric_limits<size_t>::max());
   for (size_t i = 0; i + 1 < faces.size(); ++i) {
-    if (!faces[i].sameFace(faces[i + 1])) continue;
-    const uint32_t t = faces[i + 1].tetAndParity / 2;
-    if (i + 2 < faces.size() && faces[i].sameFace(faces[i + 2]))
+    if (!faces[i].sameKey(faces[i + 1])) continue;
+    const uint32_t t = faces[i + 1].tet();
+    if (i + 2 < faces.size() && faces[i].sameKey(faces[i + 2]))
       return "tet " + std::to_string(t) + " shares a face with two other tets";
-    if ((faces[i].tetAndParity & 1) == (faces[i + 1].tetAndParity & 1))
-      return "tets " + std::to_string(faces[i].tetAndParity / 2) + " and " + std::to_string(t) +
-             " lie on the same side of a shared face (or are the same tet)";
+    if (parityOf(tets, faces[i]) == parityOf(tets, faces[i + 1]))
+      return "tets " + std::to_string(faces[i].tet()) + " and " + std::to_string(t) +
+             " lie on the same side of a shared face";
     ++i;  // a manifold pair: skip its second face
   }
   return "";

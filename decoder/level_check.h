@@ -26,7 +26,8 @@ uint32_t firstNonPositiveFrom(const std::vector<Tet>& tets, const QuantizedPosit
 
 // Checks that no triangle is a face of more than two tets and that two tets sharing a face lie on
 // its two sides (which also rules out duplicate tets). Returns "" or what is wrong, naming a tet.
-// O(T log T) time, 16 bytes per face of scratch.
+// Tets that repeat a vertex are not looked at (callers rule them out first: a positive tet
+// cannot). O(T log T) time, 16 bytes per face of scratch (decoder/faces.h).
 std::string checkManifoldFaces(const std::vector<Tet>& tets);
 
 }  // namespace tetspray

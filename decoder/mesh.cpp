@@ -6,6 +6,8 @@
 #include <cstring>
 #include <limits>
 
+#include "decoder/faces.h"
+
 namespace tetspray {
 
 int TetMesh::findField(const std::string& name) const {
@@ -106,18 +108,11 @@ bool wellFormed(const Tet& t, size_t nv) {
   return true;
 }
 
-// A face with its vertices sorted, packed into two integers so that sorting millions of them
-// compares machine words, and the tet and face (tet * 4 + face) it comes from.
-struct FaceRef {
-  uint64_t hi;  // first two sorted vertices
-  uint32_t lo;  // third
-  uint32_t ref;
-  uint32_t tet() const { return ref >> 2; }
-  uint8_t face() const { return uint8_t(ref & 3); }
-  Tri key() const { return {uint32_t(hi >> 32), uint32_t(hi), lo}; }
-  bool sameKey(const FaceRef& o) const { return hi == o.hi && lo == o.lo; }
-  bool operator<(const FaceRef& o) const { return hi != o.hi ? hi < o.hi : lo < o.lo; }
-};
+std::string tetName(uint64_t t) {
+  return "tet " + std::to_string(t);
+}
+
+}  // namespace
 
 std::vector<FaceRef> sortedFaces(const std::vector<Tet>& tets, size_t nv) {
   std::vector<FaceRef> faces;
@@ -126,30 +121,15 @@ std::vector<FaceRef> sortedFaces(const std::vector<Tet>& tets, size_t nv) {
     if (!wellFormed(tets[t], nv)) continue;
     for (int f = 0; f < 4; ++f) {
       Tri k = tetFace(tets[t], f);
-      std::sort(k.begin(), k.end());
+      if (k[0] > k[1]) std::swap(k[0], k[1]);
+      if (k[1] > k[2]) std::swap(k[1], k[2]);
+      if (k[0] > k[1]) std::swap(k[0], k[1]);
       faces.push_back({(uint64_t(k[0]) << 32) | k[1], k[2], static_cast<uint32_t>(t * 4 + f)});
     }
   }
   std::sort(faces.begin(), faces.end());
   return faces;
 }
-
-// Calls fn(begin, end) for each run of equal keys in sorted faces.
-template <typename Fn>
-void forEachFaceRun(const std::vector<FaceRef>& faces, Fn fn) {
-  for (size_t i = 0; i < faces.size();) {
-    size_t j = i + 1;
-    while (j < faces.size() && faces[j].sameKey(faces[i])) ++j;
-    fn(i, j);
-    i = j;
-  }
-}
-
-std::string tetName(uint64_t t) {
-  return "tet " + std::to_string(t);
-}
-
-}  // namespace
 
 Tri tetFace(const Tet& t, int f) {
   // Outward orientation for a positively oriented tet (see signedVolume6).

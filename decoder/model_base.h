@@ -75,19 +75,20 @@ bool codeBaseTets(C& c, BaseModel& m, uint32_t vertices, uint32_t count, std::ve
 struct LowerNeighbours {
   std::vector<uint32_t> start, lower;
   void build(const std::vector<Tet>& tets, uint32_t vertices) {
-    std::vector<std::pair<uint32_t, uint32_t>> pairs;
+    // Each pair (i, j) as the integer (i << 32) | j, so that sorting orders them by i, then j.
+    std::vector<uint64_t> pairs;
     pairs.reserve(tets.size() * 6);
     for (const Tet& t : tets)
       for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 4; ++j)
-          if (t[j] < t[i]) pairs.push_back({t[i], t[j]});
+          if (t[j] < t[i]) pairs.push_back(uint64_t(t[i]) << 32 | t[j]);
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
     start.assign(size_t(vertices) + 1, 0);
-    for (const auto& p : pairs) ++start[p.first + 1];
+    for (uint64_t p : pairs) ++start[uint32_t(p >> 32) + 1];
     for (uint32_t i = 0; i < vertices; ++i) start[i + 1] += start[i];
     lower.resize(pairs.size());
-    for (size_t k = 0; k < pairs.size(); ++k) lower[k] = pairs[k].second;
+    for (size_t k = 0; k < pairs.size(); ++k) lower[k] = uint32_t(pairs[k]);
   }
   const uint32_t* of(uint32_t i) const { return lower.data() + start[i]; }
   size_t count(uint32_t i) const { return start[i + 1] - start[i]; }

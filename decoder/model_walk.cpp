@@ -95,15 +95,25 @@ void rankByTurn(const Link& link, uint32_t prev, uint32_t x, std::vector<uint32_
     if (y == prev || y == kNone) break;
     order.push_back(y);
   }
-  // `list` is ascending; stable-partition it into the turning order, then the others.
-  // turnPos is all kNone between calls (entries set here are reset below), so that a step costs
-  // O(degree), not O(link size).
+  // `list` is ascending; stable-partition it into the turning order, then the others: those
+  // move, in order, to the back, and the front is refilled from `order`. turnPos is all kNone
+  // between calls (entries set here are reset below), so that a step costs O(degree), not
+  // O(link size), and no sort (and no sort's buffer) is needed.
   std::vector<uint32_t>& pos = link.turnPos;
   if (pos.size() != link.size()) pos.assign(link.size(), kNone);
+  constexpr uint32_t kListed = 0x80000000u;  // marks a turning-order vertex that is in `list`
   for (uint32_t i = 0; i < order.size(); ++i)
     if (pos[order[i]] == kNone) pos[order[i]] = i;
-  std::stable_sort(list.begin(), list.end(),
-                   [&](uint32_t a, uint32_t b) { return pos[a] < pos[b]; });
+  size_t front = list.size();
+  for (size_t i = list.size(); i-- > 0;) {
+    if (pos[list[i]] == kNone)
+      list[--front] = list[i];
+    else
+      pos[list[i]] |= kListed;
+  }
+  size_t j = 0;
+  for (uint32_t i = 0; i < order.size() && j < front; ++i)
+    if (pos[order[i]] == (i | kListed)) list[j++] = order[i];
   for (uint32_t y : order) pos[y] = kNone;
 }
 

@@ -153,7 +153,9 @@ bool buildLink(const RefineMesh& mesh, uint32_t v, Link& link) {
   link.open = false;
   link.nbrs.clear();
   link.nbrStart.assign(d + 1, 0);
-  std::vector<std::array<uint32_t, 2>>& inEdges = link.borderIn;  // border edges b -> a, from a
+  // Border edges b -> a, seen from a, as (b << 32) | a: sorted as integers, they are grouped by b
+  // and ascending in a.
+  std::vector<uint64_t>& inEdges = link.borderIn;
   inEdges.clear();
   for (uint32_t a = 0; a < d; ++a)
     for (uint32_t k = link.outStart[a]; k < link.outStart[a + 1]; ++k) {
@@ -161,7 +163,7 @@ bool buildLink(const RefineMesh& mesh, uint32_t v, Link& link) {
       if (link.triangleWith(b, a) == kNone) {
         link.onBorder[a] = link.onBorder[b] = 1;
         link.open = true;
-        inEdges.push_back({b, a});
+        inEdges.push_back(uint64_t(b) << 32 | a);
       }
     }
   std::sort(inEdges.begin(), inEdges.end());
@@ -170,7 +172,8 @@ bool buildLink(const RefineMesh& mesh, uint32_t v, Link& link) {
     const size_t first = link.nbrs.size();
     for (uint32_t k = link.outStart[a]; k < link.outStart[a + 1]; ++k)
       link.nbrs.push_back(link.outTo[k]);
-    while (in < inEdges.size() && inEdges[in][0] == a) link.nbrs.push_back(inEdges[in++][1]);
+    for (; in < inEdges.size() && uint32_t(inEdges[in] >> 32) == a; ++in)
+      link.nbrs.push_back(uint32_t(inEdges[in]));
     std::sort(link.nbrs.begin() + first, link.nbrs.end());
     link.nbrStart[a + 1] = uint32_t(link.nbrs.size());
   }

@@ -84,7 +84,7 @@ struct Link {
 
   // Scratch space reused from split to split (splits are the decoder's inner loop).
   std::vector<uint32_t> hashKey, hashVal;  // global vertex -> local index while building
-  std::vector<std::array<uint32_t, 2>> borderIn;
+  std::vector<uint64_t> borderIn;          // border edges b -> a as (b << 32) | a
   std::vector<std::array<uint32_t, 3>> edgeScratch;
   mutable std::vector<uint32_t> walkPos, stack, choices;
   mutable std::vector<uint64_t> scores;      // candidate ranking (decoder/model_walk.cpp)
