@@ -30,7 +30,8 @@ struct FaceRef {
 };
 
 // The four faces of every tet whose indices are below nv and distinct (others are skipped), in
-// ascending order. O(T log T) time, 16 bytes per face.
+// ascending order. Linear time, but for sorting the faces that share a lowest vertex; 16 bytes
+// per face and at most a size_t per vertex.
 std::vector<FaceRef> sortedFaces(const std::vector<Tet>& tets, size_t nv);
 
 // Calls fn(begin, end) for each run of equal faces in sorted faces.

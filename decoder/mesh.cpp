@@ -114,20 +114,53 @@ std::string tetName(uint64_t t) {
 
 }  // namespace
 
+namespace {
+
+FaceRef faceRef(const Tet& tet, size_t t, int f) {
+  Tri k = tetFace(tet, f);
+  if (k[0] > k[1]) std::swap(k[0], k[1]);
+  if (k[1] > k[2]) std::swap(k[1], k[2]);
+  if (k[0] > k[1]) std::swap(k[0], k[1]);
+  return {(uint64_t(k[0]) << 32) | k[1], k[2], static_cast<uint32_t>(t * 4 + f)};
+}
+
+}  // namespace
+
+// A counting sort of the faces into buckets by their lowest vertex, then a std::sort of each
+// bucket (a few dozen faces): several times faster than one std::sort of millions of faces, and,
+// FaceRef's order being total, the same result. One bucket per vertex, or fewer (neighbouring
+// vertex numbers share one) where the numbers outrun the faces, so the buckets never need more
+// room than the faces.
 std::vector<FaceRef> sortedFaces(const std::vector<Tet>& tets, size_t nv) {
-  std::vector<FaceRef> faces;
-  faces.reserve(tets.size() * 4);
-  for (size_t t = 0; t < tets.size(); ++t) {
-    if (!wellFormed(tets[t], nv)) continue;
-    for (int f = 0; f < 4; ++f) {
-      Tri k = tetFace(tets[t], f);
-      if (k[0] > k[1]) std::swap(k[0], k[1]);
-      if (k[1] > k[2]) std::swap(k[1], k[2]);
-      if (k[0] > k[1]) std::swap(k[0], k[1]);
-      faces.push_back({(uint64_t(k[0]) << 32) | k[1], k[2], static_cast<uint32_t>(t * 4 + f)});
+  uint64_t top = 0;  // 1 + the highest vertex of a well-formed tet
+  size_t count = 0;
+  for (const Tet& t : tets)
+    if (wellFormed(t, nv)) {
+      count += 4;
+      for (uint32_t v : t) top = std::max<uint64_t>(top, uint64_t(v) + 1);
     }
-  }
-  std::sort(faces.begin(), faces.end());
+  std::vector<FaceRef> faces(count);
+  if (count == 0) return faces;
+  const uint64_t buckets = std::min<uint64_t>({top, count, uint64_t(1) << 31});
+  auto bucketOf = [&](const FaceRef& r) {  // monotone in the lowest vertex; < 2^63 before /
+    const uint64_t low = r.hi >> 32;
+    return size_t(buckets == top ? low : low * buckets / top);
+  };
+  // end[b + 1] first counts bucket b's faces; after the sums end[b] is where bucket b starts,
+  // and after the filling, where it ends.
+  std::vector<size_t> end(size_t(buckets) + 1, 0);
+  for (size_t t = 0; t < tets.size(); ++t)
+    if (wellFormed(tets[t], nv))
+      for (int f = 0; f < 4; ++f) ++end[bucketOf(faceRef(tets[t], t, f)) + 1];
+  for (size_t b = 0; b < buckets; ++b) end[b + 1] += end[b];
+  for (size_t t = 0; t < tets.size(); ++t)
+    if (wellFormed(tets[t], nv))
+      for (int f = 0; f < 4; ++f) {
+        const FaceRef r = faceRef(tets[t], t, f);
+        faces[end[bucketOf(r)]++] = r;
+      }
+  for (size_t b = 0; b < buckets; ++b)
+    std::sort(faces.begin() + ptrdiff_t(b ? end[b - 1] : 0), faces.begin() + ptrdiff_t(end[b]));
   return faces;
 }
 
