@@ -40,7 +40,7 @@ bool intersectionWithin(const std::vector<T>& a, const std::vector<T>& b,
 }  // namespace
 
 CollapseCheck::CollapseCheck(const CollapseMesh& mesh, const std::vector<std::array<int32_t, 3>>& q)
-    : mesh_(mesh), q_(q), manifoldState_(mesh.vertexSlots(), 0) {}
+    : mesh_(mesh), q_(q), manifoldState_(mesh.vertexSlots(), 0), localOf_(mesh.vertexSlots()) {}
 
 bool CollapseCheck::staysPositive(uint32_t v2, uint32_t v1) const {
   for (uint32_t t : mesh_.star(v2)) {
@@ -65,78 +65,106 @@ bool CollapseCheck::manifold(uint32_t v) {
 // characteristic 2 or 1. A valid input can still have vertices that fail this (pinched
 // vertices, overlapping tets); they are simply never collapsed.
 bool CollapseCheck::manifoldLink(uint32_t v) const {
-  // The link's directed edges a -> b, each with the third vertex c of its triangle (a, b, c):
-  // sorted, the edges out of a are a's fan, one arc b -> c per triangle at a.
-  std::vector<std::pair<uint64_t, uint32_t>>& directed = mvDirected_;
-  std::vector<uint32_t>& verts = mvVerts_;
-  directed.clear();
-  verts.clear();
   const size_t triangles = mesh_.star(v).size();
+  const uint32_t n = numberLink(v);
+  groupArcs(n);
+  // Each link vertex a in turn: its arcs b -> c, one per triangle (a, b, c), are its fan. An arc
+  // whose reverse edge b -> a is missing (a border edge) starts an open fan; the walk from there
+  // (or from anywhere, for a closed fan) must take in every arc.
+  std::vector<uint32_t>& owner = fanOwner_;  // arcAt_[b] is the arc a -> b while owner[b] == a
+  owner.assign(n, kNone);
+  arcHit_.assign(arcs_.size(), 0);
+  size_t borderEdges = 0;
+  for (uint32_t a = 0; a < n; ++a) {
+    const uint32_t lo = arcStart_[a], hi = arcStart_[a + 1];
+    for (uint32_t k = lo; k < hi; ++k) {
+      const uint32_t b = arcs_[k][0];
+      if (owner[b] == a) return false;  // two triangles on one side of a -> b
+      owner[b] = a;
+      arcAt_[b] = k;
+    }
+    // b -> a exists exactly when some triangle (a, x, b) does, that is an arc of a ending at b.
+    for (uint32_t k = lo; k < hi; ++k) {
+      const uint32_t c = arcs_[k][1];
+      if (owner[c] == a) arcHit_[arcAt_[c]] = 1;
+    }
+    uint32_t start = lo, starts = 0;
+    for (uint32_t k = lo; k < hi; ++k)
+      if (!arcHit_[k]) start = k, ++starts;
+    if (starts > 1) return false;
+    borderEdges += starts;
+    uint32_t steps = 1;
+    for (uint32_t k = start; steps <= hi - lo; ++steps) {
+      const uint32_t c = arcs_[k][1];
+      if (c == arcs_[start][0]) break;  // the fan closed
+      if (owner[c] != a) break;         // the open fan ended
+      k = arcAt_[c];
+    }
+    if (steps != hi - lo) return false;
+  }
+  // Every directed edge is in one triangle; an undirected one in two, or in one on the border.
+  const size_t edges = (arcs_.size() + borderEdges) / 2;
+  const long chi = long(n) - long(edges) + long(triangles);
+  if (chi != (borderEdges ? 1 : 2)) return false;
+  return linkConnected(n);
+}
+
+// Numbers the vertices of v's link 0 .. n-1 (returned: n) and lists its triangles in those
+// numbers, oriented outward from their tets (the orientation the decoder's buildLink() uses).
+uint32_t CollapseCheck::numberLink(uint32_t v) const {
+  if (++localStamp_ == 0) {
+    std::fill(localOf_.begin(), localOf_.end(), std::pair<uint32_t, uint32_t>{0, 0});
+    localStamp_ = 1;
+  }
+  uint32_t n = 0;
+  auto local = [&](uint32_t x) {
+    std::pair<uint32_t, uint32_t>& l = localOf_[x];
+    if (l.first != localStamp_) l = {localStamp_, n++};
+    return l.second;
+  };
+  linkTris_.clear();
   for (uint32_t t : mesh_.star(v)) {
     const Tet& tet = mesh_.tet(t);
     int k = 0;
     while (tet[k] != v) ++k;
-    const Tri f = tetFace(tet, k);  // outward from the tet, the orientation buildLink() uses
-    for (int e = 0; e < 3; ++e)
-      directed.push_back({(uint64_t(f[e]) << 32) | f[(e + 1) % 3], f[(e + 2) % 3]});
+    const Tri f = tetFace(tet, k);
+    linkTris_.push_back({local(f[0]), local(f[1]), local(f[2])});
   }
-  std::sort(directed.begin(), directed.end());
-  auto find = [&](size_t lo, size_t hi, uint64_t key) {
-    auto it = std::lower_bound(directed.begin() + ptrdiff_t(lo), directed.begin() + ptrdiff_t(hi),
-                               std::pair<uint64_t, uint32_t>{key, 0});
-    return it != directed.begin() + ptrdiff_t(hi) && it->first == key
-               ? size_t(it - directed.begin())
-               : hi;
-  };
-  size_t borderEdges = 0;
-  for (size_t i = 0; i < directed.size();) {
-    const uint32_t a = uint32_t(directed[i].first >> 32);
-    size_t j = i;
-    while (j < directed.size() && uint32_t(directed[j].first >> 32) == a) ++j;
-    verts.push_back(a);
-    // a's fan: arcs b -> c for each edge a -> b. An arc starts an open fan where b -> a is
-    // missing (a border edge); the walk from there (or from anywhere, for a closed fan) must
-    // take in every arc.
-    size_t start = i, starts = 0;
-    for (size_t k = i; k < j; ++k) {
-      if (k > i && directed[k].first == directed[k - 1].first) return false;  // two on one side
-      const uint32_t b = uint32_t(directed[k].first);
-      if (find(0, directed.size(), (uint64_t(b) << 32) | a) == directed.size())
-        start = k, ++starts, ++borderEdges;
-    }
-    if (starts > 1) return false;
-    size_t steps = 1;
-    for (size_t k = start; steps <= j - i; ++steps) {
-      const uint32_t c = directed[k].second;
-      if (c == uint32_t(directed[start].first)) break;  // the fan closed
-      k = find(i, j, (uint64_t(a) << 32) | c);
-      if (k == j) break;  // the open fan ended
-    }
-    if (steps != j - i) return false;
-    i = j;
-  }
-  // Every directed edge is in one triangle; an undirected one in two, or in one on the border.
-  const size_t edges = (directed.size() + borderEdges) / 2;
-  const long chi = long(verts.size()) - long(edges) + long(triangles);
-  if (chi != (borderEdges ? 1 : 2)) return false;
-  // Connected: union-find over the link's vertices.
-  std::vector<uint32_t> parent(verts.size());
+  return n;
+}
+
+// The link's directed edges a -> b, each as the arc (b, c) of its triangle (a, b, c), grouped by
+// a: those of a are arcs_[arcStart_[a] .. arcStart_[a + 1]).
+void CollapseCheck::groupArcs(uint32_t n) const {
+  arcStart_.assign(n + 1, 0);
+  for (const Tri& f : linkTris_)
+    for (uint32_t a : f) ++arcStart_[a + 1];
+  for (uint32_t a = 0; a < n; ++a) arcStart_[a + 1] += arcStart_[a];
+  arcFill_.assign(arcStart_.begin(), arcStart_.end() - 1);
+  arcs_.resize(linkTris_.size() * 3);
+  arcAt_.resize(n);
+  for (const Tri& f : linkTris_)
+    for (int e = 0; e < 3; ++e) arcs_[arcFill_[f[e]]++] = {f[(e + 1) % 3], f[(e + 2) % 3]};
+}
+
+// Whether the link's n vertices are connected by its edges: union-find.
+bool CollapseCheck::linkConnected(uint32_t n) const {
+  std::vector<uint32_t>& parent = fanOwner_;
+  parent.resize(n);
   std::iota(parent.begin(), parent.end(), 0u);
-  auto idx = [&](uint32_t x) {
-    return uint32_t(std::lower_bound(verts.begin(), verts.end(), x) - verts.begin());
-  };
   auto root = [&](uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   };
-  size_t comps = verts.size();
-  for (const auto& e : directed) {
-    uint32_t a = root(idx(uint32_t(e.first >> 32))), b = root(idx(uint32_t(e.first)));
-    if (a != b) {
-      parent[a] = b;
-      --comps;
+  size_t comps = n;
+  for (const Tri& f : linkTris_)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = root(f[e]), b = root(f[(e + 1) % 3]);
+      if (a != b) {
+        parent[a] = b;
+        --comps;
+      }
     }
-  }
   return comps == 1;
 }
 

@@ -39,6 +39,9 @@ class CollapseCheck {
 
  private:
   bool manifoldLink(uint32_t v) const;
+  uint32_t numberLink(uint32_t v) const;
+  void groupArcs(uint32_t n) const;
+  bool linkConnected(uint32_t n) const;
   void linkOf(uint32_t v, std::vector<uint32_t>& verts, std::vector<uint64_t>& edges) const;
   bool sharedLinkTriangle(uint32_t v1, uint32_t v2) const;
 
@@ -49,8 +52,14 @@ class CollapseCheck {
   std::vector<uint32_t> lv1_, lv2_, lev_;
   std::vector<uint64_t> le1_, le2_, lee_;
   mutable std::vector<std::pair<uint64_t, uint32_t>> keys_;
-  mutable std::vector<uint32_t> mvVerts_;
-  mutable std::vector<std::pair<uint64_t, uint32_t>> mvDirected_;
+  // manifoldLink() works on the link in its own numbering (numberLink()), which turns its
+  // lookups into array reads instead of searches in sorted lists.
+  mutable std::vector<std::pair<uint32_t, uint32_t>> localOf_;  // (stamp, link number) per vertex
+  mutable uint32_t localStamp_ = 0;
+  mutable std::vector<Tri> linkTris_;
+  mutable std::vector<uint32_t> arcStart_, arcFill_, arcAt_, fanOwner_;
+  mutable std::vector<std::array<uint32_t, 2>> arcs_;
+  mutable std::vector<uint8_t> arcHit_;
 };
 
 }  // namespace tetspray

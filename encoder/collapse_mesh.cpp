@@ -36,6 +36,8 @@ CollapseMesh::CollapseMesh(const QuantizedMesh& m) : tets_(m.tets) {
   boundary_.assign(nv, 0);
   bf_.assign(nv, {});
   stamp_.assign(nv, 0);
+  nb_.assign(nv, {});
+  nbKnown_.assign(nv, 0);
   findBoundary();
 }
 
@@ -98,7 +100,10 @@ void CollapseMesh::computeBoundaryFaces(uint32_t v, std::vector<Tri>& out) const
   }
 }
 
-void CollapseMesh::neighbours(uint32_t v, std::vector<uint32_t>& out) const {
+const std::vector<uint32_t>& CollapseMesh::neighbours(uint32_t v) const {
+  std::vector<uint32_t>& out = nb_[v];
+  if (nbKnown_[v]) return out;
+  nbKnown_[v] = 1;
   out.clear();
   if (++stampNow_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
@@ -114,12 +119,16 @@ void CollapseMesh::neighbours(uint32_t v, std::vector<uint32_t>& out) const {
         out.push_back(x);
       }
   }
+  return out;
 }
 
 Collapse CollapseMesh::collapse(uint32_t v2, uint32_t v1) {
   Collapse c;
   c.keep = v1;
   c.removed = v2;
+  // Every vertex whose star changes is in a tet of v2's star.
+  for (uint32_t t : star_[v2])
+    for (uint32_t x : tets_[t]) nbKnown_[x] = 0;
   for (uint32_t t : star_[v2]) {
     Tet& tet = tets_[t];
     if (hasTetVertex(tet, v1)) {

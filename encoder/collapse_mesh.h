@@ -36,8 +36,9 @@ class CollapseMesh {
   // Every boundary face of the input, in the order initial quadrics are built from.
   const std::vector<Tri>& inputBoundary() const { return inputBoundary_; }
 
-  // The vertices sharing a tet with v (v itself excluded), in no particular order.
-  void neighbours(uint32_t v, std::vector<uint32_t>& out) const;
+  // The vertices sharing a tet with v (v itself excluded), in no particular order. Kept from one
+  // call to the next until a collapse changes v's star.
+  const std::vector<uint32_t>& neighbours(uint32_t v) const;
 
   // Collapses `removed` into `keep` (which keeps its position) and returns what the inverse
   // split needs. The caller has checked the collapse.
@@ -58,8 +59,12 @@ class CollapseMesh {
   std::vector<Tri> inputBoundary_;
   uint32_t aliveVertices_ = 0;
   uint64_t aliveTets_ = 0;
-  // A stamp per vertex for neighbours() instead of a sort: it runs for every vertex in every
-  // batch.
+  // The neighbours of each vertex, computed on demand: the simplifier asks for them several
+  // times per vertex and batch (its costs, its checks, requirement 1), while a collapse only
+  // changes those of the vertices in the removed vertex's star. A stamp per vertex dedups them
+  // instead of a sort.
+  mutable std::vector<std::vector<uint32_t>> nb_;
+  mutable std::vector<uint8_t> nbKnown_;
   mutable std::vector<uint32_t> stamp_;
   mutable uint32_t stampNow_ = 0;
   mutable std::vector<std::pair<uint64_t, uint32_t>> faceScratch_;

@@ -187,9 +187,8 @@ class Simplifier {
     for (uint32_t v2 = 0; v2 < mesh_.vertexSlots(); ++v2) {
       if (!mesh_.alive(v2) || (opt_.paper && features_->isCorner(v2))) continue;
       if (dirty_[v2]) {
-        mesh_.neighbours(v2, nb_);
         double best = INFINITY;
-        for (uint32_t v1 : nb_)
+        for (uint32_t v1 : mesh_.neighbours(v2))
           if (allowedDirection(v2, v1)) best = std::min(best, cost(v2, v1));
         best_[v2] = best;
         dirty_[v2] = 0;
@@ -202,9 +201,8 @@ class Simplifier {
 
   // v2's cheapest valid collapse onto a neighbour that is not blocked; kNone if none.
   uint32_t cheapestValid(uint32_t v2, const std::vector<uint8_t>& blocked, double* costOut) {
-    mesh_.neighbours(v2, nb_);
     tries_.clear();
-    for (uint32_t v1 : nb_)
+    for (uint32_t v1 : mesh_.neighbours(v2))
       if (!blocked[v1] && allowedDirection(v2, v1)) tries_.push_back({cost(v2, v1), v1});
     std::sort(tries_.begin(), tries_.end());
     for (const auto& [c, v1] : tries_)
@@ -215,19 +213,15 @@ class Simplifier {
     return kNone;
   }
 
-  // Requirement 1: no later edge of this batch may touch a tet of these two stars (nb_ holds
-  // v2's neighbours).
-  void block(uint32_t v1, std::vector<uint8_t>& blocked) {
-    mesh_.neighbours(v1, n1_);
-    for (uint32_t x : nb_) blocked[x] = 1;
-    for (uint32_t x : n1_) blocked[x] = 1;
+  // Requirement 1: no later edge of this batch may touch a tet of these two stars.
+  void block(uint32_t v2, uint32_t v1, std::vector<uint8_t>& blocked) {
+    for (uint32_t x : mesh_.neighbours(v2)) blocked[x] = 1;
+    for (uint32_t x : mesh_.neighbours(v1)) blocked[x] = 1;
   }
 
   Collapse perform(uint32_t v2, uint32_t v1) {
-    mesh_.neighbours(v2, nb_);
-    mesh_.neighbours(v1, n1_);
-    for (uint32_t x : nb_) check_.forget(x), dirty_[x] = 1;
-    for (uint32_t x : n1_) dirty_[x] = 1;
+    for (uint32_t x : mesh_.neighbours(v2)) check_.forget(x), dirty_[x] = 1;
+    for (uint32_t x : mesh_.neighbours(v1)) dirty_[x] = 1;
     check_.forget(v1);
     interfaces_.collapsing(v2, v1);
     Collapse c = mesh_.collapse(v2, v1);
@@ -249,7 +243,7 @@ class Simplifier {
       double c;
       const uint32_t v1 = cheapestValid(v2, blocked, &c);
       if (v1 == kNone) continue;
-      block(v1, blocked);
+      block(v2, v1, blocked);
       batch.push_back(perform(v2, v1));
     }
     return batch;
@@ -266,7 +260,7 @@ class Simplifier {
       double c;
       const uint32_t v1 = cheapestValid(v2, blocked, &c);
       if (v1 == kNone) continue;
-      block(v1, blocked);
+      block(v2, v1, blocked);
       chosen.push_back({visibleCost_->visibleError(v2, v1), c, v2, v1});
     }
     std::sort(chosen.begin(), chosen.end());
@@ -305,7 +299,6 @@ class Simplifier {
   uint32_t inputVertices_ = 2;  // at least 2, so that log(inputVertices_) > 0
   double cap_ = 0;              // default mode: the most visible error a collapse brought in
   // Scratch space, reused to keep allocation out of the inner loops.
-  std::vector<uint32_t> nb_, n1_;
   std::vector<std::pair<double, uint32_t>> tries_;
 };
 
