@@ -43,14 +43,32 @@ CollapseCheck::CollapseCheck(const CollapseMesh& mesh, const std::vector<std::ar
     : mesh_(mesh), q_(q), manifoldState_(mesh.vertexSlots(), 0), localOf_(mesh.vertexSlots()) {}
 
 bool CollapseCheck::staysPositive(uint32_t v2, uint32_t v1) const {
-  for (uint32_t t : mesh_.star(v2)) {
-    const Tet& tet = mesh_.tet(t);
-    if (hasTetVertex(tet, v1)) continue;
-    std::array<std::array<int32_t, 3>, 4> p;
-    for (int k = 0; k < 4; ++k) p[k] = q_[tet[k] == v2 ? v1 : tet[k]];
+  if (starOf_ != v2 || starAt_ != mesh_.collapses()) gatherStar(v2);
+  for (const StarTet& s : starTets_) {
+    if (hasTetVertex(s.tet, v1)) continue;
+    std::array<std::array<int32_t, 3>, 4> p = s.p;
+    p[s.slot] = q_[v1];
     if (orientExact(p[0], p[1], p[2], p[3]) <= 0) return false;
   }
   return true;
+}
+
+// The simplifier tries v2 onto its neighbours cheapest first, and most tries fail on a tet that
+// would turn over: gathering v2's tets and their positions once spares each try the reads
+// scattered over the mesh.
+void CollapseCheck::gatherStar(uint32_t v2) const {
+  starOf_ = v2;
+  starAt_ = mesh_.collapses();
+  starTets_.clear();
+  for (uint32_t t : mesh_.star(v2)) {
+    StarTet s;
+    s.tet = mesh_.tet(t);
+    for (int k = 0; k < 4; ++k) {
+      s.p[k] = q_[s.tet[k]];
+      if (s.tet[k] == v2) s.slot = k;
+    }
+    starTets_.push_back(s);
+  }
 }
 
 bool CollapseCheck::manifold(uint32_t v) {

@@ -38,6 +38,7 @@ class CollapseCheck {
   void forget(uint32_t v) { manifoldState_[v] = 0; }
 
  private:
+  void gatherStar(uint32_t v2) const;
   bool manifoldLink(uint32_t v) const;
   uint32_t numberLink(uint32_t v) const;
   void groupArcs(uint32_t n) const;
@@ -52,6 +53,15 @@ class CollapseCheck {
   std::vector<uint32_t> lv1_, lv2_, lev_;
   std::vector<uint64_t> le1_, le2_, lee_;
   mutable std::vector<std::pair<uint64_t, uint32_t>> keys_;
+  // staysPositive()'s copy of a tet of v2's star: its vertices, their positions, v2's slot.
+  struct StarTet {
+    Tet tet;
+    std::array<std::array<int32_t, 3>, 4> p;
+    int slot = 0;
+  };
+  mutable std::vector<StarTet> starTets_;
+  mutable uint32_t starOf_ = kNone;  // the vertex starTets_ holds the star of
+  mutable uint64_t starAt_ = 0;      // mesh_.collapses() when it was gathered
   // manifoldLink() works on the link in its own numbering (numberLink()), which turns its
   // lookups into array reads instead of searches in sorted lists.
   mutable std::vector<std::pair<uint32_t, uint32_t>> localOf_;  // (stamp, link number) per vertex

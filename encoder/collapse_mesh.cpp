@@ -123,6 +123,7 @@ const std::vector<uint32_t>& CollapseMesh::neighbours(uint32_t v) const {
 }
 
 Collapse CollapseMesh::collapse(uint32_t v2, uint32_t v1) {
+  ++collapses_;
   Collapse c;
   c.keep = v1;
   c.removed = v2;

@@ -27,6 +27,8 @@ class CollapseMesh {
   uint32_t vertexSlots() const { return uint32_t(star_.size()); }
   uint32_t aliveVertices() const { return aliveVertices_; }
   uint64_t aliveTets() const { return aliveTets_; }
+  // How many collapses were made: what was read off the mesh stays true while this stays.
+  uint64_t collapses() const { return collapses_; }
   bool alive(uint32_t v) const { return vAlive_[v]; }
   bool onBoundary(uint32_t v) const { return boundary_[v]; }
   const Tet& tet(uint32_t t) const { return tets_[t]; }
@@ -59,6 +61,7 @@ class CollapseMesh {
   std::vector<Tri> inputBoundary_;
   uint32_t aliveVertices_ = 0;
   uint64_t aliveTets_ = 0;
+  uint64_t collapses_ = 0;
   // The neighbours of each vertex, computed on demand: the simplifier asks for them several
   // times per vertex and batch (its costs, its checks, requirement 1), while a collapse only
   // changes those of the vertices in the removed vertex's star. A stamp per vertex dedups them
