@@ -83,8 +83,10 @@ struct LodsWritten {
 LodsWritten writeLods(bool paper, bool geometryFirst, const EncodeState& s,
                       std::vector<uint32_t>& toInput);
 
-// The walk that undoes collapse c on v's link (encoder/stages/skirt_walk.cpp).
-Walk walkFor(const Link& link, const Collapse& c, const std::vector<uint32_t>& toInput);
+// The walk that undoes collapse c on v's link, into w (encoder/stages/skirt_walk.cpp). toInput
+// and toDecoder: the decoder's numbering of the level, and its inverse.
+void walkFor(const Link& link, const Collapse& c, const std::vector<uint32_t>& toInput,
+             const std::vector<uint32_t>& toDecoder, Walk& w);
 
 // Codes the per-tet data into a cell section of the BASE chunk and of each LOD chunk, and puts
 // those chunks together again (s.baseChunk, lods.chunks). toInput: the decoder's final numbering.

@@ -47,7 +47,7 @@ struct BatchSource {
     return current != kNone;
   }
   const Walk* walk(uint32_t v, const Link& link) {
-    truth = walkFor(link, batch[current], *r.toInput);
+    walkFor(link, batch[current], *r.toInput, r.toDecoder, truth);
     (void)v;
     return &truth;
   }
@@ -133,7 +133,8 @@ ChunkParts paperLod(const EncodeState& s, const std::vector<Collapse>& batch, Re
       throw std::runtime_error("vertex " + std::to_string((*r.toInput)[v]) +
                                " (0-based): its link is not a 2-manifold after simplifying "
                                "(tetspray encoder bug, please report)");
-    const Walk walk = walkFor(link, c, *r.toInput);
+    Walk walk;
+    walkFor(link, c, *r.toInput, r.toDecoder, walk);
     writeWalk(conn, link, coding, walk);
     if (!applySplit(r.mesh, v, link, walk))
       throw std::logic_error("tetspray encoder: split failed");
