@@ -21,6 +21,13 @@ void eraseFrom(std::vector<uint32_t>& list, uint32_t x) {
   }
 }
 
+// A face's vertices, ascending.
+Tri sortedFace(const Tet& t, int f) {
+  Tri k = tetFace(t, f);
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
 }  // namespace
 
 CollapseMesh::CollapseMesh(const QuantizedMesh& m) : tets_(m.tets) {
@@ -41,29 +48,31 @@ CollapseMesh::CollapseMesh(const QuantizedMesh& m) : tets_(m.tets) {
   findBoundary();
 }
 
-// The faces that only one tet has, found by sorting all faces once.
+// The faces that only one tet has, in the order of their sorted vertices. The faces are bucketed
+// by their lowest vertex (a counting sort), and each bucket sorted on its own: the order of one
+// sort of all the faces, at a fraction of its cost.
 void CollapseMesh::findBoundary() {
-  std::vector<std::pair<uint64_t, uint64_t>> faces;  // (first two, third << 32 | tet * 4 + face)
-  faces.reserve(tets_.size() * 4);
+  std::vector<uint32_t> start(star_.size() + 1, 0);
+  for (const Tet& tet : tets_)
+    for (int f = 0; f < 4; ++f) ++start[sortedFace(tet, f)[0] + 1];
+  for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
+  // (second << 32 | third vertex, tet * 4 + face), by lowest vertex.
+  std::vector<std::pair<uint64_t, uint32_t>> faces(tets_.size() * 4);
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
   for (uint32_t t = 0; t < tets_.size(); ++t)
     for (int f = 0; f < 4; ++f) {
-      Tri k = tetFace(tets_[t], f);
-      std::sort(k.begin(), k.end());
-      faces.push_back(
-          {(uint64_t(k[0]) << 32) | k[1], (uint64_t(k[2]) << 32) | (t * 4 + uint32_t(f))});
+      const Tri k = sortedFace(tets_[t], f);
+      faces[fill[k[0]]++] = {(uint64_t(k[1]) << 32) | k[2], t * 4 + uint32_t(f)};
     }
-  std::sort(faces.begin(), faces.end());
-  auto same = [&](size_t i, size_t j) {
-    return faces[i].first == faces[j].first && (faces[i].second >> 32) == (faces[j].second >> 32);
-  };
-  for (size_t i = 0; i < faces.size();) {
-    size_t j = i + 1;
-    while (j < faces.size() && same(i, j)) ++j;
-    if (j - i == 1) {
-      const uint32_t ref = uint32_t(faces[i].second);
-      inputBoundary_.push_back(tetFace(tets_[ref / 4], int(ref % 4)));
+  for (size_t v = 0; v + 1 < start.size(); ++v) {
+    const auto first = faces.begin() + start[v], last = faces.begin() + start[v + 1];
+    std::sort(first, last);
+    for (auto i = first; i != last;) {
+      auto j = i + 1;
+      while (j != last && j->first == i->first) ++j;
+      if (j - i == 1) inputBoundary_.push_back(tetFace(tets_[i->second / 4], int(i->second % 4)));
+      i = j;
     }
-    i = j;
   }
   for (const Tri& f : inputBoundary_)
     for (uint32_t v : f) {
