@@ -54,12 +54,38 @@ uint32_t firstNonPositiveFrom(const std::vector<Tet>& tets, const QuantizedPosit
   return kNone;
 }
 
-std::string checkManifoldFaces(const std::vector<Tet>& tets) {
-  std::vector<FaceKey> faces;
-  faces.reserve(tets.size() * 4);
+namespace {
+
+// The tets' faces in FaceKey's order, which is total, so any sort gives it: here a counting sort
+// into buckets of the lowest vertex (as many buckets as faces at most, whatever the vertex
+// numbers), then each bucket on its own, which is several times faster than one std::sort of
+// millions of faces (the encoder checks its input with this).
+std::vector<FaceKey> sortedFaceKeys(const std::vector<Tet>& tets) {
+  uint64_t most = 0;
+  for (const Tet& t : tets)
+    for (uint32_t v : t) most = std::max<uint64_t>(most, v);
+  const uint64_t buckets = std::max<uint64_t>(1, std::min<uint64_t>(most + 1, tets.size() * 4));
+  auto bucket = [&](const FaceKey& k) { return size_t(k.v[0] * buckets / (most + 1)); };
+  std::vector<size_t> start(buckets + 1, 0);
   for (size_t t = 0; t < tets.size(); ++t)
-    for (int f = 0; f < 4; ++f) faces.push_back(keyOf(tetFace(tets[t], f), uint32_t(t)));
-  std::sort(faces.begin(), faces.end());
+    for (int f = 0; f < 4; ++f) ++start[bucket(keyOf(tetFace(tets[t], f), uint32_t(t))) + 1];
+  for (size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
+  std::vector<size_t> fill(start.begin(), start.end() - 1);
+  std::vector<FaceKey> faces(tets.size() * 4);
+  for (size_t t = 0; t < tets.size(); ++t)
+    for (int f = 0; f < 4; ++f) {
+      const FaceKey k = keyOf(tetFace(tets[t], f), uint32_t(t));
+      faces[fill[bucket(k)]++] = k;
+    }
+  for (size_t b = 0; b < buckets; ++b)
+    std::sort(faces.begin() + ptrdiff_t(start[b]), faces.begin() + ptrdiff_t(start[b + 1]));
+  return faces;
+}
+
+}  // namespace
+
+std::string checkManifoldFaces(const std::vector<Tet>& tets) {
+  const std::vector<FaceKey> faces = sortedFaceKeys(tets);
   for (size_t i = 0; i + 1 < faces.size(); ++i) {
     if (!faces[i].sameFace(faces[i + 1])) continue;
     const uint32_t t = faces[i + 1].tetAndParity / 2;
