@@ -8,39 +8,20 @@
 
 namespace tetspray {
 
-namespace {
-
-constexpr uint32_t kOmega = 0xFFFFFFFEu;  // the virtual vertex that closes the boundary
-
-template <typename T>
-void sortUnique(std::vector<T>& v) {
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
-}
-
-// Whether every element common to the sorted a and b is in the sorted `allowed`.
-template <typename T>
-bool intersectionWithin(const std::vector<T>& a, const std::vector<T>& b,
-                        const std::vector<T>& allowed) {
-  size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    if (a[i] < b[j]) {
-      ++i;
-    } else if (b[j] < a[i]) {
-      ++j;
-    } else {
-      if (!std::binary_search(allowed.begin(), allowed.end(), a[i])) return false;
-      ++i;
-      ++j;
-    }
+void LocalNumbers::clear() {
+  if (++stamp_ == 0) {
+    std::fill(of_.begin(), of_.end(), std::pair<uint32_t, uint32_t>{0, 0});
+    stamp_ = 1;
   }
-  return true;
+  size_ = 0;
 }
-
-}  // namespace
 
 CollapseCheck::CollapseCheck(const CollapseMesh& mesh, const std::vector<std::array<int32_t, 3>>& q)
-    : mesh_(mesh), q_(q), manifoldState_(mesh.vertexSlots(), 0), localOf_(mesh.vertexSlots()) {}
+    : mesh_(mesh),
+      q_(q),
+      manifoldState_(mesh.vertexSlots(), 0),
+      v1Numbers_(mesh.vertexSlots()),
+      linkNumbers_(mesh.vertexSlots()) {}
 
 bool CollapseCheck::staysPositive(uint32_t v2, uint32_t v1) const {
   if (starOf_ != v2 || starAt_ != mesh_.collapses()) gatherStar(v2);
@@ -130,25 +111,18 @@ bool CollapseCheck::manifoldLink(uint32_t v) const {
 // Numbers the vertices of v's link 0 .. n-1 (returned: n) and lists its triangles in those
 // numbers, oriented outward from their tets (the orientation the decoder's buildLink() uses).
 uint32_t CollapseCheck::numberLink(uint32_t v) const {
-  if (++localStamp_ == 0) {
-    std::fill(localOf_.begin(), localOf_.end(), std::pair<uint32_t, uint32_t>{0, 0});
-    localStamp_ = 1;
-  }
-  uint32_t n = 0;
-  auto local = [&](uint32_t x) {
-    std::pair<uint32_t, uint32_t>& l = localOf_[x];
-    if (l.first != localStamp_) l = {localStamp_, n++};
-    return l.second;
-  };
+  LocalNumbers& local = linkNumbers_;
+  local.clear();
   linkTris_.clear();
   for (uint32_t t : mesh_.star(v)) {
     const Tet& tet = mesh_.tet(t);
     int k = 0;
     while (tet[k] != v) ++k;
     const Tri f = tetFace(tet, k);
-    linkTris_.push_back({local(f[0]), local(f[1]), local(f[2])});
+    const uint32_t a = local.add(f[0]), b = local.add(f[1]), c = local.add(f[2]);
+    linkTris_.push_back({a, b, c});
   }
-  return n;
+  return local.size();
 }
 
 // The link's directed edges a -> b, each as the arc (b, c) of its triangle (a, b, c), grouped by
@@ -186,34 +160,55 @@ bool CollapseCheck::linkConnected(uint32_t n) const {
   return comps == 1;
 }
 
-// Vertices and edges of the link of v as sorted keys, the boundary closed by kOmega.
-void CollapseCheck::linkOf(uint32_t v, std::vector<uint32_t>& verts,
-                           std::vector<uint64_t>& edges) const {
-  verts.clear();
-  edges.clear();
-  for (uint32_t t : mesh_.star(v)) {
-    Tri o{};
-    int k = 0;
-    for (uint32_t x : mesh_.tet(t))
-      if (x != v) o[k++] = x;
-    edges.push_back(packPair(o[0], o[1]));
-    edges.push_back(packPair(o[0], o[2]));
-    edges.push_back(packPair(o[1], o[2]));
-    verts.insert(verts.end(), o.begin(), o.end());
+// Reads v1's link into v1Numbers_ (its neighbours), v1Edges_ (the edges of the faces opposite
+// v1), v1Flags_ and the edge link (edgeLinkEdges_, edgeLinkOmega_), the boundary closed by
+// the virtual vertex omega, joined to every boundary face. False if v1 and v2 share no tet.
+bool CollapseCheck::describeV1Link(uint32_t v1, uint32_t v2) {
+  LocalNumbers& nb = v1Numbers_;
+  nb.clear();
+  for (uint32_t x : mesh_.neighbours(v1)) nb.add(x);
+  const uint32_t n = nb.size();
+  v1Edges_.reset(n);
+  edgeLinkEdges_.reset(n);
+  v1Flags_.assign(n, 0);
+  bool isEdge = false;
+  for (uint32_t t : mesh_.star(v1)) {
+    const Tet& tet = mesh_.tet(t);
+    uint32_t o[3], k = 0;
+    for (uint32_t x : tet)
+      if (x != v1) o[k++] = x;
+    const uint32_t a = nb.find(o[0]), b = nb.find(o[1]), c = nb.find(o[2]);
+    v1Edges_.set(a, b);
+    v1Edges_.set(a, c);
+    v1Edges_.set(b, c);
+    if (!hasTetVertex(tet, v2)) continue;
+    // The tet has v2: its other two vertices and their edge are in the edge's link.
+    isEdge = true;
+    uint32_t ab[2], j = 0;
+    for (int e = 0; e < 3; ++e)
+      if (o[e] != v2) ab[j++] = nb.find(o[e]);
+    edgeLinkEdges_.set(ab[0], ab[1]);
+    v1Flags_[ab[0]] |= kEdgeLinkVertex;
+    v1Flags_[ab[1]] |= kEdgeLinkVertex;
   }
-  for (const Tri& f : mesh_.boundaryFaces(v)) {
-    for (uint32_t x : f)
-      if (x != v) edges.push_back(packPair(x, kOmega));
-    verts.push_back(kOmega);
+  // Boundary faces are faces of v1's tets, so their vertices are v1's neighbours.
+  edgeLinkOmega_ = false;
+  for (const Tri& f : mesh_.boundaryFaces(v1)) {
+    const bool withV2 = f[0] == v2 || f[1] == v2 || f[2] == v2;
+    edgeLinkOmega_ = edgeLinkOmega_ || withV2;
+    for (uint32_t x : f) {
+      if (x == v1) continue;
+      v1Flags_[nb.find(x)] |= kOmegaEdge;
+      if (withV2 && x != v2) v1Flags_[nb.find(x)] |= kEdgeLinkVertex | kEdgeLinkOmega;
+    }
   }
-  sortUnique(verts);
-  sortUnique(edges);
+  return isEdge;
 }
 
 // The triangle part of the link condition. A triangle abc in both links means tets (v1, a, b, c)
 // and (v2, a, b, c), which the collapse would turn into one tet twice; a triangle (omega, a, b)
 // in both means boundary faces (v1, a, b) and (v2, a, b), which it would glue into one face
-// (a lone tet, or two boundary faces folded onto each other).
+// (a lone tet, or two boundary faces folded onto each other). Reads describeV1Link()'s tables.
 bool CollapseCheck::sharedLinkTriangle(uint32_t v1, uint32_t v2) const {
   for (const Tri& f : mesh_.boundaryFaces(v2)) {
     if (f[0] == v1 || f[1] == v1 || f[2] == v1) continue;
@@ -224,54 +219,57 @@ bool CollapseCheck::sharedLinkTriangle(uint32_t v1, uint32_t v2) const {
       if (common == 2) return true;
     }
   }
-  std::vector<std::pair<uint64_t, uint32_t>>& keys = keys_;
-  keys.clear();
-  auto key = [&](const Tet& tet, uint32_t v) {
-    Tri o{};
-    int k = 0;
+  // Only a tet of v2's star without v1 can have a face opposite v2 that is one opposite v1 (a
+  // face with v1, or with v2, is in one link only). Its three edges must be in v1's link first.
+  for (uint32_t t : mesh_.star(v2)) {
+    const Tet& tet = mesh_.tet(t);
+    if (hasTetVertex(tet, v1)) continue;
+    uint32_t o[3], k = 0;
     for (uint32_t x : tet)
-      if (x != v) o[k++] = x;
-    std::sort(o.begin(), o.end());
-    return std::pair<uint64_t, uint32_t>{(uint64_t(o[0]) << 32) | o[1], o[2]};
-  };
-  for (uint32_t t : mesh_.star(v2)) keys.push_back(key(mesh_.tet(t), v2));
-  std::sort(keys.begin(), keys.end());
-  for (uint32_t t : mesh_.star(v1))
-    if (std::binary_search(keys.begin(), keys.end(), key(mesh_.tet(t), v1))) return true;
+      if (x != v2) o[k++] = x;
+    const uint32_t a = v1Numbers_.find(o[0]), b = v1Numbers_.find(o[1]), c = v1Numbers_.find(o[2]);
+    if (a == kNone || b == kNone || c == kNone || !v1Edges_.has(a, b) || !v1Edges_.has(a, c) ||
+        !v1Edges_.has(b, c))
+      continue;
+    for (uint32_t u : mesh_.star(v1)) {
+      const Tet& other = mesh_.tet(u);
+      if (hasTetVertex(other, o[0]) && hasTetVertex(other, o[1]) && hasTetVertex(other, o[2]))
+        return true;
+    }
+  }
   return false;
 }
 
+// Requirements 2 and 3: every vertex and every edge of both links is in the edge's link (the
+// links closed by omega at the boundary), read against v1's link (describeV1Link()).
 bool CollapseCheck::linkCondition(uint32_t v1, uint32_t v2, bool triangles) {
-  linkOf(v1, lv1_, le1_);
-  linkOf(v2, lv2_, le2_);
-  // The link of the edge: the vertices and edges it may share with both vertex links.
-  std::vector<uint32_t>& ev = lev_;
-  std::vector<uint64_t>& ee = lee_;
-  ev.clear();
-  ee.clear();
-  for (uint32_t t : mesh_.star(v1)) {
-    if (!hasTetVertex(mesh_.tet(t), v2)) continue;
-    uint32_t a = kNone, b = kNone;
-    for (uint32_t x : mesh_.tet(t))
-      if (x != v1 && x != v2) (a == kNone ? a : b) = x;
-    ee.push_back(packPair(a, b));
-    ev.push_back(a);
-    ev.push_back(b);
+  if (!describeV1Link(v1, v2)) return false;  // not an edge
+  const LocalNumbers& nb = v1Numbers_;
+  // Vertices: v2's neighbours that are v1's too (neither vertex is in its own link).
+  for (uint32_t x : mesh_.neighbours(v2)) {
+    const uint32_t i = nb.find(x);
+    if (i != kNone && !(v1Flags_[i] & kEdgeLinkVertex)) return false;
   }
-  if (ee.empty()) return false;  // not an edge
-  for (const Tri& f : mesh_.boundaryFaces(v1)) {
-    if (f[0] != v2 && f[1] != v2 && f[2] != v2) continue;
-    for (uint32_t x : f)
-      if (x != v1 && x != v2) {
-        ee.push_back(packPair(x, kOmega));
-        ev.push_back(x);
-      }
-    ev.push_back(kOmega);
+  const std::vector<Tri>& bf2 = mesh_.boundaryFaces(v2);
+  if (!mesh_.boundaryFaces(v1).empty() && !bf2.empty() && !edgeLinkOmega_) return false;
+  // Edges of v2's link: those of the faces opposite v2, and to omega. A tet with v1 adds none
+  // that v1's link has besides (a, b), which the edge's link has.
+  for (uint32_t t : mesh_.star(v2)) {
+    const Tet& tet = mesh_.tet(t);
+    if (hasTetVertex(tet, v1)) continue;
+    uint32_t o[3], k = 0;
+    for (uint32_t x : tet)
+      if (x != v2) o[k++] = nb.find(x);
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = o[e], b = o[(e + 1) % 3];
+      if (a != kNone && b != kNone && v1Edges_.has(a, b) && !edgeLinkEdges_.has(a, b)) return false;
+    }
   }
-  sortUnique(ev);
-  sortUnique(ee);
-  if (!intersectionWithin(lv1_, lv2_, ev)) return false;
-  if (!intersectionWithin(le1_, le2_, ee)) return false;
+  for (const Tri& f : bf2)
+    for (uint32_t x : f) {
+      const uint32_t i = x == v2 ? kNone : nb.find(x);
+      if (i != kNone && (v1Flags_[i] & kOmegaEdge) && !(v1Flags_[i] & kEdgeLinkOmega)) return false;
+    }
   return !(triangles && sharedLinkTriangle(v1, v2));
 }
 
