@@ -131,6 +131,16 @@ const std::vector<uint32_t>& CollapseMesh::neighbours(uint32_t v) const {
   return out;
 }
 
+void CollapseMesh::prefetchStar(uint32_t v, int stage) const {
+  const std::vector<uint32_t>& star = star_[v];
+  if (stage == 0) {
+    for (size_t i = 0; i < star.size(); i += 16) __builtin_prefetch(star.data() + i);
+    if (nbKnown_[v]) __builtin_prefetch(nb_[v].data());
+  } else {
+    for (uint32_t t : star) __builtin_prefetch(&tets_[t]);
+  }
+}
+
 Collapse CollapseMesh::collapse(uint32_t v2, uint32_t v1) {
   ++collapses_;
   Collapse c;

@@ -41,6 +41,12 @@ class CollapseMesh {
   // The vertices sharing a tet with v (v itself excluded), in no particular order. Kept from one
   // call to the next until a collapse changes v's star.
   const std::vector<uint32_t>& neighbours(uint32_t v) const;
+  bool neighboursKnown(uint32_t v) const { return nbKnown_[v]; }
+  // Asks the memory early for v's star, for a loop over many vertices that reads theirs: call it
+  // with stage 0 (the star and the neighbour list) some iterations ahead, then with stage 1 (the
+  // star's tets, read from the star) a few iterations ahead. A star scattered over the mesh is
+  // read several times faster so.
+  void prefetchStar(uint32_t v, int stage) const;
 
   // Collapses `removed` into `keep` (which keeps its position) and returns what the inverse
   // split needs. The caller has checked the collapse.

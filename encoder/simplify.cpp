@@ -184,7 +184,12 @@ class Simplifier {
   // collapse is checked afresh when it is tried).
   std::vector<std::pair<double, uint32_t>> visitOrder() {
     std::vector<std::pair<double, uint32_t>> order;
-    for (uint32_t v2 = 0; v2 < mesh_.vertexSlots(); ++v2) {
+    const uint32_t n = mesh_.vertexSlots();
+    for (uint32_t v2 = 0; v2 < n; ++v2) {
+      // Where the neighbours need working out again, their stars are read.
+      if (v2 + 16 < n && dirty_[v2 + 16]) mesh_.prefetchStar(v2 + 16, 0);
+      if (v2 + 8 < n && dirty_[v2 + 8] && !mesh_.neighboursKnown(v2 + 8))
+        mesh_.prefetchStar(v2 + 8, 1);
       if (!mesh_.alive(v2) || (opt_.paper && features_->isCorner(v2))) continue;
       if (dirty_[v2]) {
         double best = INFINITY;
@@ -197,6 +202,16 @@ class Simplifier {
     }
     std::sort(order.begin(), order.end());
     return order;
+  }
+
+  // The batch loops try the vertices in a known order: their stars are asked for ahead (those
+  // blocked by then are skipped, and may be fetched for nothing).
+  void prefetchAhead(const std::vector<std::pair<double, uint32_t>>& order, size_t i,
+                     const std::vector<uint8_t>& blocked) const {
+    if (i + 8 < order.size() && !blocked[order[i + 8].second])
+      mesh_.prefetchStar(order[i + 8].second, 0);
+    if (i + 4 < order.size() && !blocked[order[i + 4].second])
+      mesh_.prefetchStar(order[i + 4].second, 1);
   }
 
   // v2's cheapest valid collapse onto a neighbour that is not blocked; kNone if none.
@@ -237,8 +252,11 @@ class Simplifier {
   std::vector<Collapse> paperBatch(uint32_t target) {
     std::vector<uint8_t> blocked(mesh_.vertexSlots(), 0);
     std::vector<Collapse> batch;
-    for (const auto& [c0, v2] : visitOrder()) {
+    const std::vector<std::pair<double, uint32_t>> order = visitOrder();
+    for (size_t i = 0; i < order.size(); ++i) {
       if (mesh_.aliveVertices() <= target) break;
+      prefetchAhead(order, i, blocked);
+      const uint32_t v2 = order[i].second;
       if (blocked[v2]) continue;
       double c;
       const uint32_t v1 = cheapestValid(v2, blocked, &c);
@@ -255,7 +273,10 @@ class Simplifier {
   std::vector<Collapse> visibleBatch(uint32_t target) {
     std::vector<uint8_t> blocked(mesh_.vertexSlots(), 0);
     std::vector<Choice> chosen;
-    for (const auto& [c0, v2] : visitOrder()) {
+    const std::vector<std::pair<double, uint32_t>> order = visitOrder();
+    for (size_t i = 0; i < order.size(); ++i) {
+      prefetchAhead(order, i, blocked);
+      const uint32_t v2 = order[i].second;
       if (blocked[v2]) continue;
       double c;
       const uint32_t v1 = cheapestValid(v2, blocked, &c);
