@@ -58,6 +58,8 @@ class PaperCost {
             const std::vector<glm::dvec3>& normals, const std::vector<double>& doubleAreas);
   double operator()(uint32_t v2, uint32_t v1) const;
   void merge(uint32_t v2, uint32_t v1) { quadric_[v1].add(quadric_[v2]); }
+  // Asks the memory early for what a cost onto v1 reads of v1.
+  void prefetch(uint32_t v1) const { __builtin_prefetch(&q_[v1]); }
 
  private:
   const CollapseMesh& mesh_;
@@ -75,6 +77,8 @@ class VisibleCost {
   // The visible part alone: surface or field error, whichever is larger.
   double visibleError(uint32_t v2, uint32_t v1) const;
   void merge(uint32_t v2, uint32_t v1);
+  // Asks the memory early for what a cost onto v1 reads of v1.
+  void prefetch(uint32_t v1) const { __builtin_prefetch(&pos_[v1]); }
 
  private:
   double fieldChange(uint32_t v2, uint32_t v1) const;

@@ -159,6 +159,13 @@ class Simplifier {
     return opt_.paper ? (*paperCost_)(v2, v1) : (*visibleCost_)(v2, v1);
   }
 
+  // The costs of v2's collapses read each neighbour's position, scattered over memory: asked
+  // for all at once, they arrive together.
+  void prefetchCosts(const std::vector<uint32_t>& neighbours) const {
+    for (uint32_t v1 : neighbours)
+      opt_.paper ? paperCost_->prefetch(v1) : visibleCost_->prefetch(v1);
+  }
+
   // The boundary rules that need no link: which neighbours v1 may v2 collapse onto at all.
   bool allowedDirection(uint32_t v2, uint32_t v1) const {
     if (!interfaces_.allows(v2, v1)) return false;  // along its region interface only
@@ -193,6 +200,7 @@ class Simplifier {
       if (!mesh_.alive(v2) || (opt_.paper && features_->isCorner(v2))) continue;
       if (dirty_[v2]) {
         double best = INFINITY;
+        prefetchCosts(mesh_.neighbours(v2));
         for (uint32_t v1 : mesh_.neighbours(v2))
           if (allowedDirection(v2, v1)) best = std::min(best, cost(v2, v1));
         best_[v2] = best;
@@ -217,6 +225,7 @@ class Simplifier {
   // v2's cheapest valid collapse onto a neighbour that is not blocked; kNone if none.
   uint32_t cheapestValid(uint32_t v2, const std::vector<uint8_t>& blocked, double* costOut) {
     tries_.clear();
+    prefetchCosts(mesh_.neighbours(v2));
     for (uint32_t v1 : mesh_.neighbours(v2))
       if (!blocked[v1] && allowedDirection(v2, v1)) tries_.push_back({cost(v2, v1), v1});
     std::sort(tries_.begin(), tries_.end());
