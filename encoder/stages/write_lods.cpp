@@ -4,7 +4,6 @@
 // answers; in paper mode with version 1's fixed-length codes and plain positions.
 #include <algorithm>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "decoder/cell_stage.h"
 #include "decoder/lod_stage.h"
@@ -24,6 +23,15 @@ struct Replay {
   std::vector<std::vector<uint16_t>> fields;
   std::vector<uint32_t>* toInput = nullptr;
   std::vector<uint32_t> toDecoder;
+  // The collapse each decoder vertex undoes in the batch being written, kNone for most: an
+  // array rather than a map, since every vertex of the level is asked about.
+  std::vector<uint32_t> byKeep;
+
+  void markKeeps(const std::vector<Collapse>& batch) {
+    byKeep.assign(mesh.vertexCount(), kNone);
+    for (uint32_t i = 0; i < batch.size(); ++i) byKeep[toDecoder[batch[i].keep]] = i;
+  }
+  uint32_t collapseAt(uint32_t v) const { return v < byKeep.size() ? byKeep[v] : kNone; }
 };
 
 GridPoint inputPosition(const EncodeState& s, uint32_t input) {
@@ -37,13 +45,11 @@ struct BatchSource {
   const EncodeState& s;
   const std::vector<Collapse>& batch;
   Replay& r;
-  std::unordered_map<uint32_t, uint32_t> byKeep;  // decoder vertex -> collapse
-  uint32_t current = kNone;                       // the collapse being undone
+  uint32_t current = kNone;  // the collapse being undone
   Walk truth;
 
   uint32_t marked(uint32_t v) {
-    auto it = byKeep.find(v);
-    current = it == byKeep.end() ? kNone : it->second;
+    current = r.collapseAt(v);
     return current != kNone;
   }
   const Walk* walk(uint32_t v, const Link& link) {
@@ -77,8 +83,8 @@ void padToLimits(std::vector<uint8_t>& conn, uint32_t visited, uint64_t newTets,
 ChunkParts modelledLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,
                        LodModels& models, uint32_t step, bool geometryFirst, LodCosts& costs,
                        Link& link, Walk& walk, lod_detail::Scratch& scratch) {
-  BatchSource src{s, batch, r, {}, kNone, {}};
-  for (uint32_t i = 0; i < batch.size(); ++i) src.byKeep[r.toDecoder[batch[i].keep]] = i;
+  BatchSource src{s, batch, r, kNone, {}};
+  r.markKeeps(batch);
   LodTarget t;
   t.mesh = &r.mesh;
   t.q = &r.q;
@@ -119,16 +125,15 @@ void recordNeighbours(const RefineMesh& mesh, size_t from, LodsWritten& out) {
 
 ChunkParts paperLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,
                     Link& link) {
-  std::unordered_map<uint32_t, uint32_t> byKeep;
-  for (uint32_t i = 0; i < batch.size(); ++i) byKeep[r.toDecoder[batch[i].keep]] = i;
+  r.markKeeps(batch);
   const WalkCoding coding;  // fixed-length codes, the paper's candidate sets
   const uint32_t v0 = r.mesh.vertexCount();
   BitWriter conn, geom, fld;
   for (uint32_t v = 0; v < v0; ++v) {
-    auto it = byKeep.find(v);
-    conn.bit(it != byKeep.end());
-    if (it == byKeep.end()) continue;
-    const Collapse& c = batch[it->second];
+    const uint32_t at = r.collapseAt(v);
+    conn.bit(at != kNone);
+    if (at == kNone) continue;
+    const Collapse& c = batch[at];
     if (!buildLink(r.mesh, v, link))
       throw std::runtime_error("vertex " + std::to_string((*r.toInput)[v]) +
                                " (0-based): its link is not a 2-manifold after simplifying "
