@@ -73,13 +73,14 @@ endif()
 
 # encoder/: native only. Mesh readers and writers, simplification and encoding.
 find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)  # the encoder writes both walk orders at once
 find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
 file(GLOB TETSPRAY_ENCODER_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/encoder/*.cpp ${PROJECT_SOURCE_DIR}/encoder/io/*.cpp
      ${PROJECT_SOURCE_DIR}/encoder/stages/*.cpp ${PROJECT_SOURCE_DIR}/encoder/quality/*.cpp)
 add_library(tetspray_encoder STATIC ${TETSPRAY_ENCODER_SOURCES})
 target_include_directories(tetspray_encoder PUBLIC ${PROJECT_SOURCE_DIR} ${GLM_INCLUDE_DIR})
-target_link_libraries(tetspray_encoder PUBLIC tetspray_decoder ZLIB::ZLIB)
+target_link_libraries(tetspray_encoder PUBLIC tetspray_decoder ZLIB::ZLIB Threads::Threads)
 
 # The command-line tool.
 file(GLOB TETSPRAY_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/encoder/cli/*.cpp)

@@ -8,8 +8,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <exception>
+#include <functional>
 #include <initializer_list>
 #include <stdexcept>
+#include <system_error>
+#include <thread>
 #include <unordered_map>
 
 #include "decoder/format.h"
@@ -69,23 +73,54 @@ void simplifyMesh(const EncodeOptions& opt, Clock::time_point t0, stages::Encode
   s.simplified = simplify(s.qm, so);
 }
 
+// One walk order's LOD chunks, or why they could not be written.
+struct OrderWritten {
+  stages::LodsWritten lods;
+  std::vector<uint32_t> numbering;
+  std::exception_ptr error;
+};
+
+void writeOrder(bool geometryFirst, const stages::EncodeState& s, OrderWritten& out) {
+  try {
+    out.lods = stages::writeLods(false, geometryFirst, s, out.numbering);
+  } catch (...) {
+    out.error = std::current_exception();
+  }
+}
+
 // Stage 7 in default mode: geometry-first or walk-first walks (docs/FORMAT.md §6), as asked, or
-// both, keeping the smaller stream.
+// both, keeping the smaller stream. Both are written at once, geometry-first on a second thread:
+// each replays the levels from the same state, which neither changes, and the choice is made
+// after both are done, as one after the other made it (the smaller; geometry-first on a tie, and
+// its error first), so the stream does not depend on which thread ends first.
 stages::LodsWritten writeLodsInOrder(const EncodeOptions& opt, stages::EncodeState& s,
                                      std::vector<uint32_t>& toInput, EncodeReport& rep) {
   if (opt.paper) return stages::writeLods(true, false, s, toInput);
+  OrderWritten geometry, walk;
+  if (opt.walkOrder == WalkOrder::Auto) {
+    std::thread second;
+    try {
+      second = std::thread(writeOrder, true, std::cref(s), std::ref(geometry));
+    } catch (const std::system_error&) {
+      writeOrder(true, s, geometry);  // no thread to be had: one after the other
+    }
+    writeOrder(false, s, walk);
+    if (second.joinable()) second.join();
+  } else {
+    const bool geometryFirst = opt.walkOrder == WalkOrder::GeometryFirst;
+    writeOrder(geometryFirst, s, geometryFirst ? geometry : walk);
+  }
   stages::LodsWritten best;
   bool haveBest = false;
   for (WalkOrder order : {WalkOrder::GeometryFirst, WalkOrder::WalkFirst}) {
     if (opt.walkOrder != WalkOrder::Auto && opt.walkOrder != order) continue;
-    std::vector<uint32_t> numbering;
-    stages::LodsWritten w =
-        stages::writeLods(false, order == WalkOrder::GeometryFirst, s, numbering);
+    OrderWritten& w = order == WalkOrder::GeometryFirst ? geometry : walk;
+    if (w.error) std::rethrow_exception(w.error);
     (order == WalkOrder::GeometryFirst ? rep.geometryFirstLodBytes : rep.walkFirstLodBytes) =
-        w.chunks.size();
-    if (!haveBest || w.chunks.size() < best.chunks.size()) {
-      best = std::move(w);
-      toInput = std::move(numbering);
+        w.lods.chunks.size();
+    if (!haveBest || w.lods.chunks.size() < best.chunks.size()) {
+      best = std::move(w.lods);
+      toInput = std::move(w.numbering);
       rep.geometryFirst = order == WalkOrder::GeometryFirst;
       haveBest = true;
     }
