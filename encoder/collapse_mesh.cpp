@@ -48,29 +48,25 @@ CollapseMesh::CollapseMesh(const QuantizedMesh& m) : tets_(m.tets) {
   findBoundary();
 }
 
-// The faces that only one tet has, in the order of their sorted vertices. The faces are bucketed
-// by their lowest vertex (a counting sort), and each bucket sorted on its own: the order of one
-// sort of all the faces, at a fraction of its cost.
+// The faces that only one tet has, in the order of their sorted vertices: those whose lowest
+// vertex is v come from v's star, and are sorted there on their own (the order of one sort of
+// all the faces, without the sort or the list of all faces).
 void CollapseMesh::findBoundary() {
-  std::vector<uint32_t> start(star_.size() + 1, 0);
-  for (const Tet& tet : tets_)
-    for (int f = 0; f < 4; ++f) ++start[sortedFace(tet, f)[0] + 1];
-  for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
-  // (second << 32 | third vertex, tet * 4 + face), by lowest vertex.
-  std::vector<std::pair<uint64_t, uint32_t>> faces(tets_.size() * 4);
-  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-  for (uint32_t t = 0; t < tets_.size(); ++t)
-    for (int f = 0; f < 4; ++f) {
-      const Tri k = sortedFace(tets_[t], f);
-      faces[fill[k[0]]++] = {(uint64_t(k[1]) << 32) | k[2], t * 4 + uint32_t(f)};
-    }
-  for (size_t v = 0; v + 1 < start.size(); ++v) {
-    const auto first = faces.begin() + start[v], last = faces.begin() + start[v + 1];
-    std::sort(first, last);
-    for (auto i = first; i != last;) {
-      auto j = i + 1;
-      while (j != last && j->first == i->first) ++j;
-      if (j - i == 1) inputBoundary_.push_back(tetFace(tets_[i->second / 4], int(i->second % 4)));
+  std::vector<std::pair<uint64_t, uint32_t>>
+      faces;  // (second << 32 | third vertex, tet * 4 + face)
+  for (uint32_t v = 0; v < star_.size(); ++v) {
+    faces.clear();
+    for (uint32_t t : star_[v])
+      for (int f = 0; f < 4; ++f) {
+        const Tri k = sortedFace(tets_[t], f);
+        if (k[0] == v) faces.push_back({(uint64_t(k[1]) << 32) | k[2], t * 4 + uint32_t(f)});
+      }
+    std::sort(faces.begin(), faces.end());
+    for (size_t i = 0; i < faces.size();) {
+      size_t j = i + 1;
+      while (j < faces.size() && faces[j].first == faces[i].first) ++j;
+      if (j - i == 1)
+        inputBoundary_.push_back(tetFace(tets_[faces[i].second / 4], int(faces[i].second % 4)));
       i = j;
     }
   }
