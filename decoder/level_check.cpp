@@ -65,7 +65,9 @@ std::vector<FaceKey> sortedFaceKeys(const std::vector<Tet>& tets) {
   for (const Tet& t : tets)
     for (uint32_t v : t) most = std::max<uint64_t>(most, v);
   const uint64_t buckets = std::max<uint64_t>(1, std::min<uint64_t>(most + 1, tets.size() * 4));
-  auto bucket = [&](const FaceKey& k) { return size_t(k.v[0] * buckets / (most + 1)); };
+  auto bucket = [&](const FaceKey& k) {
+    return size_t(buckets == most + 1 ? k.v[0] : k.v[0] * buckets / (most + 1));
+  };
   std::vector<size_t> start(buckets + 1, 0);
   for (size_t t = 0; t < tets.size(); ++t)
     for (int f = 0; f < 4; ++f) ++start[bucket(keyOf(tetFace(tets[t], f), uint32_t(t))) + 1];
