@@ -119,18 +119,45 @@ struct FaceRef {
   bool operator<(const FaceRef& o) const { return hi != o.hi ? hi < o.hi : lo < o.lo; }
 };
 
+FaceRef faceRef(const Tet& tet, size_t t, int f) {
+  Tri k = tetFace(tet, f);
+  std::sort(k.begin(), k.end());
+  return {(uint64_t(k[0]) << 32) | k[1], k[2], static_cast<uint32_t>(t * 4 + f)};
+}
+
+// The faces of the well-formed tets, sorted by key as one std::sort of them in tet order sorts
+// them (validate() names a face of three or more tets by the first tet of its run).
 std::vector<FaceRef> sortedFaces(const std::vector<Tet>& tets, size_t nv) {
   std::vector<FaceRef> faces;
   faces.reserve(tets.size() * 4);
   for (size_t t = 0; t < tets.size(); ++t) {
     if (!wellFormed(tets[t], nv)) continue;
-    for (int f = 0; f < 4; ++f) {
-      Tri k = tetFace(tets[t], f);
-      std::sort(k.begin(), k.end());
-      faces.push_back({(uint64_t(k[0]) << 32) | k[1], k[2], static_cast<uint32_t>(t * 4 + f)});
-    }
+    for (int f = 0; f < 4; ++f) faces.push_back(faceRef(tets[t], t, f));
   }
   std::sort(faces.begin(), faces.end());
+  return faces;
+}
+
+// The same sorted by key and, within a run of equal keys, by tet and face: a counting sort on the
+// lowest vertex, then each vertex's faces on their own, several times faster on millions of faces.
+std::vector<FaceRef> bucketSortedFaces(const std::vector<Tet>& tets, size_t nv) {
+  std::vector<size_t> start(nv + 1, 0);
+  for (size_t t = 0; t < tets.size(); ++t)
+    if (wellFormed(tets[t], nv))
+      for (int f = 0; f < 4; ++f) ++start[(faceRef(tets[t], t, f).hi >> 32) + 1];
+  for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<size_t> fill(start.begin(), start.end() - 1);
+  std::vector<FaceRef> faces(start[nv]);
+  for (size_t t = 0; t < tets.size(); ++t)
+    if (wellFormed(tets[t], nv))
+      for (int f = 0; f < 4; ++f) {
+        const FaceRef r = faceRef(tets[t], t, f);
+        faces[fill[r.hi >> 32]++] = r;
+      }
+  for (size_t v = 0; v < nv; ++v)
+    std::sort(
+        faces.begin() + ptrdiff_t(start[v]), faces.begin() + ptrdiff_t(start[v + 1]),
+        [](const FaceRef& a, const FaceRef& b) { return a < b || (!(b < a) && a.ref < b.ref); });
   return faces;
 }
 
@@ -255,7 +282,12 @@ ValidationReport validate(const TetMesh& mesh, size_t maxFindings) {
       add(Problem::DuplicateTet, keys[i].second,
           tetName(keys[i].second) + ": same vertices as " + tetName(keys[i - 1].second));
 
-  std::vector<FaceRef> faces = sortedFaces(mesh.tets, mesh.vertexCount());
+  // Runs of one or two faces mean nothing wrong, in whatever order; where there are longer ones,
+  // the faces are sorted as they always were, for the tet the finding names.
+  std::vector<FaceRef> faces = bucketSortedFaces(mesh.tets, nv);
+  bool crowded = false;
+  forEachFaceRun(faces, [&](size_t b, size_t e) { crowded = crowded || e - b > 2; });
+  if (crowded) faces = sortedFaces(mesh.tets, nv);
   forEachFaceRun(faces, [&](size_t b, size_t e) {
     if (e - b > 2) {
       const Tri k = faces[b].key();
@@ -322,7 +354,7 @@ std::vector<Tri> boundaryTriangles(const std::vector<Tet>& tets, size_t vertexCo
 }
 
 std::vector<uint8_t> boundaryFaceFlags(const std::vector<Tet>& tets, size_t vertexCount) {
-  std::vector<FaceRef> faces = sortedFaces(tets, vertexCount);
+  std::vector<FaceRef> faces = bucketSortedFaces(tets, vertexCount);  // runs of one only
   std::vector<uint8_t> flags(tets.size(), 0);
   forEachFaceRun(faces, [&](size_t b, size_t e) {
     if (e - b == 1) flags[faces[b].tet()] |= uint8_t(1u << faces[b].face());
@@ -414,7 +446,8 @@ std::vector<std::array<uint32_t, 4>> faceAdjacency(const TetMesh& mesh,
                                                    uint64_t* nonManifoldFaces) {
   std::vector<std::array<uint32_t, 4>> adj(mesh.tets.size(), {kNone, kNone, kNone, kNone});
   uint64_t nonManifold = 0;
-  std::vector<FaceRef> faces = sortedFaces(mesh.tets, mesh.vertexCount());
+  // Pairs are linked both ways, longer runs only counted: the order within a run is of no matter.
+  std::vector<FaceRef> faces = bucketSortedFaces(mesh.tets, mesh.vertexCount());
   forEachFaceRun(faces, [&](size_t b, size_t e) {
     if (e - b == 2) {
       adj[faces[b].tet()][faces[b].face()] = faces[b + 1].tet();
