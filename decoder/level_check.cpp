@@ -65,19 +65,24 @@ std::vector<FaceKey> sortedFaceKeys(const std::vector<Tet>& tets) {
   for (const Tet& t : tets)
     for (uint32_t v : t) most = std::max<uint64_t>(most, v);
   const uint64_t buckets = std::max<uint64_t>(1, std::min<uint64_t>(most + 1, tets.size() * 4));
-  auto bucket = [&](const FaceKey& k) {
-    return size_t(buckets == most + 1 ? k.v[0] : k.v[0] * buckets / (most + 1));
+  auto bucket = [&](uint32_t low) {
+    return size_t(buckets == most + 1 ? low : low * buckets / (most + 1));
   };
   std::vector<size_t> start(buckets + 1, 0);
   for (size_t t = 0; t < tets.size(); ++t)
-    for (int f = 0; f < 4; ++f) ++start[bucket(keyOf(tetFace(tets[t], f), uint32_t(t))) + 1];
+    for (int f = 0; f < 4; ++f) {
+      uint32_t low = ~0u;  // the face's lowest vertex, the key's first
+      for (int k = 0; k < 4; ++k)
+        if (k != f) low = std::min(low, tets[t][k]);
+      ++start[bucket(low) + 1];
+    }
   for (size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
   std::vector<size_t> fill(start.begin(), start.end() - 1);
   std::vector<FaceKey> faces(tets.size() * 4);
   for (size_t t = 0; t < tets.size(); ++t)
     for (int f = 0; f < 4; ++f) {
       const FaceKey k = keyOf(tetFace(tets[t], f), uint32_t(t));
-      faces[fill[bucket(k)]++] = k;
+      faces[fill[bucket(k.v[0])]++] = k;
     }
   for (size_t b = 0; b < buckets; ++b)
     std::sort(faces.begin() + ptrdiff_t(start[b]), faces.begin() + ptrdiff_t(start[b + 1]));

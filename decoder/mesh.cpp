@@ -144,7 +144,12 @@ std::vector<FaceRef> bucketSortedFaces(const std::vector<Tet>& tets, size_t nv) 
   std::vector<size_t> start(nv + 1, 0);
   for (size_t t = 0; t < tets.size(); ++t)
     if (wellFormed(tets[t], nv))
-      for (int f = 0; f < 4; ++f) ++start[(faceRef(tets[t], t, f).hi >> 32) + 1];
+      for (int f = 0; f < 4; ++f) {
+        uint32_t low = ~0u;  // the face's lowest vertex, the key's first
+        for (int k = 0; k < 4; ++k)
+          if (k != f) low = std::min(low, tets[t][k]);
+        ++start[size_t(low) + 1];
+      }
   for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
   std::vector<size_t> fill(start.begin(), start.end() - 1);
   std::vector<FaceRef> faces(start[nv]);

@@ -21,6 +21,14 @@ void eraseFrom(std::vector<uint32_t>& list, uint32_t x) {
   }
 }
 
+// The lowest vertex of face f of a tet (the face without t[f]).
+uint32_t lowestOfFace(const Tet& t, int f) {
+  uint32_t low = kNone;
+  for (int k = 0; k < 4; ++k)
+    if (k != f) low = std::min(low, t[k]);
+  return low;
+}
+
 // A face's vertices, ascending.
 Tri sortedFace(const Tet& t, int f) {
   Tri k = tetFace(t, f);
@@ -58,8 +66,9 @@ void CollapseMesh::findBoundary() {
     faces.clear();
     for (uint32_t t : star_[v])
       for (int f = 0; f < 4; ++f) {
+        if (lowestOfFace(tets_[t], f) != v) continue;
         const Tri k = sortedFace(tets_[t], f);
-        if (k[0] == v) faces.push_back({(uint64_t(k[1]) << 32) | k[2], t * 4 + uint32_t(f)});
+        faces.push_back({(uint64_t(k[1]) << 32) | k[2], t * 4 + uint32_t(f)});
       }
     std::sort(faces.begin(), faces.end());
     for (size_t i = 0; i < faces.size();) {
