@@ -42,6 +42,13 @@ CollapseMesh::CollapseMesh(const QuantizedMesh& m) : tets_(m.tets) {
   const size_t nv = m.q.size();
   tetAlive_.assign(tets_.size(), 1);
   star_.assign(nv, {});
+  // Each star allocated once at its size, in vertex order: the simplifier's passes over the
+  // vertices then read their stars from one stretch of memory instead of wherever a growing
+  // vector last landed.
+  std::vector<uint32_t> degree(nv, 0);
+  for (const Tet& tet : tets_)
+    for (uint32_t v : tet) ++degree[v];
+  for (size_t v = 0; v < nv; ++v) star_[v].reserve(degree[v]);
   for (uint32_t t = 0; t < tets_.size(); ++t)
     for (uint32_t v : tets_[t]) star_[v].push_back(t);
   vAlive_.assign(nv, 0);
