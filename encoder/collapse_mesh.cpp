@@ -69,7 +69,10 @@ CollapseMesh::CollapseMesh(const QuantizedMesh& m) : tets_(m.tets) {
 void CollapseMesh::findBoundary() {
   std::vector<std::pair<uint64_t, uint32_t>>
       faces;  // (second << 32 | third vertex, tet * 4 + face)
-  for (uint32_t v = 0; v < star_.size(); ++v) {
+  const uint32_t n = uint32_t(star_.size());
+  for (uint32_t v = 0; v < n; ++v) {
+    if (v + 16 < n) prefetchStar(v + 16, 0);
+    if (v + 8 < n) prefetchStar(v + 8, 1);
     faces.clear();
     for (uint32_t t : star_[v])
       for (int f = 0; f < 4; ++f) {
