@@ -197,6 +197,8 @@ class Simplifier {
       if (v2 + 16 < n && dirty_[v2 + 16]) mesh_.prefetchStar(v2 + 16, 0);
       if (v2 + 8 < n && dirty_[v2 + 8] && !mesh_.neighboursKnown(v2 + 8))
         mesh_.prefetchStar(v2 + 8, 1);
+      if (v2 + 4 < n && dirty_[v2 + 4] && mesh_.neighboursKnown(v2 + 4))
+        prefetchCosts(mesh_.neighbours(v2 + 4));
       if (!mesh_.alive(v2) || (opt_.paper && features_->isCorner(v2))) continue;
       if (dirty_[v2]) {
         double best = INFINITY;
@@ -218,8 +220,11 @@ class Simplifier {
                      const std::vector<uint8_t>& blocked) const {
     if (i + 8 < order.size() && !blocked[order[i + 8].second])
       mesh_.prefetchStar(order[i + 8].second, 0);
-    if (i + 4 < order.size() && !blocked[order[i + 4].second])
-      mesh_.prefetchStar(order[i + 4].second, 1);
+    if (i + 4 < order.size() && !blocked[order[i + 4].second]) {
+      const uint32_t v = order[i + 4].second;
+      mesh_.prefetchStar(v, 1);
+      if (mesh_.neighboursKnown(v)) prefetchCosts(mesh_.neighbours(v));
+    }
   }
 
   // v2's cheapest valid collapse onto a neighbour that is not blocked; kNone if none.
