@@ -188,9 +188,11 @@ class Simplifier {
 
   // Each vertex by its cheapest allowed collapse. The cost only changes where a collapse changed
   // a star, so it is recomputed for those vertices alone (the order is a heuristic; every
-  // collapse is checked afresh when it is tried).
-  std::vector<std::pair<double, uint32_t>> visitOrder() {
-    std::vector<std::pair<double, uint32_t>> order;
+  // collapse is checked afresh when it is tried). It is kept in order_, so that each batch
+  // reuses the last one's memory.
+  const std::vector<std::pair<double, uint32_t>>& visitOrder() {
+    std::vector<std::pair<double, uint32_t>>& order = order_;
+    order.clear();
     const uint32_t n = mesh_.vertexSlots();
     for (uint32_t v2 = 0; v2 < n; ++v2) {
       // Where the neighbours need working out again, their stars are read.
@@ -266,7 +268,7 @@ class Simplifier {
   std::vector<Collapse> paperBatch(uint32_t target) {
     std::vector<uint8_t> blocked(mesh_.vertexSlots(), 0);
     std::vector<Collapse> batch;
-    const std::vector<std::pair<double, uint32_t>> order = visitOrder();
+    const std::vector<std::pair<double, uint32_t>>& order = visitOrder();
     for (size_t i = 0; i < order.size(); ++i) {
       if (mesh_.aliveVertices() <= target) break;
       prefetchAhead(order, i, blocked);
@@ -287,7 +289,7 @@ class Simplifier {
   std::vector<Collapse> visibleBatch(uint32_t target) {
     std::vector<uint8_t> blocked(mesh_.vertexSlots(), 0);
     std::vector<Choice> chosen;
-    const std::vector<std::pair<double, uint32_t>> order = visitOrder();
+    const std::vector<std::pair<double, uint32_t>>& order = visitOrder();
     for (size_t i = 0; i < order.size(); ++i) {
       prefetchAhead(order, i, blocked);
       const uint32_t v2 = order[i].second;
@@ -334,7 +336,7 @@ class Simplifier {
   uint32_t inputVertices_ = 2;  // at least 2, so that log(inputVertices_) > 0
   double cap_ = 0;              // default mode: the most visible error a collapse brought in
   // Scratch space, reused to keep allocation out of the inner loops.
-  std::vector<std::pair<double, uint32_t>> tries_;
+  std::vector<std::pair<double, uint32_t>> tries_, order_;
 };
 
 }  // namespace
