@@ -171,6 +171,11 @@ LodsWritten writeLods(bool paper, bool geometryFirst, const EncodeState& s,
   r.q = s.baseQ;
   r.fields = s.baseFields;
   r.toInput = &toInput;
+  // The replay ends at the input mesh: room for all of it at once, rather than growing into it.
+  r.mesh.tets.reserve(s.qm.tets.size());
+  r.mesh.vertexTets.reserve(s.qm.q.size());
+  r.q.reserve(s.qm.q.size());
+  toInput.reserve(s.qm.q.size());
   r.toDecoder = s.toDecoder;
   LodModels models;
   size_t components = 0;
