@@ -8,49 +8,48 @@
 
 namespace tetspray {
 
-namespace {
-
-constexpr uint32_t kOmega = 0xFFFFFFFEu;  // the virtual vertex that closes the boundary
-
-template <typename T>
-void sortUnique(std::vector<T>& v) {
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
-}
-
-// Whether every element common to the sorted a and b is in the sorted `allowed`.
-template <typename T>
-bool intersectionWithin(const std::vector<T>& a, const std::vector<T>& b,
-                        const std::vector<T>& allowed) {
-  size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    if (a[i] < b[j]) {
-      ++i;
-    } else if (b[j] < a[i]) {
-      ++j;
-    } else {
-      if (!std::binary_search(allowed.begin(), allowed.end(), a[i])) return false;
-      ++i;
-      ++j;
-    }
+void LocalNumbers::clear() {
+  if (++stamp_ == 0) {
+    std::fill(of_.begin(), of_.end(), std::pair<uint32_t, uint32_t>{0, 0});
+    stamp_ = 1;
   }
-  return true;
+  size_ = 0;
 }
-
-}  // namespace
 
 CollapseCheck::CollapseCheck(const CollapseMesh& mesh, const std::vector<std::array<int32_t, 3>>& q)
-    : mesh_(mesh), q_(q), manifoldState_(mesh.vertexSlots(), 0) {}
+    : mesh_(mesh),
+      q_(q),
+      manifoldState_(mesh.vertexSlots(), 0),
+      v1Numbers_(mesh.vertexSlots()),
+      linkNumbers_(mesh.vertexSlots()) {}
 
 bool CollapseCheck::staysPositive(uint32_t v2, uint32_t v1) const {
-  for (uint32_t t : mesh_.star(v2)) {
-    const Tet& tet = mesh_.tet(t);
-    if (hasTetVertex(tet, v1)) continue;
-    std::array<std::array<int32_t, 3>, 4> p;
-    for (int k = 0; k < 4; ++k) p[k] = q_[tet[k] == v2 ? v1 : tet[k]];
+  if (starOf_ != v2 || starAt_ != mesh_.collapses()) gatherStar(v2);
+  for (const StarTet& s : starTets_) {
+    if (hasTetVertex(s.tet, v1)) continue;
+    std::array<std::array<int32_t, 3>, 4> p = s.p;
+    p[s.slot] = q_[v1];
     if (orientExact(p[0], p[1], p[2], p[3]) <= 0) return false;
   }
   return true;
+}
+
+// The simplifier tries v2 onto its neighbours cheapest first, and most tries fail on a tet that
+// would turn over: gathering v2's tets and their positions once spares each try the reads
+// scattered over the mesh.
+void CollapseCheck::gatherStar(uint32_t v2) const {
+  starOf_ = v2;
+  starAt_ = mesh_.collapses();
+  starTets_.clear();
+  for (uint32_t t : mesh_.star(v2)) {
+    StarTet s;
+    s.tet = mesh_.tet(t);
+    for (int k = 0; k < 4; ++k) {
+      s.p[k] = q_[s.tet[k]];
+      if (s.tet[k] == v2) s.slot = k;
+    }
+    starTets_.push_back(s);
+  }
 }
 
 bool CollapseCheck::manifold(uint32_t v) {
@@ -65,109 +64,151 @@ bool CollapseCheck::manifold(uint32_t v) {
 // characteristic 2 or 1. A valid input can still have vertices that fail this (pinched
 // vertices, overlapping tets); they are simply never collapsed.
 bool CollapseCheck::manifoldLink(uint32_t v) const {
-  // The link's directed edges a -> b, each with the third vertex c of its triangle (a, b, c):
-  // sorted, the edges out of a are a's fan, one arc b -> c per triangle at a.
-  std::vector<std::pair<uint64_t, uint32_t>>& directed = mvDirected_;
-  std::vector<uint32_t>& verts = mvVerts_;
-  directed.clear();
-  verts.clear();
   const size_t triangles = mesh_.star(v).size();
+  const uint32_t n = numberLink(v);
+  groupArcs(n);
+  // Each link vertex a in turn: its arcs b -> c, one per triangle (a, b, c), are its fan. An arc
+  // whose reverse edge b -> a is missing (a border edge) starts an open fan; the walk from there
+  // (or from anywhere, for a closed fan) must take in every arc.
+  std::vector<uint32_t>& owner = fanOwner_;  // arcAt_[b] is the arc a -> b while owner[b] == a
+  owner.assign(n, kNone);
+  arcHit_.assign(arcs_.size(), 0);
+  size_t borderEdges = 0;
+  for (uint32_t a = 0; a < n; ++a) {
+    const uint32_t lo = arcStart_[a], hi = arcStart_[a + 1];
+    for (uint32_t k = lo; k < hi; ++k) {
+      const uint32_t b = arcs_[k][0];
+      if (owner[b] == a) return false;  // two triangles on one side of a -> b
+      owner[b] = a;
+      arcAt_[b] = k;
+    }
+    // b -> a exists exactly when some triangle (a, x, b) does, that is an arc of a ending at b.
+    for (uint32_t k = lo; k < hi; ++k) {
+      const uint32_t c = arcs_[k][1];
+      if (owner[c] == a) arcHit_[arcAt_[c]] = 1;
+    }
+    uint32_t start = lo, starts = 0;
+    for (uint32_t k = lo; k < hi; ++k)
+      if (!arcHit_[k]) start = k, ++starts;
+    if (starts > 1) return false;
+    borderEdges += starts;
+    uint32_t steps = 1;
+    for (uint32_t k = start; steps <= hi - lo; ++steps) {
+      const uint32_t c = arcs_[k][1];
+      if (c == arcs_[start][0]) break;  // the fan closed
+      if (owner[c] != a) break;         // the open fan ended
+      k = arcAt_[c];
+    }
+    if (steps != hi - lo) return false;
+  }
+  // Every directed edge is in one triangle; an undirected one in two, or in one on the border.
+  const size_t edges = (arcs_.size() + borderEdges) / 2;
+  const long chi = long(n) - long(edges) + long(triangles);
+  if (chi != (borderEdges ? 1 : 2)) return false;
+  return linkConnected(n);
+}
+
+// Numbers the vertices of v's link 0 .. n-1 (returned: n) and lists its triangles in those
+// numbers, oriented outward from their tets (the orientation the decoder's buildLink() uses).
+uint32_t CollapseCheck::numberLink(uint32_t v) const {
+  LocalNumbers& local = linkNumbers_;
+  local.clear();
+  linkTris_.clear();
   for (uint32_t t : mesh_.star(v)) {
     const Tet& tet = mesh_.tet(t);
     int k = 0;
     while (tet[k] != v) ++k;
-    const Tri f = tetFace(tet, k);  // outward from the tet, the orientation buildLink() uses
-    for (int e = 0; e < 3; ++e)
-      directed.push_back({(uint64_t(f[e]) << 32) | f[(e + 1) % 3], f[(e + 2) % 3]});
+    const Tri f = tetFace(tet, k);
+    const uint32_t a = local.add(f[0]), b = local.add(f[1]), c = local.add(f[2]);
+    linkTris_.push_back({a, b, c});
   }
-  std::sort(directed.begin(), directed.end());
-  auto find = [&](size_t lo, size_t hi, uint64_t key) {
-    auto it = std::lower_bound(directed.begin() + ptrdiff_t(lo), directed.begin() + ptrdiff_t(hi),
-                               std::pair<uint64_t, uint32_t>{key, 0});
-    return it != directed.begin() + ptrdiff_t(hi) && it->first == key
-               ? size_t(it - directed.begin())
-               : hi;
-  };
-  size_t borderEdges = 0;
-  for (size_t i = 0; i < directed.size();) {
-    const uint32_t a = uint32_t(directed[i].first >> 32);
-    size_t j = i;
-    while (j < directed.size() && uint32_t(directed[j].first >> 32) == a) ++j;
-    verts.push_back(a);
-    // a's fan: arcs b -> c for each edge a -> b. An arc starts an open fan where b -> a is
-    // missing (a border edge); the walk from there (or from anywhere, for a closed fan) must
-    // take in every arc.
-    size_t start = i, starts = 0;
-    for (size_t k = i; k < j; ++k) {
-      if (k > i && directed[k].first == directed[k - 1].first) return false;  // two on one side
-      const uint32_t b = uint32_t(directed[k].first);
-      if (find(0, directed.size(), (uint64_t(b) << 32) | a) == directed.size())
-        start = k, ++starts, ++borderEdges;
-    }
-    if (starts > 1) return false;
-    size_t steps = 1;
-    for (size_t k = start; steps <= j - i; ++steps) {
-      const uint32_t c = directed[k].second;
-      if (c == uint32_t(directed[start].first)) break;  // the fan closed
-      k = find(i, j, (uint64_t(a) << 32) | c);
-      if (k == j) break;  // the open fan ended
-    }
-    if (steps != j - i) return false;
-    i = j;
-  }
-  // Every directed edge is in one triangle; an undirected one in two, or in one on the border.
-  const size_t edges = (directed.size() + borderEdges) / 2;
-  const long chi = long(verts.size()) - long(edges) + long(triangles);
-  if (chi != (borderEdges ? 1 : 2)) return false;
-  // Connected: union-find over the link's vertices.
-  std::vector<uint32_t> parent(verts.size());
+  return local.size();
+}
+
+// The link's directed edges a -> b, each as the arc (b, c) of its triangle (a, b, c), grouped by
+// a: those of a are arcs_[arcStart_[a] .. arcStart_[a + 1]).
+void CollapseCheck::groupArcs(uint32_t n) const {
+  arcStart_.assign(n + 1, 0);
+  for (const Tri& f : linkTris_)
+    for (uint32_t a : f) ++arcStart_[a + 1];
+  for (uint32_t a = 0; a < n; ++a) arcStart_[a + 1] += arcStart_[a];
+  arcFill_.assign(arcStart_.begin(), arcStart_.end() - 1);
+  arcs_.resize(linkTris_.size() * 3);
+  arcAt_.resize(n);
+  for (const Tri& f : linkTris_)
+    for (int e = 0; e < 3; ++e) arcs_[arcFill_[f[e]]++] = {f[(e + 1) % 3], f[(e + 2) % 3]};
+}
+
+// Whether the link's n vertices are connected by its edges: union-find.
+bool CollapseCheck::linkConnected(uint32_t n) const {
+  std::vector<uint32_t>& parent = fanOwner_;
+  parent.resize(n);
   std::iota(parent.begin(), parent.end(), 0u);
-  auto idx = [&](uint32_t x) {
-    return uint32_t(std::lower_bound(verts.begin(), verts.end(), x) - verts.begin());
-  };
   auto root = [&](uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   };
-  size_t comps = verts.size();
-  for (const auto& e : directed) {
-    uint32_t a = root(idx(uint32_t(e.first >> 32))), b = root(idx(uint32_t(e.first)));
-    if (a != b) {
-      parent[a] = b;
-      --comps;
+  size_t comps = n;
+  for (const Tri& f : linkTris_)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = root(f[e]), b = root(f[(e + 1) % 3]);
+      if (a != b) {
+        parent[a] = b;
+        --comps;
+      }
     }
-  }
   return comps == 1;
 }
 
-// Vertices and edges of the link of v as sorted keys, the boundary closed by kOmega.
-void CollapseCheck::linkOf(uint32_t v, std::vector<uint32_t>& verts,
-                           std::vector<uint64_t>& edges) const {
-  verts.clear();
-  edges.clear();
-  for (uint32_t t : mesh_.star(v)) {
-    Tri o{};
-    int k = 0;
-    for (uint32_t x : mesh_.tet(t))
-      if (x != v) o[k++] = x;
-    edges.push_back(packPair(o[0], o[1]));
-    edges.push_back(packPair(o[0], o[2]));
-    edges.push_back(packPair(o[1], o[2]));
-    verts.insert(verts.end(), o.begin(), o.end());
+// Reads v1's link into v1Numbers_ (its neighbours), v1Edges_ (the edges of the faces opposite
+// v1), v1Flags_ and the edge link (edgeLinkEdges_, edgeLinkOmega_), the boundary closed by
+// the virtual vertex omega, joined to every boundary face. False if v1 and v2 share no tet.
+bool CollapseCheck::describeV1Link(uint32_t v1, uint32_t v2) {
+  LocalNumbers& nb = v1Numbers_;
+  nb.clear();
+  for (uint32_t x : mesh_.neighbours(v1)) nb.add(x);
+  const uint32_t n = nb.size();
+  v1Edges_.reset(n);
+  edgeLinkEdges_.reset(n);
+  v1Flags_.assign(n, 0);
+  bool isEdge = false;
+  for (uint32_t t : mesh_.star(v1)) {
+    const Tet& tet = mesh_.tet(t);
+    uint32_t o[3], k = 0;
+    for (uint32_t x : tet)
+      if (x != v1) o[k++] = x;
+    const uint32_t a = nb.find(o[0]), b = nb.find(o[1]), c = nb.find(o[2]);
+    v1Edges_.set(a, b);
+    v1Edges_.set(a, c);
+    v1Edges_.set(b, c);
+    if (!hasTetVertex(tet, v2)) continue;
+    // The tet has v2: its other two vertices and their edge are in the edge's link.
+    isEdge = true;
+    uint32_t ab[2], j = 0;
+    for (int e = 0; e < 3; ++e)
+      if (o[e] != v2) ab[j++] = nb.find(o[e]);
+    edgeLinkEdges_.set(ab[0], ab[1]);
+    v1Flags_[ab[0]] |= kEdgeLinkVertex;
+    v1Flags_[ab[1]] |= kEdgeLinkVertex;
   }
-  for (const Tri& f : mesh_.boundaryFaces(v)) {
-    for (uint32_t x : f)
-      if (x != v) edges.push_back(packPair(x, kOmega));
-    verts.push_back(kOmega);
+  // Boundary faces are faces of v1's tets, so their vertices are v1's neighbours.
+  edgeLinkOmega_ = false;
+  for (const Tri& f : mesh_.boundaryFaces(v1)) {
+    const bool withV2 = f[0] == v2 || f[1] == v2 || f[2] == v2;
+    edgeLinkOmega_ = edgeLinkOmega_ || withV2;
+    for (uint32_t x : f) {
+      if (x == v1) continue;
+      v1Flags_[nb.find(x)] |= kOmegaEdge;
+      if (withV2 && x != v2) v1Flags_[nb.find(x)] |= kEdgeLinkVertex | kEdgeLinkOmega;
+    }
   }
-  sortUnique(verts);
-  sortUnique(edges);
+  return isEdge;
 }
 
 // The triangle part of the link condition. A triangle abc in both links means tets (v1, a, b, c)
 // and (v2, a, b, c), which the collapse would turn into one tet twice; a triangle (omega, a, b)
 // in both means boundary faces (v1, a, b) and (v2, a, b), which it would glue into one face
-// (a lone tet, or two boundary faces folded onto each other).
+// (a lone tet, or two boundary faces folded onto each other). Reads describeV1Link()'s tables.
 bool CollapseCheck::sharedLinkTriangle(uint32_t v1, uint32_t v2) const {
   for (const Tri& f : mesh_.boundaryFaces(v2)) {
     if (f[0] == v1 || f[1] == v1 || f[2] == v1) continue;
@@ -178,54 +219,57 @@ bool CollapseCheck::sharedLinkTriangle(uint32_t v1, uint32_t v2) const {
       if (common == 2) return true;
     }
   }
-  std::vector<std::pair<uint64_t, uint32_t>>& keys = keys_;
-  keys.clear();
-  auto key = [&](const Tet& tet, uint32_t v) {
-    Tri o{};
-    int k = 0;
+  // Only a tet of v2's star without v1 can have a face opposite v2 that is one opposite v1 (a
+  // face with v1, or with v2, is in one link only). Its three edges must be in v1's link first.
+  for (uint32_t t : mesh_.star(v2)) {
+    const Tet& tet = mesh_.tet(t);
+    if (hasTetVertex(tet, v1)) continue;
+    uint32_t o[3], k = 0;
     for (uint32_t x : tet)
-      if (x != v) o[k++] = x;
-    std::sort(o.begin(), o.end());
-    return std::pair<uint64_t, uint32_t>{(uint64_t(o[0]) << 32) | o[1], o[2]};
-  };
-  for (uint32_t t : mesh_.star(v2)) keys.push_back(key(mesh_.tet(t), v2));
-  std::sort(keys.begin(), keys.end());
-  for (uint32_t t : mesh_.star(v1))
-    if (std::binary_search(keys.begin(), keys.end(), key(mesh_.tet(t), v1))) return true;
+      if (x != v2) o[k++] = x;
+    const uint32_t a = v1Numbers_.find(o[0]), b = v1Numbers_.find(o[1]), c = v1Numbers_.find(o[2]);
+    if (a == kNone || b == kNone || c == kNone || !v1Edges_.has(a, b) || !v1Edges_.has(a, c) ||
+        !v1Edges_.has(b, c))
+      continue;
+    for (uint32_t u : mesh_.star(v1)) {
+      const Tet& other = mesh_.tet(u);
+      if (hasTetVertex(other, o[0]) && hasTetVertex(other, o[1]) && hasTetVertex(other, o[2]))
+        return true;
+    }
+  }
   return false;
 }
 
+// Requirements 2 and 3: every vertex and every edge of both links is in the edge's link (the
+// links closed by omega at the boundary), read against v1's link (describeV1Link()).
 bool CollapseCheck::linkCondition(uint32_t v1, uint32_t v2, bool triangles) {
-  linkOf(v1, lv1_, le1_);
-  linkOf(v2, lv2_, le2_);
-  // The link of the edge: the vertices and edges it may share with both vertex links.
-  std::vector<uint32_t>& ev = lev_;
-  std::vector<uint64_t>& ee = lee_;
-  ev.clear();
-  ee.clear();
-  for (uint32_t t : mesh_.star(v1)) {
-    if (!hasTetVertex(mesh_.tet(t), v2)) continue;
-    uint32_t a = kNone, b = kNone;
-    for (uint32_t x : mesh_.tet(t))
-      if (x != v1 && x != v2) (a == kNone ? a : b) = x;
-    ee.push_back(packPair(a, b));
-    ev.push_back(a);
-    ev.push_back(b);
+  if (!describeV1Link(v1, v2)) return false;  // not an edge
+  const LocalNumbers& nb = v1Numbers_;
+  // Vertices: v2's neighbours that are v1's too (neither vertex is in its own link).
+  for (uint32_t x : mesh_.neighbours(v2)) {
+    const uint32_t i = nb.find(x);
+    if (i != kNone && !(v1Flags_[i] & kEdgeLinkVertex)) return false;
   }
-  if (ee.empty()) return false;  // not an edge
-  for (const Tri& f : mesh_.boundaryFaces(v1)) {
-    if (f[0] != v2 && f[1] != v2 && f[2] != v2) continue;
-    for (uint32_t x : f)
-      if (x != v1 && x != v2) {
-        ee.push_back(packPair(x, kOmega));
-        ev.push_back(x);
-      }
-    ev.push_back(kOmega);
+  const std::vector<Tri>& bf2 = mesh_.boundaryFaces(v2);
+  if (!mesh_.boundaryFaces(v1).empty() && !bf2.empty() && !edgeLinkOmega_) return false;
+  // Edges of v2's link: those of the faces opposite v2, and to omega. A tet with v1 adds none
+  // that v1's link has besides (a, b), which the edge's link has.
+  for (uint32_t t : mesh_.star(v2)) {
+    const Tet& tet = mesh_.tet(t);
+    if (hasTetVertex(tet, v1)) continue;
+    uint32_t o[3], k = 0;
+    for (uint32_t x : tet)
+      if (x != v2) o[k++] = nb.find(x);
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = o[e], b = o[(e + 1) % 3];
+      if (a != kNone && b != kNone && v1Edges_.has(a, b) && !edgeLinkEdges_.has(a, b)) return false;
+    }
   }
-  sortUnique(ev);
-  sortUnique(ee);
-  if (!intersectionWithin(lv1_, lv2_, ev)) return false;
-  if (!intersectionWithin(le1_, le2_, ee)) return false;
+  for (const Tri& f : bf2)
+    for (uint32_t x : f) {
+      const uint32_t i = x == v2 ? kNone : nb.find(x);
+      if (i != kNone && (v1Flags_[i] & kOmegaEdge) && !(v1Flags_[i] & kEdgeLinkOmega)) return false;
+    }
   return !(triangles && sharedLinkTriangle(v1, v2));
 }
 

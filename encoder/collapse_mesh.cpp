@@ -21,12 +21,34 @@ void eraseFrom(std::vector<uint32_t>& list, uint32_t x) {
   }
 }
 
+// The lowest vertex of face f of a tet (the face without t[f]).
+uint32_t lowestOfFace(const Tet& t, int f) {
+  uint32_t low = kNone;
+  for (int k = 0; k < 4; ++k)
+    if (k != f) low = std::min(low, t[k]);
+  return low;
+}
+
+// A face's vertices, ascending.
+Tri sortedFace(const Tet& t, int f) {
+  Tri k = tetFace(t, f);
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
 }  // namespace
 
 CollapseMesh::CollapseMesh(const QuantizedMesh& m) : tets_(m.tets) {
   const size_t nv = m.q.size();
   tetAlive_.assign(tets_.size(), 1);
   star_.assign(nv, {});
+  // Each star allocated once at its size, in vertex order: the simplifier's passes over the
+  // vertices then read their stars from one stretch of memory instead of wherever a growing
+  // vector last landed.
+  std::vector<uint32_t> degree(nv, 0);
+  for (const Tet& tet : tets_)
+    for (uint32_t v : tet) ++degree[v];
+  for (size_t v = 0; v < nv; ++v) star_[v].reserve(degree[v]);
   for (uint32_t t = 0; t < tets_.size(); ++t)
     for (uint32_t v : tets_[t]) star_[v].push_back(t);
   vAlive_.assign(nv, 0);
@@ -36,32 +58,36 @@ CollapseMesh::CollapseMesh(const QuantizedMesh& m) : tets_(m.tets) {
   boundary_.assign(nv, 0);
   bf_.assign(nv, {});
   stamp_.assign(nv, 0);
+  nb_.assign(nv, {});
+  nbKnown_.assign(nv, 0);
   findBoundary();
 }
 
-// The faces that only one tet has, found by sorting all faces once.
+// The faces that only one tet has, in the order of their sorted vertices: those whose lowest
+// vertex is v come from v's star, and are sorted there on their own (the order of one sort of
+// all the faces, without the sort or the list of all faces).
 void CollapseMesh::findBoundary() {
-  std::vector<std::pair<uint64_t, uint64_t>> faces;  // (first two, third << 32 | tet * 4 + face)
-  faces.reserve(tets_.size() * 4);
-  for (uint32_t t = 0; t < tets_.size(); ++t)
-    for (int f = 0; f < 4; ++f) {
-      Tri k = tetFace(tets_[t], f);
-      std::sort(k.begin(), k.end());
-      faces.push_back(
-          {(uint64_t(k[0]) << 32) | k[1], (uint64_t(k[2]) << 32) | (t * 4 + uint32_t(f))});
+  std::vector<std::pair<uint64_t, uint32_t>>
+      faces;  // (second << 32 | third vertex, tet * 4 + face)
+  const uint32_t n = uint32_t(star_.size());
+  for (uint32_t v = 0; v < n; ++v) {
+    if (v + 16 < n) prefetchStar(v + 16, 0);
+    if (v + 8 < n) prefetchStar(v + 8, 1);
+    faces.clear();
+    for (uint32_t t : star_[v])
+      for (int f = 0; f < 4; ++f) {
+        if (lowestOfFace(tets_[t], f) != v) continue;
+        const Tri k = sortedFace(tets_[t], f);
+        faces.push_back({(uint64_t(k[1]) << 32) | k[2], t * 4 + uint32_t(f)});
+      }
+    std::sort(faces.begin(), faces.end());
+    for (size_t i = 0; i < faces.size();) {
+      size_t j = i + 1;
+      while (j < faces.size() && faces[j].first == faces[i].first) ++j;
+      if (j - i == 1)
+        inputBoundary_.push_back(tetFace(tets_[faces[i].second / 4], int(faces[i].second % 4)));
+      i = j;
     }
-  std::sort(faces.begin(), faces.end());
-  auto same = [&](size_t i, size_t j) {
-    return faces[i].first == faces[j].first && (faces[i].second >> 32) == (faces[j].second >> 32);
-  };
-  for (size_t i = 0; i < faces.size();) {
-    size_t j = i + 1;
-    while (j < faces.size() && same(i, j)) ++j;
-    if (j - i == 1) {
-      const uint32_t ref = uint32_t(faces[i].second);
-      inputBoundary_.push_back(tetFace(tets_[ref / 4], int(ref % 4)));
-    }
-    i = j;
   }
   for (const Tri& f : inputBoundary_)
     for (uint32_t v : f) {
@@ -98,7 +124,10 @@ void CollapseMesh::computeBoundaryFaces(uint32_t v, std::vector<Tri>& out) const
   }
 }
 
-void CollapseMesh::neighbours(uint32_t v, std::vector<uint32_t>& out) const {
+const std::vector<uint32_t>& CollapseMesh::neighbours(uint32_t v) const {
+  std::vector<uint32_t>& out = nb_[v];
+  if (nbKnown_[v]) return out;
+  nbKnown_[v] = 1;
   out.clear();
   if (++stampNow_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
@@ -114,12 +143,27 @@ void CollapseMesh::neighbours(uint32_t v, std::vector<uint32_t>& out) const {
         out.push_back(x);
       }
   }
+  return out;
+}
+
+void CollapseMesh::prefetchStar(uint32_t v, int stage) const {
+  const std::vector<uint32_t>& star = star_[v];
+  if (stage == 0) {
+    for (size_t i = 0; i < star.size(); i += 16) __builtin_prefetch(star.data() + i);
+    if (nbKnown_[v]) __builtin_prefetch(nb_[v].data());
+  } else {
+    for (uint32_t t : star) __builtin_prefetch(&tets_[t]);
+  }
 }
 
 Collapse CollapseMesh::collapse(uint32_t v2, uint32_t v1) {
+  ++collapses_;
   Collapse c;
   c.keep = v1;
   c.removed = v2;
+  // Every vertex whose star changes is in a tet of v2's star.
+  for (uint32_t t : star_[v2])
+    for (uint32_t x : tets_[t]) nbKnown_[x] = 0;
   for (uint32_t t : star_[v2]) {
     Tet& tet = tets_[t];
     if (hasTetVertex(tet, v1)) {

@@ -27,6 +27,8 @@ class CollapseMesh {
   uint32_t vertexSlots() const { return uint32_t(star_.size()); }
   uint32_t aliveVertices() const { return aliveVertices_; }
   uint64_t aliveTets() const { return aliveTets_; }
+  // How many collapses were made: what was read off the mesh stays true while this stays.
+  uint64_t collapses() const { return collapses_; }
   bool alive(uint32_t v) const { return vAlive_[v]; }
   bool onBoundary(uint32_t v) const { return boundary_[v]; }
   const Tet& tet(uint32_t t) const { return tets_[t]; }
@@ -36,8 +38,15 @@ class CollapseMesh {
   // Every boundary face of the input, in the order initial quadrics are built from.
   const std::vector<Tri>& inputBoundary() const { return inputBoundary_; }
 
-  // The vertices sharing a tet with v (v itself excluded), in no particular order.
-  void neighbours(uint32_t v, std::vector<uint32_t>& out) const;
+  // The vertices sharing a tet with v (v itself excluded), in no particular order. Kept from one
+  // call to the next until a collapse changes v's star.
+  const std::vector<uint32_t>& neighbours(uint32_t v) const;
+  bool neighboursKnown(uint32_t v) const { return nbKnown_[v]; }
+  // Asks the memory early for v's star, for a loop over many vertices that reads theirs: call it
+  // with stage 0 (the star and the neighbour list) some iterations ahead, then with stage 1 (the
+  // star's tets, read from the star) a few iterations ahead. A star scattered over the mesh is
+  // read several times faster so.
+  void prefetchStar(uint32_t v, int stage) const;
 
   // Collapses `removed` into `keep` (which keeps its position) and returns what the inverse
   // split needs. The caller has checked the collapse.
@@ -58,8 +67,13 @@ class CollapseMesh {
   std::vector<Tri> inputBoundary_;
   uint32_t aliveVertices_ = 0;
   uint64_t aliveTets_ = 0;
-  // A stamp per vertex for neighbours() instead of a sort: it runs for every vertex in every
-  // batch.
+  uint64_t collapses_ = 0;
+  // The neighbours of each vertex, computed on demand: the simplifier asks for them several
+  // times per vertex and batch (its costs, its checks, requirement 1), while a collapse only
+  // changes those of the vertices in the removed vertex's star. A stamp per vertex dedups them
+  // instead of a sort.
+  mutable std::vector<std::vector<uint32_t>> nb_;
+  mutable std::vector<uint8_t> nbKnown_;
   mutable std::vector<uint32_t> stamp_;
   mutable uint32_t stampNow_ = 0;
   mutable std::vector<std::pair<uint64_t, uint32_t>> faceScratch_;

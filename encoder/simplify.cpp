@@ -159,6 +159,13 @@ class Simplifier {
     return opt_.paper ? (*paperCost_)(v2, v1) : (*visibleCost_)(v2, v1);
   }
 
+  // The costs of v2's collapses read each neighbour's position, scattered over memory: asked
+  // for all at once, they arrive together.
+  void prefetchCosts(const std::vector<uint32_t>& neighbours) const {
+    for (uint32_t v1 : neighbours)
+      opt_.paper ? paperCost_->prefetch(v1) : visibleCost_->prefetch(v1);
+  }
+
   // The boundary rules that need no link: which neighbours v1 may v2 collapse onto at all.
   bool allowedDirection(uint32_t v2, uint32_t v1) const {
     if (!interfaces_.allows(v2, v1)) return false;  // along its region interface only
@@ -181,15 +188,24 @@ class Simplifier {
 
   // Each vertex by its cheapest allowed collapse. The cost only changes where a collapse changed
   // a star, so it is recomputed for those vertices alone (the order is a heuristic; every
-  // collapse is checked afresh when it is tried).
-  std::vector<std::pair<double, uint32_t>> visitOrder() {
-    std::vector<std::pair<double, uint32_t>> order;
-    for (uint32_t v2 = 0; v2 < mesh_.vertexSlots(); ++v2) {
+  // collapse is checked afresh when it is tried). It is kept in order_, so that each batch
+  // reuses the last one's memory.
+  const std::vector<std::pair<double, uint32_t>>& visitOrder() {
+    std::vector<std::pair<double, uint32_t>>& order = order_;
+    order.clear();
+    const uint32_t n = mesh_.vertexSlots();
+    for (uint32_t v2 = 0; v2 < n; ++v2) {
+      // Where the neighbours need working out again, their stars are read.
+      if (v2 + 16 < n && dirty_[v2 + 16]) mesh_.prefetchStar(v2 + 16, 0);
+      if (v2 + 8 < n && dirty_[v2 + 8] && !mesh_.neighboursKnown(v2 + 8))
+        mesh_.prefetchStar(v2 + 8, 1);
+      if (v2 + 4 < n && dirty_[v2 + 4] && mesh_.neighboursKnown(v2 + 4))
+        prefetchCosts(mesh_.neighbours(v2 + 4));
       if (!mesh_.alive(v2) || (opt_.paper && features_->isCorner(v2))) continue;
       if (dirty_[v2]) {
-        mesh_.neighbours(v2, nb_);
         double best = INFINITY;
-        for (uint32_t v1 : nb_)
+        prefetchCosts(mesh_.neighbours(v2));
+        for (uint32_t v1 : mesh_.neighbours(v2))
           if (allowedDirection(v2, v1)) best = std::min(best, cost(v2, v1));
         best_[v2] = best;
         dirty_[v2] = 0;
@@ -200,11 +216,24 @@ class Simplifier {
     return order;
   }
 
+  // The batch loops try the vertices in a known order: their stars are asked for ahead (those
+  // blocked by then are skipped, and may be fetched for nothing).
+  void prefetchAhead(const std::vector<std::pair<double, uint32_t>>& order, size_t i,
+                     const std::vector<uint8_t>& blocked) const {
+    if (i + 8 < order.size() && !blocked[order[i + 8].second])
+      mesh_.prefetchStar(order[i + 8].second, 0);
+    if (i + 4 < order.size() && !blocked[order[i + 4].second]) {
+      const uint32_t v = order[i + 4].second;
+      mesh_.prefetchStar(v, 1);
+      if (mesh_.neighboursKnown(v)) prefetchCosts(mesh_.neighbours(v));
+    }
+  }
+
   // v2's cheapest valid collapse onto a neighbour that is not blocked; kNone if none.
   uint32_t cheapestValid(uint32_t v2, const std::vector<uint8_t>& blocked, double* costOut) {
-    mesh_.neighbours(v2, nb_);
     tries_.clear();
-    for (uint32_t v1 : nb_)
+    prefetchCosts(mesh_.neighbours(v2));
+    for (uint32_t v1 : mesh_.neighbours(v2))
       if (!blocked[v1] && allowedDirection(v2, v1)) tries_.push_back({cost(v2, v1), v1});
     std::sort(tries_.begin(), tries_.end());
     for (const auto& [c, v1] : tries_)
@@ -215,19 +244,15 @@ class Simplifier {
     return kNone;
   }
 
-  // Requirement 1: no later edge of this batch may touch a tet of these two stars (nb_ holds
-  // v2's neighbours).
-  void block(uint32_t v1, std::vector<uint8_t>& blocked) {
-    mesh_.neighbours(v1, n1_);
-    for (uint32_t x : nb_) blocked[x] = 1;
-    for (uint32_t x : n1_) blocked[x] = 1;
+  // Requirement 1: no later edge of this batch may touch a tet of these two stars.
+  void block(uint32_t v2, uint32_t v1, std::vector<uint8_t>& blocked) {
+    for (uint32_t x : mesh_.neighbours(v2)) blocked[x] = 1;
+    for (uint32_t x : mesh_.neighbours(v1)) blocked[x] = 1;
   }
 
   Collapse perform(uint32_t v2, uint32_t v1) {
-    mesh_.neighbours(v2, nb_);
-    mesh_.neighbours(v1, n1_);
-    for (uint32_t x : nb_) check_.forget(x), dirty_[x] = 1;
-    for (uint32_t x : n1_) dirty_[x] = 1;
+    for (uint32_t x : mesh_.neighbours(v2)) check_.forget(x), dirty_[x] = 1;
+    for (uint32_t x : mesh_.neighbours(v1)) dirty_[x] = 1;
     check_.forget(v1);
     interfaces_.collapsing(v2, v1);
     Collapse c = mesh_.collapse(v2, v1);
@@ -243,13 +268,16 @@ class Simplifier {
   std::vector<Collapse> paperBatch(uint32_t target) {
     std::vector<uint8_t> blocked(mesh_.vertexSlots(), 0);
     std::vector<Collapse> batch;
-    for (const auto& [c0, v2] : visitOrder()) {
+    const std::vector<std::pair<double, uint32_t>>& order = visitOrder();
+    for (size_t i = 0; i < order.size(); ++i) {
       if (mesh_.aliveVertices() <= target) break;
+      prefetchAhead(order, i, blocked);
+      const uint32_t v2 = order[i].second;
       if (blocked[v2]) continue;
       double c;
       const uint32_t v1 = cheapestValid(v2, blocked, &c);
       if (v1 == kNone) continue;
-      block(v1, blocked);
+      block(v2, v1, blocked);
       batch.push_back(perform(v2, v1));
     }
     return batch;
@@ -261,12 +289,15 @@ class Simplifier {
   std::vector<Collapse> visibleBatch(uint32_t target) {
     std::vector<uint8_t> blocked(mesh_.vertexSlots(), 0);
     std::vector<Choice> chosen;
-    for (const auto& [c0, v2] : visitOrder()) {
+    const std::vector<std::pair<double, uint32_t>>& order = visitOrder();
+    for (size_t i = 0; i < order.size(); ++i) {
+      prefetchAhead(order, i, blocked);
+      const uint32_t v2 = order[i].second;
       if (blocked[v2]) continue;
       double c;
       const uint32_t v1 = cheapestValid(v2, blocked, &c);
       if (v1 == kNone) continue;
-      block(v1, blocked);
+      block(v2, v1, blocked);
       chosen.push_back({visibleCost_->visibleError(v2, v1), c, v2, v1});
     }
     std::sort(chosen.begin(), chosen.end());
@@ -305,8 +336,7 @@ class Simplifier {
   uint32_t inputVertices_ = 2;  // at least 2, so that log(inputVertices_) > 0
   double cap_ = 0;              // default mode: the most visible error a collapse brought in
   // Scratch space, reused to keep allocation out of the inner loops.
-  std::vector<uint32_t> nb_, n1_;
-  std::vector<std::pair<double, uint32_t>> tries_;
+  std::vector<std::pair<double, uint32_t>> tries_, order_;
 };
 
 }  // namespace
