@@ -51,6 +51,8 @@ const char* lodFailureMessage(LodFailure f) {
       return "a new vertex's position or field value lies outside its range";
     case LodFailure::CutShort:
       return "a section of the chunk is cut short";
+    case LodFailure::NotPositive:
+      return "the split leaves a tet flat or inverted";
     case LodFailure::CountMismatch:
       return "split or tet count differs from the chunk's counts";
     case LodFailure::None:
@@ -239,6 +241,7 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
   t.geometryFirst = header_.flags & format::kFlagGeometryFirst;
   t.step = levels_;
   t.undo = &undo_;
+  t.checkOrientation = true;  // each split's tets, at once (no checkSplits() pass at the end)
   undo_.clear();
   StreamSource src;
   const LodOutcome o = codeLod(conn, geom, fld, lodModels_, t, stats_.lodCosts, link_, walk_,
@@ -250,7 +253,7 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
     return fail(e, std::string(lodFailureMessage(o.failure)) + " (vertex " +
                        std::to_string(o.vertex) + ")");
   }
-  if (!checkSplits(t0) || (cells && !decodeCells(pl.cells, pl.cellBytes, uint32_t(t0), false))) {
+  if (cells && !decodeCells(pl.cells, pl.cellBytes, uint32_t(t0), false)) {
     rollback(v0, t0);
     return false;
   }

@@ -21,6 +21,7 @@
 #include "decoder/model_marks.h"
 #include "decoder/model_values.h"
 #include "decoder/model_walk.h"
+#include "decoder/orient.h"
 #include "decoder/refine.h"
 
 namespace tetspray {
@@ -51,6 +52,9 @@ struct LodTarget {
   bool geometryFirst = false;
   uint32_t step = 1;  // 1 for the first LOD chunk
   std::vector<std::pair<uint32_t, Tet>>* undo = nullptr;
+  // Decoding: test every tet a split makes or relabels for positive orientation (the encoder's
+  // own splits need no test).
+  bool checkOrientation = false;
 };
 
 enum class LodFailure {
@@ -62,7 +66,8 @@ enum class LodFailure {
   NoSeparation,
   BadValue,
   CutShort,
-  CountMismatch
+  CountMismatch,
+  NotPositive
 };
 
 struct LodOutcome {
@@ -95,6 +100,27 @@ struct Scratch {
 // edge's direction is unknown). The context of coordinate k is the class of the mean distance
 // along k of v's link vertices from v. (Conditioning the later coordinates on the length left
 // of a typical edge, sqrt(L^2 - dx^2 - ...), measured 1 - 3 % worse on the shared meshes.)
+// Whether the tets one split made (from firstNew on) and relabelled (undo entries from undoFirst
+// on) are positively oriented, now that the new vertex has its position. Every level is valid
+// when every split passes (decoder/level_check.h): no later split of the step touches these tets
+// (requirement 1 of the batch), and positions never change. Testing each split at once, while
+// its tets are still in cache, costs a fraction of a pass over the chunk's tets at its end.
+// `newProved`: in geometry-first streams the walk only ever offers a step whose new tet is
+// positive (decoder/model_walk.h), so the new tets need no second test.
+inline bool splitIsPositive(const RefineMesh& mesh, const std::vector<GridPoint>& q,
+                            size_t firstNew, bool newProved,
+                            const std::vector<std::pair<uint32_t, Tet>>& undo, size_t undoFirst) {
+  auto positive = [&](const Tet& t) {
+    return orient3dExact(q[t[0]], q[t[1]], q[t[2]], q[t[3]]) > 0;
+  };
+  if (!newProved)
+    for (size_t i = firstNew; i < mesh.tets.size(); ++i)
+      if (!positive(mesh.tets[i])) return false;
+  for (size_t i = undoFirst; i < undo.size(); ++i)
+    if (!positive(mesh.tets[undo[i].first])) return false;
+  return true;
+}
+
 template <class C>
 bool codeSplitPosition(C& c, ValueModel& m, const std::vector<GridPoint>& q, uint32_t v,
                        const std::vector<uint32_t>& linkVerts, const GridPoint& truth,
@@ -196,10 +222,13 @@ LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, Lo
       return fail(LodFailure::BadWalk, v);
     const size_t edges = walk.open ? walk.verts.size() - 1 : walk.verts.size();
     if (mesh.tets.size() + edges > tetsAfter) return fail(LodFailure::TooManyTets, v);
+    const size_t firstNew = mesh.tets.size(), undoFirst = t.undo ? t.undo->size() : 0;
     if (!applySplit(mesh, v, link, walk, t.undo)) return fail(LodFailure::NoSeparation, v);
     src.split(v, created);
     ++out.splits;
-    neighbours(mesh, created, s.nbrs, s.stamp, s.epoch);
+    // The new vertex's neighbours predict its position (walk first) and its field values.
+    if (!t.geometryFirst || !t.fieldComponents.empty())
+      neighbours(mesh, created, s.nbrs, s.stamp, s.epoch);
     if (t.geometryFirst) {
       q.push_back(g.created);
     } else {
@@ -213,13 +242,17 @@ LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, Lo
     if (!codeFields(fld, models, t, costs, s.nbrs.data(), s.nbrs.size(), created, src))
       return fail(LodFailure::BadValue, v);
     if (!geom.ok() || !fld.ok()) return fail(LodFailure::CutShort, v);
+    if (t.checkOrientation && t.undo &&
+        !splitIsPositive(mesh, q, firstNew, t.geometryFirst, *t.undo, undoFirst))
+      return fail(LodFailure::NotPositive, v);
     // Requirement 1 of the batch: nothing that touches this split's stars is split in this step.
+    // The neighbours of v and of the new vertex are, together, v's link before the split and
+    // the two vertices themselves (each link triangle went to one side, each walk edge to both).
     h.resize(mesh.vertexCount());
     h.createdIn[created] = t.step;
     h.splitIn[v] = t.step;
-    for (uint32_t x : s.nbrs) h.blockedIn[x] = t.step;
-    neighbours(mesh, v, s.nbrs, s.stamp, s.epoch);
-    for (uint32_t x : s.nbrs) h.blockedIn[x] = t.step;
+    h.blockedIn[v] = h.blockedIn[created] = t.step;
+    for (uint32_t x : link.verts) h.blockedIn[x] = t.step;
   }
   if (!conn.ok()) return fail(LodFailure::CutShort, v0);
   if (out.splits != splits || mesh.tets.size() != tetsAfter)

@@ -164,20 +164,6 @@ std::vector<FaceRef> sortedFaces(const std::vector<Tet>& tets, size_t nv) {
   return faces;
 }
 
-Tri tetFace(const Tet& t, int f) {
-  // Outward orientation for a positively oriented tet (see signedVolume6).
-  switch (f) {
-    case 0:
-      return {t[1], t[2], t[3]};
-    case 1:
-      return {t[0], t[3], t[2]};
-    case 2:
-      return {t[0], t[1], t[3]};
-    default:
-      return {t[0], t[2], t[1]};
-  }
-}
-
 ValidationReport validate(const TetMesh& mesh, size_t maxFindings) {
   ValidationReport r;
   auto add = [&](Problem p, uint64_t where, std::string msg) {

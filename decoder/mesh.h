@@ -117,8 +117,21 @@ size_t dropUnreferencedVertices(TetMesh& mesh, std::vector<uint32_t>* oldToNew =
 
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
-// Face f of tet t is the triangle opposite corner f, ordered so that its normal points out of t.
-Tri tetFace(const Tet& t, int f);
+// Face f of tet t is the triangle opposite corner f, ordered so that its normal points out of t
+// (for a positively oriented tet, see signedVolume6). Inline: every link of the decoder's inner
+// loop is made of these faces.
+inline Tri tetFace(const Tet& t, int f) {
+  switch (f) {
+    case 0:
+      return {t[1], t[2], t[3]};
+    case 1:
+      return {t[0], t[3], t[2]};
+    case 2:
+      return {t[0], t[1], t[3]};
+    default:
+      return {t[0], t[2], t[1]};
+  }
+}
 
 // Boundary triangles (faces of exactly one tet), oriented outward, in tet order (and in face order
 // within a tet).

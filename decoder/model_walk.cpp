@@ -16,6 +16,12 @@ unsigned bitsOf(uint64_t x) {
   return k;
 }
 
+// x / 2^shift, rounded toward zero as integer division is (the format's definition), by a shift
+// of |x| (a division by a variable is the slowest instruction of the ranking; |x| < 2^62 here).
+int64_t divPow2(int64_t x, unsigned shift) {
+  return x < 0 ? -int64_t(uint64_t(-x) >> shift) : int64_t(uint64_t(x) >> shift);
+}
+
 // Geometry first: scores `list` so that the likeliest vertices of the ring of the edge (v, new)
 // come first (ties by local number). After the collapse the split undoes, v's link holds the
 // removed vertex's neighbours (the cap beyond it), v's own (beyond v) and, between them, the ring:
@@ -28,36 +34,59 @@ unsigned bitsOf(uint64_t x) {
 // are shifted down to 14 bits (the same shift for all candidates of the call, so that their
 // scores compare), square roots are integer square roots, and the two terms are 16-bit fixed
 // point.
-void rankByRing(const Link& link, const WalkGeometry& g, std::vector<uint32_t>& list,
-                std::vector<uint64_t>& scratch) {
-  if (scratch.size() < link.size()) scratch.resize(link.size());
-  if (list.size() <= 1) {  // nothing to rank (often so once the orientation tests have run)
-    for (uint32_t x : list) scratch[x] = 0;
-    return;
+// The largest |component| of the doubled offset 2 y - v - new of link vertex y from the edge's
+// middle, for every link vertex (link.ringReach), and that of the doubled edge vector 2 (new - v)
+// as the result: what the shift of any candidate list is made of.
+uint32_t measureRingReach(const Link& link, const WalkGeometry& g) {
+  const std::vector<GridPoint>& q = *g.q;
+  const GridPoint& pv = q[g.v];
+  auto reach = [&](int64_t x, int64_t r) { return std::max(r, x < 0 ? -x : x); };
+  int64_t edge = 0;
+  for (int k = 0; k < 3; ++k) edge = reach(2 * (int64_t(g.created[k]) - int64_t(pv[k])), edge);
+  link.ringReach.resize(link.size());
+  for (uint32_t x = 0; x < link.size(); ++x) {
+    const GridPoint& p = q[link.verts[x]];
+    int64_t r = 0;
+    for (int k = 0; k < 3; ++k)
+      r = reach(2 * int64_t(p[k]) - int64_t(pv[k]) - int64_t(g.created[k]), r);
+    link.ringReach[x] = uint32_t(r);  // < 2^26 on a grid of up to 24 bits
   }
+  return uint32_t(edge);
+}
+
+constexpr unsigned kRingBits = 14;  // the ranking's vectors are shifted down to this many bits
+
+void rankByRing(const Link& link, const WalkGeometry& g, const std::vector<uint32_t>& list) {
+  std::vector<uint64_t>& scratch = link.scores;
+  if (scratch.size() < link.size()) scratch.resize(link.size());
+  // With one candidate (often so once the orientation tests have run) there is nothing to rank:
+  // its score is never compared, so it is left as it is.
+  if (list.size() <= 1) return;
   const std::vector<GridPoint>& q = *g.q;
   const GridPoint& pv = q[g.v];
   // Twice the offsets from the edge's middle, so that they stay integers.
   auto offset = [&](const GridPoint& p, int k) {
     return 2 * int64_t(p[k]) - int64_t(pv[k]) - int64_t(g.created[k]);
   };
-  int64_t d[3], maxAbs = 0;
-  for (int k = 0; k < 3; ++k) {
-    d[k] = 2 * (int64_t(g.created[k]) - int64_t(pv[k]));
-    maxAbs = std::max(maxAbs, d[k] < 0 ? -d[k] : d[k]);
+  // The shift of this list (none at all when the whole link fits, as rankStart found out).
+  unsigned shift = 0;
+  if (!link.ringUnshifted) {
+    uint32_t reach = link.edgeReach;
+    for (uint32_t x : list) reach = std::max(reach, link.ringReach[x]);
+    const unsigned bits = bitsOf(reach);
+    shift = bits > kRingBits ? bits - kRingBits : 0;
   }
-  for (uint32_t x : list)
-    for (int k = 0; k < 3; ++k) {
-      const int64_t o = offset(q[link.verts[x]], k);
-      maxAbs = std::max(maxAbs, o < 0 ? -o : o);
-    }
-  const unsigned bits = bitsOf(uint64_t(maxAbs));
-  const int64_t scale = int64_t(1) << (bits > 14 ? bits - 14 : 0);
-  for (int k = 0; k < 3; ++k) d[k] /= scale;
+  int64_t d[3];
+  for (int k = 0; k < 3; ++k) d[k] = divPow2(2 * (int64_t(g.created[k]) - int64_t(pv[k])), shift);
   const int64_t dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  // A vertex's score depends only on the walk's edge (v, new) and the shift, so the scores of
+  // the start list are reused by the steps (which nearly always have the same shift).
+  std::vector<uint8_t>& known = link.ringShift;
   for (uint32_t x : list) {
+    if (known[x] == shift + 1) continue;
+    known[x] = uint8_t(shift + 1);
     int64_t y[3];
-    for (int k = 0; k < 3; ++k) y[k] = offset(q[link.verts[x]], k) / scale;
+    for (int k = 0; k < 3; ++k) y[k] = divPow2(offset(q[link.verts[x]], k), shift);
     const int64_t dot = y[0] * d[0] + y[1] * d[1] + y[2] * d[2];  // h L
     const int64_t yy = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
     const int64_t rl2 = yy * dd - dot * dot;  // (r L)^2, < 2^60 with 15-bit components
@@ -123,15 +152,22 @@ void rankStart(const Link& link, bool open, const WalkGeometry* g, std::vector<u
   WalkCoding coding;
   coding.openStartOnBorder = true;
   startChoices(link, open, coding, out);
-  if (g) link.relabelMemo.assign(link.tris.size(), 0);  // a new walk: nothing asked yet
+  if (g) {  // a new walk: nothing asked or scored yet
+    link.relabelMemo.assign(link.tris.size(), 0);
+    link.ringShift.assign(link.size(), 0);
+    link.edgeReach = measureRingReach(link, *g);
+    uint32_t reach = link.edgeReach;
+    for (uint32_t r : link.ringReach) reach = std::max(reach, r);
+    link.ringUnshifted = bitsOf(reach) <= kRingBits;
+  }
   if (g)
-    rankByRing(link, *g, out, link.scores);
+    rankByRing(link, *g, out);
   else
     scoreInOrder(out, link.scores, link.size());
 }
 
 void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
-               std::vector<uint32_t>& out, std::vector<uint64_t>& scratch) {
+               std::vector<uint32_t>& out) {
   WalkCoding coding;
   coding.pruneVisited = true;
   walkChoices(link, walk, coding, out);
@@ -159,8 +195,9 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
       }
       return memo[t] == 1;
     };
+    const OrientWithFixedACD<GridPoint> newTet(g->created, px, pv);  // (new, y, x, v)
     auto impossible = [&](uint32_t y) {
-      if (orient3dExact(g->created, q[link.verts[y]], px, pv) <= 0) return true;
+      if (newTet(q[link.verts[y]]) <= 0) return true;
       const uint32_t t = link.triangleWith(x, y);
       return t != kNone && !relabels(t);
     };
@@ -189,11 +226,11 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
           out.end());
       for (uint32_t z : beyond) excluded[z] = kNone;
     }
-    rankByRing(link, *g, out, scratch);
+    rankByRing(link, *g, out);
     return;
   }
   if (walk.verts.size() >= 2) rankByTurn(link, walk.verts[walk.verts.size() - 2], x, out);
-  scoreInOrder(out, scratch, link.size());
+  scoreInOrder(out, link.scores, link.size());
 }
 
 }  // namespace tetspray

@@ -60,7 +60,7 @@ struct WalkSinks {
 // only the rank of the candidate it writes, and a sort at every step would cost more than both.
 void rankStart(const Link& link, bool open, const WalkGeometry* g, std::vector<uint32_t>& out);
 void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
-               std::vector<uint32_t>& out, std::vector<uint64_t>& scratch);
+               std::vector<uint32_t>& out);
 
 namespace walk_detail {
 struct ByScore {
@@ -125,7 +125,7 @@ bool codeWalk(C& c, WalkModel& m, const Link& link, const WalkGeometry* g, Walk&
   if (!c.ok() || s >= list.size()) return false;
   walk.push(ofRank(list, scratch, s));
   for (size_t i = 1;; ++i) {
-    rankSteps(link, walk, g, list, scratch);
+    rankSteps(link, walk, g, list);
     const size_t len = walk.verts.size();
     if (list.empty()) return false;
     const bool closing = !walk.open && len >= 3;
@@ -146,7 +146,7 @@ bool codeWalk(C& c, WalkModel& m, const Link& link, const WalkGeometry* g, Walk&
     if (walk.verts.size() > link.size()) return false;
     if (!walk.open || !link.onBorder[next]) continue;
     // An open walk may stop at a border vertex; no bit when it could not go on.
-    rankSteps(link, walk, g, list, scratch);
+    rankSteps(link, walk, g, list);
     uint32_t stop = 1;
     if (!list.empty()) {
       c.cost.sink = sinks.stop;

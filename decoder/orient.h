@@ -66,4 +66,44 @@ int orient3dExact(const P& a, const P& b, const P& c, const P& d) {
   return rest > 0 ? 1 : 0;
 }
 
+// orient3dExact(a, b, c, d) for many b with a, c and d fixed (a walk step's candidates): the
+// fast path's minor (c - a) x (d - a) is computed once. Same result as orient3dExact for every b.
+template <class P>
+class OrientWithFixedACD {
+ public:
+  OrientWithFixedACD(const P& a, const P& c, const P& d) : a_(a), c_(c), d_(d) {
+    int64_t v[3], w[3];
+    uint64_t spread = 0;
+    for (int k = 0; k < 3; ++k) {
+      v[k] = int64_t(c[k]) - int64_t(a[k]);
+      w[k] = int64_t(d[k]) - int64_t(a[k]);
+      spread |= uint64_t(v[k] + (int64_t(1) << 19)) | uint64_t(w[k] + (int64_t(1) << 19));
+    }
+    fast_ = spread < (uint64_t(1) << 20);
+    minor_[0] = v[1] * w[2] - v[2] * w[1];
+    minor_[1] = v[2] * w[0] - v[0] * w[2];
+    minor_[2] = v[0] * w[1] - v[1] * w[0];
+  }
+  int operator()(const P& b) const {
+    if (fast_) {
+      int64_t u[3];
+      uint64_t spread = 0;
+      for (int k = 0; k < 3; ++k) {
+        u[k] = int64_t(b[k]) - int64_t(a_[k]);
+        spread |= uint64_t(u[k] + (int64_t(1) << 19));
+      }
+      if (spread < (uint64_t(1) << 20)) {
+        const int64_t det = u[0] * minor_[0] + u[1] * minor_[1] + u[2] * minor_[2];
+        return det > 0 ? 1 : det < 0 ? -1 : 0;
+      }
+    }
+    return orient3dExact(a_, b, c_, d_);
+  }
+
+ private:
+  const P &a_, &c_, &d_;
+  int64_t minor_[3];
+  bool fast_;
+};
+
 }  // namespace tetspray

@@ -36,7 +36,9 @@ uint32_t lowestBit(uint64_t m) {
 bool buildSmallLink(Link& link) {
   const uint32_t d = link.size();
   link.matrix.assign(size_t(d) * d, 0);
-  uint64_t out[Link::kMatrixMax] = {}, in[Link::kMatrixMax] = {};  // directed edges as bit rows
+  uint64_t out[Link::kMatrixMax], in[Link::kMatrixMax];  // directed edges as bit rows
+  std::fill_n(out, d, 0);
+  std::fill_n(in, d, 0);
   for (uint32_t i = 0; i < link.tris.size(); ++i) {
     const auto& t = link.tris[i];
     for (int e = 0; e < 3; ++e) {
@@ -87,33 +89,30 @@ bool buildLink(const RefineMesh& mesh, uint32_t v, Link& link) {
     link.tris.push_back({f[0], f[1], f[2]});
     link.triTet.push_back(t);
   }
-  // Distinct vertices through a small open-addressing table (global -> slot), then sorted: the
-  // canonical local order.
-  size_t cap = 16;
-  while (cap < n * 6) cap <<= 1;
-  link.hashKey.assign(cap, kNone);
-  link.hashVal.resize(cap);
+  // Distinct vertices in order of appearance, then sorted: the canonical local order.
   const uint32_t nv = mesh.vertexCount();
-  auto slotOf = [&](uint32_t g) {
-    size_t h = (g * 2654435761u) & (cap - 1);
-    while (link.hashKey[h] != kNone && link.hashKey[h] != g) h = (h + 1) & (cap - 1);
-    return h;
-  };
-  for (auto& f : link.tris)
-    for (uint32_t& g : f) {
+  if (link.localOf.size() < nv) link.localOf.resize(nv, 0);
+  if (++link.epoch == 0) std::fill(link.localOf.begin(), link.localOf.end(), 0), link.epoch = 1;
+  const uint64_t current = uint64_t(link.epoch) << 32;
+#if defined(__GNUC__)
+  // The table is as large as the mesh: let the misses of a link's few dozen entries overlap.
+  for (const auto& f : link.tris)
+    for (uint32_t g : f)
+      if (g < nv) __builtin_prefetch(&link.localOf[g]);
+#endif
+  for (const auto& f : link.tris)
+    for (uint32_t g : f) {
       if (g >= nv) return false;
-      const size_t h = slotOf(g);
-      if (link.hashKey[h] == kNone) {
-        link.hashKey[h] = g;
+      if ((link.localOf[g] >> 32) != link.epoch) {
+        link.localOf[g] = current;
         link.verts.push_back(g);
       }
-      g = uint32_t(h);  // the slot for now; the local index below
     }
   std::sort(link.verts.begin(), link.verts.end());
   const uint32_t d = link.size();
-  for (uint32_t i = 0; i < d; ++i) link.hashVal[slotOf(link.verts[i])] = i;
+  for (uint32_t i = 0; i < d; ++i) link.localOf[link.verts[i]] = current | i;
   for (auto& tri : link.tris)
-    for (uint32_t& x : tri) x = link.hashVal[x];
+    for (uint32_t& x : tri) x = uint32_t(link.localOf[x]);
 
   if (d <= Link::kMatrixMax && link.tris.size() < 0xFFFF) return buildSmallLink(link);
 
@@ -328,10 +327,12 @@ bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk
   side.assign(link.tris.size(), 0);
   std::vector<uint32_t>& stack = link.stack;
   stack.clear();
+  size_t taken = 0;  // triangles on the new vertex's side
   for (size_t i = 0; i < edgesInWalk; ++i) {
     uint32_t t = link.triangleWith(walk.verts[i], walk.verts[(i + 1) % n]);
     if (t != kNone && !side[t]) {
       side[t] = 1;
+      ++taken;
       stack.push_back(t);
     }
   }
@@ -345,6 +346,7 @@ bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk
       uint32_t o = link.triangleWith(b, a);
       if (o != kNone && !side[o]) {
         side[o] = 1;
+        ++taken;
         stack.push_back(o);
       }
     }
@@ -365,20 +367,20 @@ bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk
   mesh.vertexTets.emplace_back();
   std::vector<uint32_t>& vStar = mesh.vertexTets[v];
   std::vector<uint32_t>& nStar = mesh.vertexTets[created];
+  nStar.reserve(taken + edgesInWalk);  // its size, at once
+  // v's star was link.triTet (buildLink keeps its order): the triangles' sides split it in two.
+  vStar.clear();
   for (size_t t = 0; t < link.tris.size(); ++t) {
-    if (!side[t]) continue;
+    if (!side[t]) {
+      vStar.push_back(link.triTet[t]);
+      continue;
+    }
     Tet& tet = mesh.tets[link.triTet[t]];
     if (undo) undo->push_back({link.triTet[t], tet});
     for (uint32_t& x : tet)
       if (x == v) x = created;
     nStar.push_back(link.triTet[t]);
   }
-  vStar.erase(std::remove_if(vStar.begin(), vStar.end(),
-                             [&](uint32_t t) {
-                               const Tet& tet = mesh.tets[t];
-                               return tet[0] != v && tet[1] != v && tet[2] != v && tet[3] != v;
-                             }),
-              vStar.end());
   const size_t firstNew = mesh.tets.size();
   for (size_t i = 0; i < edgesInWalk; ++i) {
     const uint32_t x = link.verts[walk.verts[i]], y = link.verts[walk.verts[(i + 1) % n]];

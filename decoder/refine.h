@@ -83,13 +83,21 @@ struct Link {
   }
 
   // Scratch space reused from split to split (splits are the decoder's inner loop).
-  std::vector<uint32_t> hashKey, hashVal;  // global vertex -> local index while building
-  std::vector<uint64_t> borderIn;          // border edges b -> a as (b << 32) | a
+  // Global vertex -> local index while building: (epoch << 32) | index, valid only for the
+  // current epoch, so the table is never cleared (one entry per vertex of the mesh; a hash table
+  // cleared at every split cost more than the rest of the link).
+  std::vector<uint64_t> localOf;
+  uint32_t epoch = 0;
+  std::vector<uint64_t> borderIn;  // border edges b -> a as (b << 32) | a
   std::vector<std::array<uint32_t, 3>> edgeScratch;
   mutable std::vector<uint32_t> walkPos, stack, choices;
   mutable std::vector<uint64_t> scores;      // candidate ranking (decoder/model_walk.cpp)
   mutable std::vector<uint32_t> turnPos;     // all kNone between uses (decoder/model_walk.cpp)
   mutable std::vector<uint8_t> relabelMemo;  // per triangle, during one geometry-first walk
+  mutable std::vector<uint8_t> ringShift;    // per vertex: 1 + the shift its ring score has, or 0
+  mutable std::vector<uint32_t> ringReach;   // per vertex: its largest ranking offset
+  mutable uint32_t edgeReach = 0;            // the edge's, in the same units
+  mutable bool ringUnshifted = false;        // the whole link is ranked without a shift
   mutable std::vector<uint8_t> side;
 };
 
@@ -145,12 +153,12 @@ struct WalkBits {
 bool readWalk(BitReader& in, const Link& link, const WalkCoding& coding, Walk& walk,
               WalkBits* bits = nullptr);
 
-// Splits v along the walk: the new vertex `created` (== mesh.vertexCount() on entry) takes the
-// triangles left of the walk, and one new tet (created, y, x, v) is made for each walk edge x -> y.
-// Every tet stays positively oriented when v's tets were. False (mesh untouched) if the walk does
-// not cut the link in two.
-// `undo`, if given, receives each tet the split relabels as it was before. With
-// mesh.trackBoundary set, mesh.boundaryFaces follows the split (an entry for each new tet).
+// Splits v along the walk (`link` is buildLink(mesh, v) of the mesh as it is): the new vertex
+// `created` (== mesh.vertexCount() on entry) takes the triangles left of the walk, and one new tet
+// (created, y, x, v) is made for each walk edge x -> y. Every tet stays positively oriented when
+// v's tets were. False (mesh untouched) if the walk does not cut the link in two. `undo`, if given,
+// receives each tet the split relabels as it was before. With mesh.trackBoundary set,
+// mesh.boundaryFaces follows the split (an entry for each new tet).
 bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk,
                 std::vector<std::pair<uint32_t, Tet>>* undo = nullptr);
 
