@@ -98,11 +98,12 @@ void rankByRing(const Link& link, const WalkGeometry& g, const std::vector<uint3
   }
 }
 
-// The vertex of triangle t that is neither a nor b.
+// The vertex of triangle t that is neither a nor b, where a -> b or b -> a is an edge of t (the
+// triangle was found by that edge): the three are distinct, so the others cancel out of the
+// exclusive or (no branch to mispredict in the fan loops).
 uint32_t third(const Link& link, uint32_t t, uint32_t a, uint32_t b) {
-  for (uint32_t x : link.tris[t])
-    if (x != a && x != b) return x;
-  return kNone;
+  const auto& tri = link.tris[t];
+  return tri[0] ^ tri[1] ^ tri[2] ^ a ^ b;
 }
 
 // Scores the list in its present order (walk first, where the order is the ranking).
