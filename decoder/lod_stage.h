@@ -78,22 +78,29 @@ struct LodOutcome {
 
 namespace lod_detail {
 
-// The distinct neighbours of v (every vertex of its tets but v), appended to out; `stamp` has one
-// entry per vertex and `epoch` makes clearing it unnecessary.
-inline void neighbours(const RefineMesh& mesh, uint32_t v, std::vector<uint32_t>& out,
-                       std::vector<uint32_t>& stamp, uint32_t& epoch) {
-  if (stamp.size() < mesh.vertexCount()) stamp.resize(mesh.vertexCount(), 0);
-  if (++epoch == 0) std::fill(stamp.begin(), stamp.end(), 0), epoch = 1;
-  stamp[v] = epoch;
+// The distinct neighbours of the vertex `created` that the split of v along `walk` just made,
+// read off v's link (whose `side` flags, as applySplit left them, mark the triangles the new
+// vertex took): v, the walk's vertices (each is on a walk edge, so in a new tet (created, y, x,
+// v)) and the corners of those triangles. The same set as the vertices of created's tets, in
+// another order; its uses (predictMean) are sums, which the order does not change. Reading the
+// link, already in cache, costs a fraction of a pass over the new vertex's tets.
+inline void newVertexNeighbours(const Link& link, const Walk& walk, uint32_t v,
+                                std::vector<uint32_t>& out, std::vector<uint8_t>& seen) {
+  seen.assign(link.size(), 0);
   out.clear();
-  for (uint32_t t : mesh.vertexTets[v])
-    for (uint32_t x : mesh.tets[t])
-      if (stamp[x] != epoch) stamp[x] = epoch, out.push_back(x);
+  out.push_back(v);
+  auto add = [&](uint32_t x) {
+    if (!seen[x]) seen[x] = 1, out.push_back(link.verts[x]);
+  };
+  for (uint32_t x : walk.verts) add(x);
+  for (size_t t = 0; t < link.tris.size(); ++t)
+    if (link.side[t])
+      for (uint32_t x : link.tris[t]) add(x);
 }
 
 struct Scratch {
-  std::vector<uint32_t> nbrs, stamp;
-  uint32_t epoch = 0;
+  std::vector<uint32_t> nbrs;
+  std::vector<uint8_t> seen;  // per link vertex
 };
 
 // Geometry first: the new vertex predicted by v, whose neighbour it was before the collapse (the
@@ -228,7 +235,7 @@ LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, Lo
     ++out.splits;
     // The new vertex's neighbours predict its position (walk first) and its field values.
     if (!t.geometryFirst || !t.fieldComponents.empty())
-      neighbours(mesh, created, s.nbrs, s.stamp, s.epoch);
+      newVertexNeighbours(link, walk, v, s.nbrs, s.seen);
     if (t.geometryFirst) {
       q.push_back(g.created);
     } else {

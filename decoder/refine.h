@@ -98,7 +98,7 @@ struct Link {
   mutable std::vector<uint32_t> ringReach;   // per vertex: its largest ranking offset
   mutable uint32_t edgeReach = 0;            // the edge's, in the same units
   mutable bool ringUnshifted = false;        // the whole link is ranked without a shift
-  mutable std::vector<uint8_t> side;
+  mutable std::vector<uint8_t> side;  // after applySplit: 1 for the triangles the new vertex took
 };
 
 // Builds the link of v. Returns false when the orbital surface is not a 2-manifold (an edge in
