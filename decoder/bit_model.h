@@ -22,7 +22,10 @@ constexpr unsigned kMaxShift = 7;
 
 struct BitModel {
   uint16_t p = kProbOne / 2;
-  uint8_t seen = 0;  // bits coded so far, saturating at 255
+  // Bits coded so far, saturating at 255. 16 bits wide although 8 would do (the struct is 4 bytes
+  // either way): a store through an 8-bit type may alias any object, so after each coded bit the
+  // compiler would reload every pointer and size the caller's loop had in registers.
+  uint16_t seen = 0;
 
   void update(uint32_t bit) {
     const unsigned shift = seen < 2    ? 1

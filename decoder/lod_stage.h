@@ -85,7 +85,7 @@ namespace lod_detail {
 // another order; its uses (predictMean) are sums, which the order does not change. Reading the
 // link, already in cache, costs a fraction of a pass over the new vertex's tets.
 inline void newVertexNeighbours(const Link& link, const Walk& walk, uint32_t v,
-                                std::vector<uint32_t>& out, std::vector<uint8_t>& seen) {
+                                std::vector<uint32_t>& out, std::vector<uint16_t>& seen) {
   seen.assign(link.size(), 0);
   out.clear();
   out.push_back(v);
@@ -100,7 +100,7 @@ inline void newVertexNeighbours(const Link& link, const Walk& walk, uint32_t v,
 
 struct Scratch {
   std::vector<uint32_t> nbrs;
-  std::vector<uint8_t> seen;  // per link vertex
+  std::vector<uint16_t> seen;  // per link vertex (16-bit: see Link::relabelMemo)
 };
 
 // Geometry first: the new vertex predicted by v, whose neighbour it was before the collapse (the

@@ -81,10 +81,10 @@ void rankByRing(const Link& link, const WalkGeometry& g, const std::vector<uint3
   const int64_t dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
   // A vertex's score depends only on the walk's edge (v, new) and the shift, so the scores of
   // the start list are reused by the steps (which nearly always have the same shift).
-  std::vector<uint8_t>& known = link.ringShift;
+  std::vector<uint16_t>& known = link.ringShift;
   for (uint32_t x : list) {
     if (known[x] == shift + 1) continue;
-    known[x] = uint8_t(shift + 1);
+    known[x] = uint16_t(shift + 1);
     int64_t y[3];
     for (int k = 0; k < 3; ++k) y[k] = divPow2(offset(q[link.verts[x]], k), shift);
     const int64_t dot = y[0] * d[0] + y[1] * d[1] + y[2] * d[2];  // h L
@@ -185,7 +185,7 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
     // relabelled, every vertex after it in the fan is impossible.
     // The new vertex is fixed for the whole walk, so each triangle's answer is kept
     // (relabelMemo: 0 not asked yet, 1 relabels, 2 does not; reset by rankStart).
-    std::vector<uint8_t>& memo = link.relabelMemo;
+    std::vector<uint16_t>& memo = link.relabelMemo;
     auto relabels = [&](uint32_t t) {
       if (!memo[t]) {
         const auto& tri = link.tris[t];

@@ -323,7 +323,7 @@ bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk
 #endif
 
   // Flood the new vertex's side from the triangles left of the walk, never crossing it.
-  std::vector<uint8_t>& side = link.side;
+  std::vector<uint16_t>& side = link.side;
   side.assign(link.tris.size(), 0);
   std::vector<uint32_t>& stack = link.stack;
   stack.clear();

@@ -91,14 +91,16 @@ struct Link {
   std::vector<uint64_t> borderIn;  // border edges b -> a as (b << 32) | a
   std::vector<std::array<uint32_t, 3>> edgeScratch;
   mutable std::vector<uint32_t> walkPos, stack, choices;
-  mutable std::vector<uint64_t> scores;      // candidate ranking (decoder/model_walk.cpp)
-  mutable std::vector<uint32_t> turnPos;     // all kNone between uses (decoder/model_walk.cpp)
-  mutable std::vector<uint8_t> relabelMemo;  // per triangle, during one geometry-first walk
-  mutable std::vector<uint8_t> ringShift;    // per vertex: 1 + the shift its ring score has, or 0
-  mutable std::vector<uint32_t> ringReach;   // per vertex: its largest ranking offset
-  mutable uint32_t edgeReach = 0;            // the edge's, in the same units
-  mutable bool ringUnshifted = false;        // the whole link is ranked without a shift
-  mutable std::vector<uint8_t> side;  // after applySplit: 1 for the triangles the new vertex took
+  mutable std::vector<uint64_t> scores;   // candidate ranking (decoder/model_walk.cpp)
+  mutable std::vector<uint32_t> turnPos;  // all kNone between uses (decoder/model_walk.cpp)
+  // The flags below are 16-bit for the reason BitModel::seen is (decoder/bit_model.h): stores
+  // through an 8-bit type in the inner loop made every vector's pointers reload after them.
+  mutable std::vector<uint16_t> relabelMemo;  // per triangle, during one geometry-first walk
+  mutable std::vector<uint16_t> ringShift;    // per vertex: 1 + the shift its ring score has, or 0
+  mutable std::vector<uint32_t> ringReach;    // per vertex: its largest ranking offset
+  mutable uint32_t edgeReach = 0;             // the edge's, in the same units
+  mutable bool ringUnshifted = false;         // the whole link is ranked without a shift
+  mutable std::vector<uint16_t> side;  // after applySplit: 1 for the triangles the new vertex took
 };
 
 // Builds the link of v. Returns false when the orbital surface is not a 2-manifold (an edge in
@@ -120,7 +122,7 @@ struct WalkCoding {
 // the link, and a search of the walk at every step made a split O(d^2).
 struct Walk {
   std::vector<uint32_t> verts;
-  std::vector<uint8_t> onWalk;  // one flag per link vertex
+  std::vector<uint16_t> onWalk;  // one flag per link vertex (16-bit: see Link::relabelMemo)
   bool open = false;
 
   // Empties the walk for a link of d vertices.
