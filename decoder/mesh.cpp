@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "decoder/faces.h"
+#include "decoder/sort.h"
 
 namespace tetspray {
 
@@ -126,8 +127,8 @@ FaceRef faceRef(const Tet& tet, size_t t, int f) {
 
 }  // namespace
 
-// A counting sort of the faces into buckets by their lowest vertex, then a std::sort of each
-// bucket (a few dozen faces): several times faster than one std::sort of millions of faces, and,
+// A counting sort of the faces into buckets by their lowest vertex, then a sort of each bucket (a
+// few dozen faces, decoder/sort.h): several times faster than one sort of millions of faces, and,
 // FaceRef's order being total, the same result. One bucket per vertex, or fewer (neighbouring
 // vertex numbers share one) where the numbers outrun the faces, so the buckets never need more
 // room than the faces.
@@ -160,7 +161,7 @@ std::vector<FaceRef> sortedFaces(const std::vector<Tet>& tets, size_t nv) {
         faces[end[bucketOf(r)]++] = r;
       }
   for (size_t b = 0; b < buckets; ++b)
-    std::sort(faces.begin() + ptrdiff_t(b ? end[b - 1] : 0), faces.begin() + ptrdiff_t(end[b]));
+    sortAscending(faces.begin() + ptrdiff_t(b ? end[b - 1] : 0), faces.begin() + ptrdiff_t(end[b]));
   return faces;
 }
 

@@ -25,6 +25,7 @@
 
 #include "decoder/mesh.h"
 #include "decoder/model_values.h"
+#include "decoder/sort.h"
 
 namespace tetspray {
 
@@ -34,8 +35,8 @@ struct BaseModel {
 
 // Sorts each tet's vertices and the tets themselves.
 inline void canonicalBaseTets(std::vector<Tet>& tets) {
-  for (Tet& t : tets) std::sort(t.begin(), t.end());
-  std::sort(tets.begin(), tets.end());
+  for (Tet& t : tets) sortAscending(t.begin(), t.end());
+  sortAscending(tets.begin(), tets.end());
 }
 
 // Codes `count` canonical tets on `vertices` vertices. Decoding resizes `tets`; false when a
@@ -82,7 +83,7 @@ struct LowerNeighbours {
       for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 4; ++j)
           if (t[j] < t[i]) pairs.push_back(uint64_t(t[i]) << 32 | t[j]);
-    std::sort(pairs.begin(), pairs.end());
+    sortAscending(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
     start.assign(size_t(vertices) + 1, 0);
     for (uint64_t p : pairs) ++start[uint32_t(p >> 32) + 1];

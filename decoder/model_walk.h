@@ -29,6 +29,7 @@
 
 #include "decoder/model_integers.h"
 #include "decoder/refine.h"
+#include "decoder/sort.h"
 
 namespace tetspray {
 
@@ -86,8 +87,7 @@ inline uint32_t ofRank(std::vector<uint32_t>& list, const std::vector<uint64_t>&
                        uint32_t r) {
   const ByScore less{scores};
   if (r == 0) return *std::min_element(list.begin(), list.end(), less);
-  std::nth_element(list.begin(), list.begin() + r, list.end(), less);
-  return list[r];
+  return nthElement(list.begin(), list.end(), r, less);
 }
 }  // namespace walk_detail
 

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "decoder/sort.h"
+
 namespace tetspray {
 
 bool RefineMesh::rebuildIncidence(uint32_t vertices) {
@@ -109,7 +111,7 @@ bool buildLink(const RefineMesh& mesh, uint32_t v, Link& link) {
       }
       g = uint32_t(h);  // the slot for now; the local index below
     }
-  std::sort(link.verts.begin(), link.verts.end());
+  sortAscending(link.verts.begin(), link.verts.end());
   const uint32_t d = link.size();
   for (uint32_t i = 0; i < d; ++i) link.hashVal[slotOf(link.verts[i])] = i;
   for (auto& tri : link.tris)
@@ -166,7 +168,7 @@ bool buildLink(const RefineMesh& mesh, uint32_t v, Link& link) {
         inEdges.push_back(uint64_t(b) << 32 | a);
       }
     }
-  std::sort(inEdges.begin(), inEdges.end());
+  sortAscending(inEdges.begin(), inEdges.end());
   size_t in = 0;
   for (uint32_t a = 0; a < d; ++a) {
     const size_t first = link.nbrs.size();
@@ -174,7 +176,7 @@ bool buildLink(const RefineMesh& mesh, uint32_t v, Link& link) {
       link.nbrs.push_back(link.outTo[k]);
     for (; in < inEdges.size() && uint32_t(inEdges[in] >> 32) == a; ++in)
       link.nbrs.push_back(uint32_t(inEdges[in]));
-    std::sort(link.nbrs.begin() + first, link.nbrs.end());
+    sortAscending(link.nbrs.begin() + first, link.nbrs.end());
     link.nbrStart[a + 1] = uint32_t(link.nbrs.size());
   }
   return true;
