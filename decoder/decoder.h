@@ -52,7 +52,7 @@ struct DecodeStats {
   CellCosts cellCosts;  // per region set (its label table included) and per cell field
 };
 
-struct Payload;  // a default-mode payload taken apart (decoder/decode_v2.cpp)
+struct Payload;  // a default-mode payload taken apart (decoder/payload.h)
 
 class Decoder {
  public:
@@ -117,7 +117,7 @@ class Decoder {
   bool decodeChunkBody(uint8_t type, const uint8_t* p, uint32_t size);
   [[gnu::cold]] bool decodeBasePaper(const uint8_t* p, uint32_t size);  // decoder/decode_paper.cpp
   [[gnu::cold]] bool decodeLodPaper(const uint8_t* p, uint32_t size);
-  // decoder/decode_v2.cpp (versions 2, 3)
+  // decoder/decode_v2_base.cpp and, for LOD chunks, decoder/decode_v2.cpp (versions 2, 3)
   [[gnu::cold]] bool decodeBaseV2(const uint8_t* p, uint32_t size);
   bool decodeLodV2(const uint8_t* p, uint32_t size);
   bool parsePayload(const uint8_t* p, uint32_t size, unsigned counts, bool base, Payload& out);
