@@ -35,18 +35,26 @@ if(EMSCRIPTEN)
   # Size against speed: a page downloads the .wasm before it shows anything (bench/run-wasm prints
   # its size and its speed against native). -O3 everywhere inlined the whole chunk decoder into
   # one 50 KB function, most of it code that runs once per stream. So only the inner loop -- the
-  # splits, the walks, the LOD chunks, the level checks and the boundary -- is compiled for speed,
-  # the rest (the C API, the header, the paper mode, per-tet data) for size, and the allocator is
-  # emmalloc, smaller than dlmalloc. -Oz goes on those files only: emcc adds
-  # -fno-inline-functions to a command line that has -Oz anywhere, whatever follows it.
-  add_executable(tetspray_wasm ${TETSPRAY_DECODER_SOURCES})
-  target_include_directories(tetspray_wasm PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_options(tetspray_wasm PRIVATE -fno-exceptions -O3)
-  set(TETSPRAY_WASM_COLD_SOURCES ${TETSPRAY_DECODER_SOURCES})
+  # splits, the walks, the LOD chunks, the level checks and the boundary -- is compiled for speed
+  # (-O2: as fast here as -O3, and smaller), the rest (the C API, the header, the payload layouts
+  # and the base, the paper mode, per-tet data) for size, and the allocator is emmalloc, smaller
+  # than dlmalloc. -Oz goes on those files only: emcc puts -fno-inline-functions on a command line
+  # that has -Oz anywhere, before the file's own options, so -Oz alone would also stop the inlining
+  # of libc++'s one-line wrappers (more code, not less); the -finline-functions after it undoes
+  # that. The inner loop's files come first in the link: where a hot and a cold file compile the
+  # same inline function or template (a coder's bit, a vector's growth), the linker keeps the
+  # first copy, and the inner loop is to run its own, compiled for speed.
+  set(TETSPRAY_WASM_HOT_SOURCES "")
   foreach(hot refine.cpp model_walk.cpp decode_v2.cpp level_check.cpp mesh.cpp)
-    list(REMOVE_ITEM TETSPRAY_WASM_COLD_SOURCES ${PROJECT_SOURCE_DIR}/decoder/${hot})
+    list(APPEND TETSPRAY_WASM_HOT_SOURCES ${PROJECT_SOURCE_DIR}/decoder/${hot})
   endforeach()
-  set_source_files_properties(${TETSPRAY_WASM_COLD_SOURCES} PROPERTIES COMPILE_OPTIONS -Oz)
+  set(TETSPRAY_WASM_COLD_SOURCES ${TETSPRAY_DECODER_SOURCES})
+  list(REMOVE_ITEM TETSPRAY_WASM_COLD_SOURCES ${TETSPRAY_WASM_HOT_SOURCES})
+  add_executable(tetspray_wasm ${TETSPRAY_WASM_HOT_SOURCES} ${TETSPRAY_WASM_COLD_SOURCES})
+  target_include_directories(tetspray_wasm PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(tetspray_wasm PRIVATE -fno-exceptions -O2)
+  set_source_files_properties(${TETSPRAY_WASM_COLD_SOURCES} PROPERTIES
+                              COMPILE_OPTIONS "-Oz;-finline-functions")
   set(TETSPRAY_WASM_EXPORTS
       _malloc _free _tetspray_decoder_create _tetspray_decoder_destroy _tetspray_decoder_append
       _tetspray_decoder_status _tetspray_decoder_error _tetspray_decoder_error_message
