@@ -297,11 +297,9 @@ bool Decoder::checkBase() {
 bool Decoder::checkSplits(size_t tetsBefore) {
   uint32_t bad = firstNonPositiveFrom(mesh_.tets, qpos_, tetsBefore);
   if (bad == kNone) {
-    relabelled_.clear();
-    for (const auto& u : undo_) relabelled_.push_back(u.first);
-    const uint32_t i = firstNonPositive(mesh_.tets, qpos_, relabelled_);
+    const uint32_t i = firstNonPositive(mesh_.tets, qpos_, undo_, 0);
     if (i == kNone) return true;
-    bad = relabelled_[i];
+    bad = undo_[i].first;
   }
   return fail(DecodeError::BadSplit,
               "the splits leave tet " + std::to_string(bad) + " flat or inverted");

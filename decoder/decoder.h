@@ -157,7 +157,6 @@ class Decoder {
   std::vector<std::vector<uint16_t>> qfields_;  // per field: components per vertex
   std::vector<uint32_t> permutation_;
   std::vector<std::pair<uint32_t, Tet>> undo_;  // tets a LOD chunk relabelled, for rollback
-  std::vector<uint32_t> relabelled_;            // their indices, for checkSplits()
   uint32_t chunkVertices_ = 0;                  // the counts before the chunk being decoded
   size_t chunkTets_ = 0;
   bool inChunk_ = false;

@@ -28,9 +28,9 @@ uint32_t parityOf(const std::vector<Tet>& tets, const FaceRef& f) {
 }  // namespace
 
 uint32_t firstNonPositive(const std::vector<Tet>& tets, const QuantizedPositions& q,
-                          const std::vector<uint32_t>& ids) {
-  for (size_t i = 0; i < ids.size(); ++i)
-    if (!positive(tets[ids[i]], q)) return uint32_t(i);
+                          const std::vector<std::pair<uint32_t, Tet>>& relabelled, size_t first) {
+  for (size_t i = first; i < relabelled.size(); ++i)
+    if (!positive(tets[relabelled[i].first], q)) return uint32_t(i);
   return kNone;
 }
 

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "decoder/mesh.h"
@@ -16,10 +17,12 @@ namespace tetspray {
 
 using QuantizedPositions = std::vector<std::array<uint32_t, 3>>;
 
-// The first of tets[ids[i]] that is not positively oriented on the quantized positions (exact
-// integer test, decoder/orient.h), as an index into ids; kNone if all are. Indices must be valid.
+// The first of the tets relabelled[i].first, i >= first, that is not positively oriented on the
+// quantized positions (exact integer test, decoder/orient.h), as an index into relabelled; kNone
+// if all are. relabelled is a chunk's undo list (the tets its splits relabelled, each with what it
+// was before). Indices must be valid.
 uint32_t firstNonPositive(const std::vector<Tet>& tets, const QuantizedPositions& q,
-                          const std::vector<uint32_t>& ids);
+                          const std::vector<std::pair<uint32_t, Tet>>& relabelled, size_t first);
 // The same over tets[first, tets.size()).
 uint32_t firstNonPositiveFrom(const std::vector<Tet>& tets, const QuantizedPositions& q,
                               size_t first);

@@ -18,10 +18,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "decoder/level_check.h"
 #include "decoder/model_marks.h"
 #include "decoder/model_values.h"
 #include "decoder/model_walk.h"
-#include "decoder/orient.h"
 #include "decoder/refine.h"
 
 namespace tetspray {
@@ -103,10 +103,6 @@ struct Scratch {
   std::vector<uint16_t> seen;  // per link vertex (16-bit: see Link::relabelMemo)
 };
 
-// Geometry first: the new vertex predicted by v, whose neighbour it was before the collapse (the
-// edge's direction is unknown). The context of coordinate k is the class of the mean distance
-// along k of v's link vertices from v. (Conditioning the later coordinates on the length left
-// of a typical edge, sqrt(L^2 - dx^2 - ...), measured 1 - 3 % worse on the shared meshes.)
 // Whether the tets one split made (from firstNew on) and relabelled (undo entries from undoFirst
 // on) are positively oriented, now that the new vertex has its position. Every level is valid
 // when every split passes (decoder/level_check.h): no later split of the step touches these tets
@@ -117,17 +113,14 @@ struct Scratch {
 inline bool splitIsPositive(const RefineMesh& mesh, const std::vector<GridPoint>& q,
                             size_t firstNew, bool newProved,
                             const std::vector<std::pair<uint32_t, Tet>>& undo, size_t undoFirst) {
-  auto positive = [&](const Tet& t) {
-    return orient3dExact(q[t[0]], q[t[1]], q[t[2]], q[t[3]]) > 0;
-  };
-  if (!newProved)
-    for (size_t i = firstNew; i < mesh.tets.size(); ++i)
-      if (!positive(mesh.tets[i])) return false;
-  for (size_t i = undoFirst; i < undo.size(); ++i)
-    if (!positive(mesh.tets[undo[i].first])) return false;
-  return true;
+  return (newProved || firstNonPositiveFrom(mesh.tets, q, firstNew) == kNone) &&
+         firstNonPositive(mesh.tets, q, undo, undoFirst) == kNone;
 }
 
+// Geometry first: the new vertex predicted by v, whose neighbour it was before the collapse (the
+// edge's direction is unknown). The context of coordinate k is the class of the mean distance
+// along k of v's link vertices from v. (Conditioning the later coordinates on the length left
+// of a typical edge, sqrt(L^2 - dx^2 - ...), measured 1 - 3 % worse on the shared meshes.)
 template <class C>
 bool codeSplitPosition(C& c, ValueModel& m, const std::vector<GridPoint>& q, uint32_t v,
                        const std::vector<uint32_t>& linkVerts, const GridPoint& truth,

@@ -91,30 +91,33 @@ bool buildLink(const RefineMesh& mesh, uint32_t v, Link& link) {
     link.tris.push_back({f[0], f[1], f[2]});
     link.triTet.push_back(t);
   }
-  // Distinct vertices in order of appearance, then sorted: the canonical local order.
+  // Distinct vertices through a small open-addressing table (global -> slot), then sorted: the
+  // canonical local order.
+  size_t cap = 16;
+  while (cap < n * 6) cap <<= 1;
+  link.hashKey.assign(cap, kNone);
+  link.hashVal.resize(cap);
   const uint32_t nv = mesh.vertexCount();
-  if (link.localOf.size() < nv) link.localOf.resize(nv, 0);
-  if (++link.epoch == 0) std::fill(link.localOf.begin(), link.localOf.end(), 0), link.epoch = 1;
-  const uint64_t current = uint64_t(link.epoch) << 32;
-#if defined(__GNUC__)
-  // The table is as large as the mesh: let the misses of a link's few dozen entries overlap.
-  for (const auto& f : link.tris)
-    for (uint32_t g : f)
-      if (g < nv) __builtin_prefetch(&link.localOf[g]);
-#endif
-  for (const auto& f : link.tris)
-    for (uint32_t g : f) {
+  auto slotOf = [&](uint32_t g) {
+    size_t h = (g * 2654435761u) & (cap - 1);
+    while (link.hashKey[h] != kNone && link.hashKey[h] != g) h = (h + 1) & (cap - 1);
+    return h;
+  };
+  for (auto& f : link.tris)
+    for (uint32_t& g : f) {
       if (g >= nv) return false;
-      if ((link.localOf[g] >> 32) != link.epoch) {
-        link.localOf[g] = current;
+      const size_t h = slotOf(g);
+      if (link.hashKey[h] == kNone) {
+        link.hashKey[h] = g;
         link.verts.push_back(g);
       }
+      g = uint32_t(h);  // the slot for now; the local index below
     }
   sortAscending(link.verts.begin(), link.verts.end());
   const uint32_t d = link.size();
-  for (uint32_t i = 0; i < d; ++i) link.localOf[link.verts[i]] = current | i;
+  for (uint32_t i = 0; i < d; ++i) link.hashVal[slotOf(link.verts[i])] = i;
   for (auto& tri : link.tris)
-    for (uint32_t& x : tri) x = uint32_t(link.localOf[x]);
+    for (uint32_t& x : tri) x = link.hashVal[x];
 
   if (d <= Link::kMatrixMax && link.tris.size() < 0xFFFF) return buildSmallLink(link);
 

@@ -83,12 +83,8 @@ struct Link {
   }
 
   // Scratch space reused from split to split (splits are the decoder's inner loop).
-  // Global vertex -> local index while building: (epoch << 32) | index, valid only for the
-  // current epoch, so the table is never cleared (one entry per vertex of the mesh; a hash table
-  // cleared at every split cost more than the rest of the link).
-  std::vector<uint64_t> localOf;
-  uint32_t epoch = 0;
-  std::vector<uint64_t> borderIn;  // border edges b -> a as (b << 32) | a
+  std::vector<uint32_t> hashKey, hashVal;  // global vertex -> local index while building
+  std::vector<uint64_t> borderIn;          // border edges b -> a as (b << 32) | a
   std::vector<std::array<uint32_t, 3>> edgeScratch;
   mutable std::vector<uint32_t> walkPos, stack, choices;
   mutable std::vector<uint64_t> scores;   // candidate ranking (decoder/model_walk.cpp)
