@@ -1,4 +1,4 @@
-// Default-mode LOD chunks of stream versions 2 and 3 (docs/FORMAT.md §4.2, §5 – §7): the checks
+// Default-mode LOD chunks of stream versions 2 to 4 (docs/FORMAT.md §4.2, §5 – §7): the checks
 // around the stage that decoder/lod_stage.h shares with the encoder. The payload layouts and the
 // base chunk, which run once per chunk or once per stream, are in decoder/decode_v2_base.cpp.
 #include <string>
@@ -70,7 +70,9 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
   t.fieldComponents = fieldComponents_;
   t.fieldMax = fieldMax_;
   for (int k = 0; k < 3; ++k) t.gridMax[k] = gridMax(k);
+  t.gridBits = header_.coordBits;
   t.geometryFirst = header_.flags & format::kFlagGeometryFirst;
+  t.starPredictors = header_.version >= 4;
   t.step = levels_;
   t.undo = &undo_;
   t.checkOrientation = true;  // each split's tets, at once (no checkSplits() pass at the end)

@@ -1,5 +1,5 @@
-// The .spray stream format, version 3, and the version 2 it grew from (docs/FORMAT.md is the full
-// description).
+// The .spray stream format, version 4, and the versions 3 and 2 it grew from (docs/FORMAT.md is
+// the full description).
 //
 // Little-endian throughout. A fixed header (magic, version, counts, bounding box, quantization,
 // field descriptions), then chunks, each [u32 payload bytes][u8 type][payload]: one BASE chunk
@@ -10,7 +10,9 @@
 // three (four with per-tet data) range-coded sections, about 45 bytes a level before any content;
 // version 3 gives varint counts and one range-coded section (two with per-tet data), about 10. A
 // deep simplification makes dozens of levels, some of a few splits, so that overhead was up to a
-// third of a small mesh's stream.
+// third of a small mesh's stream. Version 4 keeps version 3's layouts and changes three things in
+// default-mode LOD chunks (decoder/model_split.h): a geometry-first position comes after the open
+// bit and is coded in v's boundary frame, and field values are interpolated in v's old star.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +22,7 @@
 namespace tetspray::format {
 
 constexpr uint8_t kMagic[4] = {'T', 'S', 'P', 'R'};
-constexpr uint16_t kVersion = 3;        // what the encoder writes
+constexpr uint16_t kVersion = 4;        // what the encoder writes
 constexpr uint16_t kOldestVersion = 2;  // the oldest the decoder reads
 // Version 3's default-mode payload counts: LEB128 varints, at most 5 bytes, minimal (§4).
 constexpr size_t kMaxVarintBytes = 5;

@@ -1,4 +1,4 @@
-// One refinement step of stream versions 2 and 3 (docs/FORMAT.md §4.2, §5 – §7), written once for
+// One refinement step of stream versions 2 to 4 (docs/FORMAT.md §4.2, §5 – §7), written once for
 // both directions: the decoder runs it with DecodingCoders and a source that knows nothing, the
 // encoder (encoder/write_lods.cpp) with EncodingCoders and a source that knows the simplifier's
 // answers. Everything either side decides — which vertices are visited, which marking bits are
@@ -6,9 +6,12 @@
 //
 // Per vertex v = 0 .. V_i - 1 of the level (paper Algorithm 3):
 //   skip v if a split earlier in this step blocked it (decoder/model_marks.h), else its mark;
-//   if marked: its link; in geometry-first streams the new vertex's position (predicted by v's);
+//   if marked: its link; in geometry-first streams the new vertex's position (predicted by v's;
+//   version 4 sends a boundary vertex's open bit first and codes it in v's boundary frame,
+//   decoder/model_split.h);
 //   the skirt walk (decoder/model_walk.h); the split (decoder/refine.h); in walk-first streams the
-//   position (predicted by the new vertex's neighbours); each field component (likewise); then
+//   position (predicted by the new vertex's neighbours); each field component (likewise; version
+//   4 interpolates it in v's old star); then
 //   v's and the new vertex's neighbours are blocked for the rest of the step.
 // Marks and walks go to the connectivity section, positions to the geometry section, field values
 // to the field section: three range-coded sections read side by side (version 2), or one coder
@@ -20,6 +23,7 @@
 
 #include "decoder/level_check.h"
 #include "decoder/model_marks.h"
+#include "decoder/model_split.h"
 #include "decoder/model_values.h"
 #include "decoder/model_walk.h"
 #include "decoder/refine.h"
@@ -31,6 +35,7 @@ struct LodModels {
   MarkModel marks;
   WalkModel walk;
   ValueModel geometry;
+  SplitPositionModel split;        // version 4, geometry first: the boundary frame's models
   std::vector<ValueModel> fields;  // one per field component, header order
   MarkHistory history;
 };
@@ -49,7 +54,11 @@ struct LodTarget {
   std::vector<uint8_t> fieldComponents;                  // per field
   std::vector<uint32_t> fieldMax;                        // per field: 2^bits - 1
   uint32_t gridMax[3] = {0, 0, 0};
+  unsigned gridBits = 16;  // coordinate bits
   bool geometryFirst = false;
+  // Version 4's predictions (decoder/model_split.h): the open bit before a geometry-first
+  // position, the boundary frame for it, field values interpolated in v's old star.
+  bool starPredictors = false;
   uint32_t step = 1;  // 1 for the first LOD chunk
   std::vector<std::pair<uint32_t, Tet>>* undo = nullptr;
   // Decoding: test every tet a split makes or relabels for positive orientation (the encoder's
@@ -155,17 +164,22 @@ bool codePosition(C& c, ValueModel& m, const std::vector<GridPoint>& q, const ui
   return true;
 }
 
+// The field values of the new vertex `created`, v's split along `link` (after applySplit).
 template <class C, class Source>
 bool codeFields(C& c, LodModels& models, LodTarget& t, LodCosts& costs, const uint32_t* nbrs,
-                size_t n, uint32_t created, Source& src) {
+                size_t n, uint32_t created, Source& src, const Link& link, uint32_t v) {
+  StarWeights w;
+  const bool interpolated =
+      t.starPredictors && starWeights(link, *t.q, v, (*t.q)[created], t.gridBits, w);
   size_t model = 0;
   for (size_t f = 0; f < t.fieldComponents.size(); ++f) {
     c.cost.sink = &costs.fields[f];
     std::vector<uint16_t>& values = (*t.fields)[f];
     const unsigned comps = t.fieldComponents[f];
     for (unsigned k = 0; k < comps; ++k, ++model) {
-      const Prediction p = predictMean(
-          nbrs, n, [&](uint32_t x) { return int64_t(values[size_t(x) * comps + k]); }, 0);
+      auto get = [&](uint32_t x) { return int64_t(values[size_t(x) * comps + k]); };
+      Prediction p = predictMean(nbrs, n, get, 0);  // its spread class is the context
+      if (interpolated) p.value = interpolate(w, get, t.fieldMax[f]);
       const int64_t value = codeValue(c, models.fields[model], p, src.field(created, f, k));
       if (value < 0 || value > t.fieldMax[f]) return false;
       values.push_back(uint16_t(value));
@@ -206,18 +220,27 @@ LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, Lo
     if (!buildLink(mesh, v, link) || link.size() < 3) return fail(LodFailure::BadLink, v);
     const uint32_t created = mesh.vertexCount();
     WalkGeometry g;
+    int codedOpen = -1;  // the open bit, when version 4 sends it before the position
+    const Walk* truth = src.walk(v, link);
     if (t.geometryFirst) {
       // Predicted by v alone: the new vertex is one short edge away, in an unknown direction; the
       // link's spread around v sets the context.
+      if (t.starPredictors && link.open) {
+        conn.cost.sink = &costs.open;
+        codedOpen = int(conn.bit(models.walk.open, truth && truth->open ? 1u : 0u));
+      }
       geom.cost.sink = &costs.geometry;
-      if (!codeSplitPosition(geom, models.geometry, q, v, link.verts, src.position(created),
-                             t.gridMax, g.created))
+      if (!(t.starPredictors
+                ? codeSplitPositionV4(geom, models.geometry, models.split, q, v, link,
+                                      codedOpen > 0, src.position(created), t.gridMax, g.created)
+                : codeSplitPosition(geom, models.geometry, q, v, link.verts, src.position(created),
+                                    t.gridMax, g.created)))
         return fail(LodFailure::BadValue, v);
       g.q = &q;
       g.v = v;
     }
-    const Walk* truth = src.walk(v, link);
-    if (!codeWalk(conn, models.walk, link, t.geometryFirst ? &g : nullptr, walk, truth, sinks) ||
+    if (!codeWalk(conn, models.walk, link, t.geometryFirst ? &g : nullptr, walk, truth, sinks,
+                  codedOpen) ||
         !conn.ok())
       return fail(LodFailure::BadWalk, v);
     const size_t edges = walk.open ? walk.verts.size() - 1 : walk.verts.size();
@@ -239,7 +262,7 @@ LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, Lo
         return fail(LodFailure::BadValue, v);
       q.push_back(p);
     }
-    if (!codeFields(fld, models, t, costs, s.nbrs.data(), s.nbrs.size(), created, src))
+    if (!codeFields(fld, models, t, costs, s.nbrs.data(), s.nbrs.size(), created, src, link, v))
       return fail(LodFailure::BadValue, v);
     if (!geom.ok() || !fld.ok()) return fail(LodFailure::CutShort, v);
     if (t.checkOrientation && t.undo &&

@@ -1,4 +1,4 @@
-// Skirt walks of stream versions 2 and 3 (docs/FORMAT.md §6): the open/closed bit, the start
+// Skirt walks of stream versions 2 to 4 (docs/FORMAT.md §6): the open/closed bit, the start
 // vertex, every step and the stop bits of an open walk, each context-modelled.
 //
 // Candidate order. Every choice is coded as a rank in an ordered candidate list (RankModel in
@@ -93,16 +93,17 @@ inline uint32_t ofRank(std::vector<uint32_t>& list, const std::vector<uint64_t>&
 
 // Codes a walk on `link`. Decoding (truth == nullptr) fills `walk`; encoding codes *truth (and
 // leaves the walk as coded, which for a closed walk may start elsewhere on the same cycle).
+// codedOpen: the open bit if the caller coded it already (version 4, geometry first), else -1.
 // False on an invalid code (decoding) or a walk the model cannot express (encoding: a bug).
 template <class C>
 bool codeWalk(C& c, WalkModel& m, const Link& link, const WalkGeometry* g, Walk& walk,
-              const Walk* truth, const WalkSinks& sinks) {
+              const Walk* truth, const WalkSinks& sinks, int codedOpen = -1) {
   using walk_detail::ofRank;
   using walk_detail::rankOf;
   std::vector<uint32_t>& list = link.choices;
   std::vector<uint64_t>& scratch = link.scores;
-  uint32_t open = 0;
-  if (link.open) {
+  uint32_t open = codedOpen > 0 ? 1u : 0u;
+  if (link.open && codedOpen < 0) {
     c.cost.sink = sinks.open;
     open = c.bit(m.open, truth && truth->open ? 1u : 0u);
   }

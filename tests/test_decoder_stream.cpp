@@ -620,7 +620,7 @@ TEST(DecoderHostile, WrongMagic) {
 
 TEST(DecoderHostile, UnsupportedVersions) {
   const TestStream& t = defaultStream();
-  for (uint16_t v : {uint16_t(0), uint16_t(1), uint16_t(4), uint16_t(0x0100), uint16_t(0xFFFF)}) {
+  for (uint16_t v : {uint16_t(0), uint16_t(1), uint16_t(5), uint16_t(0x0100), uint16_t(0xFFFF)}) {
     std::string bad = t.bytes;
     putU16At(bad, 4, v);
     Decoder d;
@@ -970,11 +970,11 @@ TEST(DecoderCApi, BadStreams) {
   }
   {
     std::string bad = t.bytes;
-    putU16At(bad, 4, 4);
+    putU16At(bad, 4, 5);
     tetspray_decoder* d = tetspray_decoder_create(UINT32_MAX);
     EXPECT_EQ(tetspray_decoder_append(d, bytesOf(bad), bad.size()), TETSPRAY_ERROR);
     EXPECT_EQ(tetspray_decoder_error(d), TETSPRAY_E_UNSUPPORTED_VERSION);
-    EXPECT_NE(std::string(tetspray_decoder_error_message(d)).find("version 4"), std::string::npos);
+    EXPECT_NE(std::string(tetspray_decoder_error_message(d)).find("version 5"), std::string::npos);
     tetspray_decoder_destroy(d);
   }
   {

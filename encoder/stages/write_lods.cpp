@@ -93,7 +93,9 @@ ChunkParts modelledLod(const EncodeState& s, const std::vector<Collapse>& batch,
   t.fieldMax = s.fieldMax;
   for (int k = 0; k < 3; ++k)
     t.gridMax[k] = s.header.bboxMax[k] > s.header.bboxMin[k] ? (1u << s.header.coordBits) - 1 : 0;
+  t.gridBits = s.header.coordBits;
   t.geometryFirst = geometryFirst;
+  t.starPredictors = s.header.version >= 4;
   t.step = step;
   const uint32_t v0 = r.mesh.vertexCount();
   const size_t tetsBefore = r.mesh.tets.size();
