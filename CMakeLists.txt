@@ -35,8 +35,8 @@ if(EMSCRIPTEN)
   # Size against speed: a page downloads the .wasm before it shows anything (bench/run-wasm prints
   # its size and its speed against native). -O3 everywhere inlined the whole chunk decoder into
   # one 50 KB function, most of it code that runs once per stream. So only the inner loop -- the
-  # splits, the walks, the split predictions, the LOD chunks, the level checks and the boundary --
-  # is compiled for speed (-O2: as fast here as -O3, and smaller), the rest (the C API, the header, the payload layouts
+  # splits, the walks, the LOD chunks, the level checks and the boundary -- is compiled for speed
+  # (-O2: as fast here as -O3, and smaller), the rest (the C API, the header, the payload layouts
   # and the base, the paper mode, per-tet data) for size, and the allocator is emmalloc, smaller
   # than dlmalloc. -Oz goes on those files only: emcc puts -fno-inline-functions on a command line
   # that has -Oz anywhere, before the file's own options, so -Oz alone would also stop the inlining
@@ -45,7 +45,7 @@ if(EMSCRIPTEN)
   # same inline function or template (a coder's bit, a vector's growth), the linker keeps the
   # first copy, and the inner loop is to run its own, compiled for speed.
   set(TETSPRAY_WASM_HOT_SOURCES "")
-  foreach(hot refine.cpp model_walk.cpp model_split.cpp decode_v2.cpp level_check.cpp mesh.cpp)
+  foreach(hot refine.cpp model_walk.cpp decode_v2.cpp level_check.cpp mesh.cpp)
     list(APPEND TETSPRAY_WASM_HOT_SOURCES ${PROJECT_SOURCE_DIR}/decoder/${hot})
   endforeach()
   set(TETSPRAY_WASM_COLD_SOURCES ${TETSPRAY_DECODER_SOURCES})
@@ -53,6 +53,7 @@ if(EMSCRIPTEN)
   add_executable(tetspray_wasm ${TETSPRAY_WASM_HOT_SOURCES} ${TETSPRAY_WASM_COLD_SOURCES})
   target_include_directories(tetspray_wasm PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(tetspray_wasm PRIVATE -fno-exceptions -O2)
+  target_compile_definitions(tetspray_wasm PRIVATE TETSPRAY_NO_COST_METER)
   set_source_files_properties(${TETSPRAY_WASM_COLD_SOURCES} PROPERTIES
                               COMPILE_OPTIONS "-Oz;-finline-functions")
   set(TETSPRAY_WASM_EXPORTS

@@ -126,31 +126,6 @@ inline bool splitIsPositive(const RefineMesh& mesh, const std::vector<GridPoint>
          firstNonPositive(mesh.tets, q, undo, undoFirst) == kNone;
 }
 
-// Geometry first: the new vertex predicted by v, whose neighbour it was before the collapse (the
-// edge's direction is unknown). The context of coordinate k is the class of the mean distance
-// along k of v's link vertices from v. (Conditioning the later coordinates on the length left
-// of a typical edge, sqrt(L^2 - dx^2 - ...), measured 1 - 3 % worse on the shared meshes.)
-template <class C>
-bool codeSplitPosition(C& c, ValueModel& m, const std::vector<GridPoint>& q, uint32_t v,
-                       const std::vector<uint32_t>& linkVerts, const GridPoint& truth,
-                       const uint32_t gridMax[3], GridPoint& out) {
-  for (int k = 0; k < 3; ++k) {
-    Prediction p;
-    p.value = q[v][k];
-    uint64_t deviation = 0;
-    for (uint32_t x : linkVerts) {
-      const int64_t d = int64_t(q[x][k]) - p.value;
-      deviation += uint64_t(d < 0 ? -d : d);
-    }
-    const unsigned cls = bitLength(deviation / linkVerts.size());
-    p.spreadClass = cls < kSpreadClasses - 1 ? cls : kSpreadClasses - 2;
-    const int64_t value = codeValue(c, m, p, truth[k]);
-    if (value < 0 || value > gridMax[k]) return false;
-    out[k] = uint32_t(value);
-  }
-  return true;
-}
-
 template <class C>
 bool codePosition(C& c, ValueModel& m, const std::vector<GridPoint>& q, const uint32_t* nbrs,
                   size_t n, const GridPoint& truth, const uint32_t gridMax[3], GridPoint& out) {
@@ -169,17 +144,17 @@ template <class C, class Source>
 bool codeFields(C& c, LodModels& models, LodTarget& t, LodCosts& costs, const uint32_t* nbrs,
                 size_t n, uint32_t created, Source& src, const Link& link, uint32_t v) {
   StarWeights w;
-  const bool interpolated =
-      t.starPredictors && starWeights(link, *t.q, v, (*t.q)[created], t.gridBits, w);
+  const StarWeights* star =
+      t.starPredictors && starWeights(link, *t.q, v, (*t.q)[created], t.gridBits, w) ? &w : nullptr;
   size_t model = 0;
   for (size_t f = 0; f < t.fieldComponents.size(); ++f) {
     c.cost.sink = &costs.fields[f];
     std::vector<uint16_t>& values = (*t.fields)[f];
     const unsigned comps = t.fieldComponents[f];
     for (unsigned k = 0; k < comps; ++k, ++model) {
-      auto get = [&](uint32_t x) { return int64_t(values[size_t(x) * comps + k]); };
-      Prediction p = predictMean(nbrs, n, get, 0);  // its spread class is the context
-      if (interpolated) p.value = interpolate(w, get, t.fieldMax[f]);
+      Prediction p = predictMean(  // its spread class is the context
+          nbrs, n, [&](uint32_t x) { return int64_t(values[size_t(x) * comps + k]); }, 0);
+      p.value = interpolate(star, p.value, values, comps, k, t.fieldMax[f]);
       const int64_t value = codeValue(c, models.fields[model], p, src.field(created, f, k));
       if (value < 0 || value > t.fieldMax[f]) return false;
       values.push_back(uint16_t(value));
@@ -230,11 +205,8 @@ LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, Lo
         codedOpen = int(conn.bit(models.walk.open, truth && truth->open ? 1u : 0u));
       }
       geom.cost.sink = &costs.geometry;
-      if (!(t.starPredictors
-                ? codeSplitPositionV4(geom, models.geometry, models.split, q, v, link,
-                                      codedOpen > 0, src.position(created), t.gridMax, g.created)
-                : codeSplitPosition(geom, models.geometry, q, v, link.verts, src.position(created),
-                                    t.gridMax, g.created)))
+      if (!codeSplitPosition(geom, models.geometry, models.split, q, v, link, t.starPredictors,
+                             codedOpen > 0, src.position(created), t.gridMax, g.created))
         return fail(LodFailure::BadValue, v);
       g.q = &q;
       g.v = v;

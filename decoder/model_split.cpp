@@ -9,10 +9,15 @@ namespace {
 using split_detail::absValue;
 using split_detail::shiftDown;
 
-// det[a, b, c] of vectors below 2^19 in magnitude: minors below 2^39, the result below 2^61.
-int64_t det3(const int64_t a[3], const int64_t b[3], const int64_t c[3]) {
-  return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-         a[2] * (b[0] * c[1] - b[1] * c[0]);
+// a x b and a . b of vectors below 2^18 in magnitude: cross products below 2^37, dot products
+// of those with such vectors below 2^57.
+void cross(const int64_t a[3], const int64_t b[3], int64_t out[3]) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+int64_t dot(const int64_t a[3], const int64_t b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
 // Shifts x (and y alongside) down until |x| and |y| are below 2^bits.
@@ -29,24 +34,28 @@ struct Candidate {
   int64_t det;        // their sum, > 0
 };
 
-// The weights of p (relative to v, like a, b, c) in the tet (v, a, b, c), made positive-volume.
-// False for a flat tet.
+// The weights of p (relative to v, like a, b, c) in the tet (v, a, b, c), made positive-volume:
+// the determinants of the tet with p in place of each corner, det(A-P, B-P, C-P), det(P, B, C),
+// det(A, P, C), det(A, B, P), which sum to det(A, B, C) exactly (so the first is computed as
+// what the other three leave). False for a flat tet, or, with `insideOnly`, as soon as a weight
+// shows that p is outside it.
 bool barycentric(const int64_t a[3], const int64_t b[3], const int64_t c[3], const int64_t p[3],
-                 Candidate& out) {
-  int64_t pa[3], pb[3], pc[3];
-  for (int k = 0; k < 3; ++k) pa[k] = a[k] - p[k], pb[k] = b[k] - p[k], pc[k] = c[k] - p[k];
-  out.det = det3(a, b, c);
+                 bool insideOnly, Candidate& out) {
+  int64_t n[3];
+  cross(b, c, n);
+  out.det = dot(a, n);
   if (out.det == 0) return false;
-  // The four sub-tets with p in place of one corner; they sum to det exactly.
-  out.weight[0] = det3(pa, pb, pc);
-  out.weight[1] = det3(p, b, c);
-  out.weight[2] = det3(a, p, c);
-  out.weight[3] = det3(a, b, p);
-  if (out.det < 0) {
-    out.det = -out.det;
-    for (int64_t& w : out.weight) w = -w;
-  }
-  return true;
+  const int64_t sign = out.det < 0 ? -1 : 1;
+  out.det *= sign;
+  out.weight[1] = sign * dot(p, n);
+  if (insideOnly && out.weight[1] < 0) return false;
+  cross(c, a, n);
+  out.weight[2] = sign * dot(p, n);
+  if (insideOnly && out.weight[2] < 0) return false;
+  cross(a, b, n);
+  out.weight[3] = sign * dot(p, n);
+  out.weight[0] = out.det - out.weight[1] - out.weight[2] - out.weight[3];
+  return !insideOnly || (out.weight[3] >= 0 && out.weight[0] >= 0);
 }
 
 int64_t smallest(const Candidate& c) {
@@ -68,33 +77,75 @@ bool fitsBetter(const Candidate& x, const Candidate& y) {
 
 }  // namespace
 
+void boundaryFrame(const Link& link, const std::vector<GridPoint>& q, unsigned gridBits,
+                   BoundaryFrame& out) {
+  const unsigned shift = split_detail::gridShift(gridBits);
+  uint64_t sum[3] = {0, 0, 0};
+  for (const auto& t : link.tris) {
+    const GridPoint &p0 = q[link.verts[t[0]]], &p1 = q[link.verts[t[1]]], &p2 = q[link.verts[t[2]]];
+    int64_t a[3], b[3];
+    for (int k = 0; k < 3; ++k) {
+      a[k] = shiftDown(int64_t(p1[k]) - int64_t(p0[k]), shift);
+      b[k] = shiftDown(int64_t(p2[k]) - int64_t(p0[k]), shift);
+    }
+    sum[0] += uint64_t(a[1] * b[2] - a[2] * b[1]);
+    sum[1] += uint64_t(a[2] * b[0] - a[0] * b[2]);
+    sum[2] += uint64_t(a[0] * b[1] - a[1] * b[0]);
+  }
+  int64_t* n = out.normal;
+  for (int k = 0; k < 3; ++k)  // (-2^63 left out, so that its magnitude is defined)
+    n[k] = sum[k] == uint64_t(1) << 63 ? -INT64_MAX : int64_t(sum[k]);
+  int64_t largest = 0;
+  out.axis = -1;
+  for (int k = 0; k < 3; ++k)
+    if (absValue(n[k]) > largest) largest = absValue(n[k]), out.axis = k;
+  // Slopes of 24 bits are plenty; their products with 25-bit residuals then fit 64 bits.
+  unsigned s = 0;
+  while ((largest >> s) >= (int64_t(1) << 24)) ++s;
+  for (int k = 0; k < 3; ++k) n[k] = shiftDown(n[k], s);
+  if (out.axis >= 0 && n[out.axis] == 0) out.axis = -1;
+}
+
 bool starWeights(const Link& link, const std::vector<GridPoint>& q, uint32_t v, const GridPoint& p,
                  unsigned gridBits, StarWeights& out) {
   const unsigned shift = split_detail::gridShift(gridBits);
   auto relative = [&](const GridPoint& x, int64_t d[3]) {
-    for (int k = 0; k < 3; ++k) d[k] = shiftDown(int64_t(x[k]) - int64_t(q[v][k]), shift);
+    for (int k = 0; k < 3; ++k) {
+      const int64_t diff = int64_t(x[k]) - int64_t(q[v][k]);
+      d[k] = shift ? shiftDown(diff, shift) : diff;
+    }
   };
   int64_t rp[3];
   relative(p, rp);
   Candidate best{}, c{};
   size_t bestTri = link.tris.size();
-  // Scans the triangles the new vertex took (took = 1) or the others; true once one holds p.
-  auto scan = [&](bool took) {
-    for (size_t t = 0; t < link.tris.size(); ++t) {
-      if ((link.side[t] != 0) != took) continue;
-      int64_t a[3], b[3], d[3];
-      relative(q[link.verts[link.tris[t][0]]], a);
-      relative(q[link.verts[link.tris[t][1]]], b);
-      relative(q[link.verts[link.tris[t][2]]], d);
-      if (!barycentric(a, b, d, rp, c)) continue;
-      const bool inside = smallest(c) >= 0;
-      if (inside || bestTri == link.tris.size() || fitsBetter(c, best)) best = c, bestTri = t;
-      if (inside) return true;
-    }
-    return false;
+  // Visits the triangles in the order of decoder/model_split.h (those the new vertex took first)
+  // until one gives `stop` true.
+  auto visit = [&](auto stop) {
+    for (int took = 1; took >= 0; --took)
+      for (size_t t = 0; t < link.tris.size(); ++t) {
+        if ((link.side[t] != 0) != (took != 0)) continue;
+        int64_t a[3], b[3], d[3];
+        relative(q[link.verts[link.tris[t][0]]], a);
+        relative(q[link.verts[link.tris[t][1]]], b);
+        relative(q[link.verts[link.tris[t][2]]], d);
+        if (stop(t, a, b, d)) return;
+      }
   };
-  // The triangles the new vertex took first: the one it falls in is nearly always among them.
-  if (!scan(true)) scan(false);
+  // The first tet that holds p (nearly always one the new vertex took: the first few tried) ...
+  visit([&](size_t t, const int64_t* a, const int64_t* b, const int64_t* d) {
+    if (!barycentric(a, b, d, rp, true, c)) return false;
+    best = c, bestTri = t;
+    return true;
+  });
+  // ... else the one p is least far outside.
+  if (bestTri == link.tris.size())
+    visit([&](size_t t, const int64_t* a, const int64_t* b, const int64_t* d) {
+      if (barycentric(a, b, d, rp, false, c) &&
+          (bestTri == link.tris.size() || fitsBetter(c, best)))
+        best = c, bestTri = t;
+      return false;
+    });
   if (bestTri == link.tris.size()) return false;
   // Weights below 2^40, so that a sum of four products with values below 2^16 fits 64 bits.
   int64_t largest = 0;
@@ -106,6 +157,15 @@ bool starWeights(const Link& link, const std::vector<GridPoint>& q, uint32_t v, 
   out.corner[0] = v;
   for (int i = 0; i < 3; ++i) out.corner[i + 1] = link.verts[link.tris[bestTri][i]];
   return out.sum > 0;
+}
+
+int64_t interpolate(const StarWeights* w, int64_t mean, const std::vector<uint16_t>& values,
+                    unsigned comps, unsigned k, int64_t max) {
+  if (!w) return mean;
+  int64_t num = 0;
+  for (int i = 0; i < 4; ++i) num += w->weight[i] * values[size_t(w->corner[i]) * comps + k];
+  const int64_t x = split_detail::roundDiv(num, w->sum);
+  return x < 0 ? 0 : x > max ? max : x;
 }
 
 }  // namespace tetspray

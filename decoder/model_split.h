@@ -60,27 +60,6 @@ inline int64_t roundDiv(int64_t num, int64_t den) {
   return twice >= 0 ? twice / d2 : -((-twice + d2 - 1) / d2);
 }
 
-// The sum of v's link triangles' area vectors (twice their area), each difference shifted down
-// by `shift` to below 2^18, so that every cross product is below 2^37. The sum wraps (unsigned)
-// only for a hostile link of over 2^26 triangles, alike on both sides.
-inline void boundaryNormal(const Link& link, const std::vector<GridPoint>& q, unsigned shift,
-                           int64_t n[3]) {
-  uint64_t sum[3] = {0, 0, 0};
-  for (const auto& t : link.tris) {
-    const GridPoint &p0 = q[link.verts[t[0]]], &p1 = q[link.verts[t[1]]], &p2 = q[link.verts[t[2]]];
-    int64_t a[3], b[3];
-    for (int k = 0; k < 3; ++k) {
-      a[k] = shiftDown(int64_t(p1[k]) - int64_t(p0[k]), shift);
-      b[k] = shiftDown(int64_t(p2[k]) - int64_t(p0[k]), shift);
-    }
-    sum[0] += uint64_t(a[1] * b[2] - a[2] * b[1]);
-    sum[1] += uint64_t(a[2] * b[0] - a[0] * b[2]);
-    sum[2] += uint64_t(a[0] * b[1] - a[1] * b[0]);
-  }
-  for (int k = 0; k < 3; ++k)  // (-2^63 left out, so that its magnitude is defined)
-    n[k] = sum[k] == uint64_t(1) << 63 ? -INT64_MAX : int64_t(sum[k]);
-}
-
 // The shift that brings grid differences below 2^18.
 inline unsigned gridShift(unsigned gridBits) {
   return gridBits > 18 ? gridBits - 18 : 0;
@@ -102,61 +81,61 @@ inline unsigned linkSpreadClass(const Link& link, const std::vector<GridPoint>& 
 
 }  // namespace split_detail
 
-// Version 4, geometry first: codes the new vertex's position (see the top of this file). `open`
-// is the walk's open bit, already coded (false when v is inside the mesh).
+// The boundary normal at a vertex with an open link: the sum of its link triangles' area vectors
+// (each difference shifted below 2^18 first; the sums wrap, alike on both sides, only for a
+// hostile link of over 2^26 triangles), shifted down to below 2^24 along its largest axis, and
+// that axis (-1 for a zero normal).
+struct BoundaryFrame {
+  int64_t normal[3] = {0, 0, 0};
+  int axis = -1;
+};
+void boundaryFrame(const Link& link, const std::vector<GridPoint>& q, unsigned gridBits,
+                   BoundaryFrame& out);
+
+// Geometry first: codes the new vertex's position (see the top of this file). `frame`: version
+// 4's boundary frame (else every coordinate is predicted by v's under m, as in versions 2 and 3);
+// `open` is the walk's open bit, already coded (false when v is inside the mesh).
 template <class C>
-bool codeSplitPositionV4(C& c, ValueModel& m, SplitPositionModel& sm,
-                         const std::vector<GridPoint>& q, uint32_t v, const Link& link, bool open,
-                         const GridPoint& truth, const uint32_t gridMax[3], GridPoint& out) {
+bool codeSplitPosition(C& c, ValueModel& m, SplitPositionModel& sm, const std::vector<GridPoint>& q,
+                       uint32_t v, const Link& link, bool frame, bool open, const GridPoint& truth,
+                       const uint32_t gridMax[3], GridPoint& out) {
   using namespace split_detail;
-  int64_t n[3] = {0, 0, 0};
-  int axis = -1;  // c above; -1 inside the mesh or for a degenerate normal
-  if (link.open) {
-    boundaryNormal(link, q,
-                   split_detail::gridShift(bitLength(gridMax[0] | gridMax[1] | gridMax[2])), n);
-    int64_t largest = 0;
-    for (int k = 0; k < 3; ++k)
-      if (absValue(n[k]) > largest) largest = absValue(n[k]), axis = k;
-    // Slopes of 24 bits are plenty; their products with 25-bit residuals then fit 64 bits.
-    unsigned s = 0;
-    while ((largest >> s) >= (int64_t(1) << 24)) ++s;
-    for (int k = 0; k < 3; ++k) n[k] = shiftDown(n[k], s);
-    if (axis >= 0 && n[axis] == 0) axis = -1;
-  }
+  BoundaryFrame f;
+  if (frame && link.open)
+    boundaryFrame(link, q, bitLength(gridMax[0] | gridMax[1] | gridMax[2]), f);
+  const int64_t* n = f.normal;
   static constexpr int kOrder[4][3] = {{1, 2, 0}, {0, 2, 1}, {0, 1, 2}, {0, 1, 2}};
-  const int* order = kOrder[axis < 0 ? 3 : axis];
+  const int* order = kOrder[f.axis < 0 ? 3 : f.axis];
   int64_t r[3] = {0, 0, 0};
   for (int i = 0; i < 3; ++i) {
     const int k = order[i];
-    Prediction p;
-    p.value = q[v][k];
-    p.spreadClass = linkSpreadClass(link, q, v, k);
-    int64_t value;
-    if (k != axis) {
-      value = codeValue(c, m, p, truth[k]);
-    } else if (open) {
+    const int64_t keep = q[v][k];
+    Prediction p{keep, linkSpreadClass(link, q, v, k)};
+    ValueModel* model = &m;
+    bool inward = false;  // closed walk: the normal's direction coded as a positive residual
+    int64_t plane = 0;
+    if (k == f.axis && open) {
       const int a = order[0], b = order[1];
-      const int64_t plane =
-          p.value + roundDiv(-(n[a] * r[a] + n[b] * r[b]) * (n[k] < 0 ? -1 : 1), absValue(n[k]));
-      const bool usePlane = sm.scorePlane <= sm.scoreKeep;
-      if (usePlane) p.value = plane;
+      plane = keep + roundDiv(-(n[a] * r[a] + n[b] * r[b]) * (n[k] < 0 ? -1 : 1), absValue(n[k]));
+      if (sm.scorePlane <= sm.scoreKeep) p.value = plane;
       p.spreadClass = spreadClassOf(uint64_t(absValue(r[a]) + absValue(r[b])) >> 3);
-      value = codeValue(c, sm.normalOpen, p, truth[k]);
-      // Both sides score both predictions by the bit length of the residual they would have left
-      // (scores decay by 1/16 a split).
-      const int64_t keep = q[v][k];
+      model = &sm.normalOpen;
+    } else if (k == f.axis) {
+      inward = n[k] < 0;
+      model = &sm.normalClosed;
+    }
+    const int64_t coded =
+        codeValue(c, *model, p, inward ? 2 * keep - int64_t(truth[k]) : int64_t(truth[k]));
+    const int64_t value = inward ? 2 * keep - coded : coded;
+    if (k == f.axis && open) {
+      // Both sides score both predictions by the bit length of the residual each would have left
+      // (the scores decay by 1/16 a split).
       sm.scorePlane += 16 * bitLength(uint64_t(absValue(value - plane))) - sm.scorePlane / 16;
       sm.scoreKeep += 16 * bitLength(uint64_t(absValue(value - keep))) - sm.scoreKeep / 16;
-    } else {
-      // Inward (the normal's direction) coded as a positive residual.
-      const bool flip = n[k] < 0;
-      const int64_t coded = codeValue(c, sm.normalClosed, p,
-                                      flip ? 2 * p.value - int64_t(truth[k]) : int64_t(truth[k]));
-      value = flip ? 2 * p.value - coded : coded;
     }
     if (value < 0 || value > gridMax[k]) return false;
     out[k] = uint32_t(value);
-    r[k] = value - int64_t(q[v][k]);
+    r[k] = value - keep;
   }
   return true;
 }
@@ -174,13 +153,10 @@ struct StarWeights {
 bool starWeights(const Link& link, const std::vector<GridPoint>& q, uint32_t v, const GridPoint& p,
                  unsigned gridBits, StarWeights& out);
 
-// sum(weight_i * value(corner_i)) / sum rounded, clamped to [0, max]; values below 2^16.
-template <class Get>
-int64_t interpolate(const StarWeights& w, Get value, int64_t max) {
-  int64_t num = 0;
-  for (int i = 0; i < 4; ++i) num += w.weight[i] * value(w.corner[i]);
-  const int64_t x = split_detail::roundDiv(num, w.sum);
-  return x < 0 ? 0 : x > max ? max : x;
-}
+// The prediction of component k of a field with `comps` components per vertex (values below
+// 2^16): sum(weight_i * value(corner_i)) / sum rounded, clamped to [0, max]; `mean` when w is
+// null (no usable tet, or version 2 or 3).
+int64_t interpolate(const StarWeights* w, int64_t mean, const std::vector<uint16_t>& values,
+                    unsigned comps, unsigned k, int64_t max);
 
 }  // namespace tetspray

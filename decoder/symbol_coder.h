@@ -12,7 +12,9 @@
 // Both coders also add the information content of every bit they code (-log2 of the model's
 // probability for it) to a cost counter chosen by the caller, so `tetspray info` can say how many
 // bits each kind of symbol took although all kinds share one arithmetic-coded section. The costs
-// are statistics only: no coding decision reads them.
+// are statistics only: no coding decision reads them. The WebAssembly build compiles the meter out
+// (TETSPRAY_NO_COST_METER): its C API reports no costs, and the meter's table lookup at every
+// decoded bit, with the libm log2 that fills the table, was 2.8 KB of the gzipped .wasm.
 #pragma once
 
 #include <cmath>
@@ -43,6 +45,13 @@ inline uint32_t bitCost(uint32_t p) {
 }
 
 // Where the coded bits' costs go; `sink` may be null (not counted).
+#ifdef TETSPRAY_NO_COST_METER
+struct CostMeter {
+  uint64_t* sink = nullptr;
+  void add(const BitModel&, uint32_t) {}
+  void addDirect(unsigned) {}
+};
+#else
 struct CostMeter {
   uint64_t* sink = nullptr;
   void add(const BitModel& m, uint32_t b) {
@@ -52,6 +61,7 @@ struct CostMeter {
     if (sink) *sink += uint64_t(n) << kCostShift;
   }
 };
+#endif
 
 // An empty section is one in which the encoder coded nothing: reading from it is an error, but
 // only once something is read (so that a stream without fields has no field bytes at all).

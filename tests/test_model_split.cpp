@@ -92,7 +92,8 @@ TEST(StarInterpolation, ExtrapolatesOutsideAndClamps) {
             1000);
 }
 
-// Encodes positions with codeSplitPositionV4 and decodes them again with fresh models.
+// Encodes positions with codeSplitPosition (version 4 frame) and decodes them again with fresh
+// models.
 void roundTrip(const Star& s, bool open, const std::vector<GridPoint>& truths) {
   const uint32_t gridMax[3] = {65535, 65535, 65535};
   ValueModel m;
@@ -100,7 +101,7 @@ void roundTrip(const Star& s, bool open, const std::vector<GridPoint>& truths) {
   EncodingCoder enc;
   for (const GridPoint& t : truths) {
     GridPoint out;
-    ASSERT_TRUE(codeSplitPositionV4(enc, m, sm, s.q, 0, s.link, open, t, gridMax, out));
+    ASSERT_TRUE(codeSplitPosition(enc, m, sm, s.q, 0, s.link, true, open, t, gridMax, out));
     EXPECT_EQ(out, t);
   }
   const std::vector<uint8_t> bytes = enc.finish();
@@ -109,7 +110,8 @@ void roundTrip(const Star& s, bool open, const std::vector<GridPoint>& truths) {
   DecodingCoder dec(bytes.data(), bytes.size());
   for (const GridPoint& t : truths) {
     GridPoint out;
-    ASSERT_TRUE(codeSplitPositionV4(dec, dm, dsm, s.q, 0, s.link, open, GridPoint{}, gridMax, out));
+    ASSERT_TRUE(
+        codeSplitPosition(dec, dm, dsm, s.q, 0, s.link, true, open, GridPoint{}, gridMax, out));
     EXPECT_EQ(out, t);
   }
   EXPECT_TRUE(dec.ok());
@@ -145,7 +147,7 @@ TEST(BoundaryFrame, ThePlanePredictsTheNormalAxis) {
       const GridPoint t{uint32_t(c + rng() % 4096 - 2048), uint32_t(c + rng() % 4096 - 2048),
                         uint32_t(int64_t(c) + int64_t(rng() % (2 * zSpread + 1)) - zSpread)};
       GridPoint out;
-      EXPECT_TRUE(codeSplitPositionV4(enc, m, sm, s.q, 0, s.link, true, t, gridMax, out));
+      EXPECT_TRUE(codeSplitPosition(enc, m, sm, s.q, 0, s.link, true, true, t, gridMax, out));
     }
     return enc.finish().size();
   };
