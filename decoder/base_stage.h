@@ -18,6 +18,12 @@ struct BaseModels {
   BaseModel connectivity;
   ValueModel geometry;
   std::vector<ValueModel> fields;  // one per field component
+  // Version 4 (set by the caller): each base coordinate first says whether it is 0 or gridMax,
+  // and which. A small base spans the bounding box, and the simplifier keeps the corners and
+  // extreme vertices that define it, so many of its coordinates are one or the other: each then
+  // costs about 2 bits instead of ~16 (the neighbours' mean, far away, predicts them badly).
+  bool extremes = false;
+  BitModel atExtreme, atMax;
 };
 
 struct BaseCosts {
@@ -47,10 +53,17 @@ BaseFailure codeBase(C& conn, C& geom, C& fld, BaseModels& m, BaseCosts& costs, 
   geom.cost.sink = &costs.geometry;
   for (uint32_t i = 0; i < vertices; ++i)
     for (int k = 0; k < 3; ++k) {
-      const int64_t fallback = i ? int64_t(q[i - 1][k]) : int64_t(gridMax[k] / 2);
-      const Prediction p = predictMean(
-          lower.of(i), lower.count(i), [&](uint32_t x) { return int64_t(q[x][k]); }, fallback);
-      const int64_t value = codeValue(geom, m.geometry, p, src.position(i)[k]);
+      const int64_t truth = src.position(i)[k];
+      int64_t value;
+      if (m.extremes &&
+          geom.bit(m.atExtreme, truth == 0 || truth == int64_t(gridMax[k]) ? 1u : 0u)) {
+        value = geom.bit(m.atMax, truth != 0 ? 1u : 0u) ? int64_t(gridMax[k]) : 0;
+      } else {
+        const int64_t fallback = i ? int64_t(q[i - 1][k]) : int64_t(gridMax[k] / 2);
+        const Prediction p = predictMean(
+            lower.of(i), lower.count(i), [&](uint32_t x) { return int64_t(q[x][k]); }, fallback);
+        value = codeValue(geom, m.geometry, p, truth);
+      }
       if (!geom.ok()) return BaseFailure::CutShort;
       if (value < 0 || value > gridMax[k]) return BaseFailure::BadValue;
       q[i][k] = uint32_t(value);

@@ -88,6 +88,7 @@ void Decoder::prepareModels() {
     fieldMax_.push_back(uint32_t((1u << f.bits) - 1));
   }
   baseModels_.fields.assign(components, ValueModel());
+  baseModels_.extremes = header_.version >= 4;
   lodModels_.fields.assign(components, ValueModel());
   stats_.baseCosts.fields.assign(header_.fields.size(), 0);
   stats_.lodCosts.fields.assign(header_.fields.size(), 0);

@@ -10,9 +10,11 @@
 // three (four with per-tet data) range-coded sections, about 45 bytes a level before any content;
 // version 3 gives varint counts and one range-coded section (two with per-tet data), about 10. A
 // deep simplification makes dozens of levels, some of a few splits, so that overhead was up to a
-// third of a small mesh's stream. Version 4 keeps version 3's layouts and changes three things in
-// default-mode LOD chunks (decoder/model_split.h): a geometry-first position comes after the open
-// bit and is coded in v's boundary frame, and field values are interpolated in v's old star.
+// third of a small mesh's stream. Version 4 keeps version 3's layouts and changes predictions:
+// a base coordinate may be coded as 0 or gridMax in two bits (decoder/base_stage.h); in LOD
+// chunks (decoder/model_split.h) a geometry-first position comes after the open bit and is coded
+// with the lean of v's link and in v's boundary frame, and field values are interpolated in v's
+// old star.
 #pragma once
 
 #include <cstdint>

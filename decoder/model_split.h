@@ -4,20 +4,29 @@
 // values by the new vertex's neighbours' mean (decoder/lod_stage.h). Integers only.
 //
 // Position (geometry first). The new vertex w was v's neighbour before the collapse, in a
-// direction the decoder does not know, so v predicts it. Where v is on the boundary, one more
-// thing is known: the open bit, sent first in version 4. The normal of v's boundary, summed from
-// the area vectors of v's link triangles (for a link with a border they add up to the border
-// loop's, which points into the mesh), picks the axis c it is largest along; the other two
-// coordinates are coded first, then c:
-//  - open walk: w is a boundary vertex, so it lies near the tangent plane at v. The prediction
-//    along c is v's, or v's moved to that plane given the other two residuals
-//    (-(N_a r_a + N_b r_b) / N_c), whichever has coded the recent residuals more cheaply (a
-//    running score of each one's residual bit lengths, kept by both sides); its own model, the
-//    context the class of |r_a| + |r_b| (where the tangent step is long the plane is far off);
-//  - closed walk: w is inside the mesh, so along c it lies on the inward side of v. The residual
-//    is negated when N_c < 0, so that its sign bit learns "inward"; its own model.
-// Measured on the shared meshes: 0.8 - 2 bits per vertex less on all but the 465-vertex
-// Cylinder (+0.3); the plane alone, always taken, was worse on two of them.
+// direction the decoder does not know, so v predicts it. Two things hint at the direction:
+//  - the lean: w's old neighbours are v's now, so v's link leans w's way. Along each axis the
+//    residual is negated where the link's offsets from v sum below 0, and its sign is coded
+//    under the class of how strongly they lean (|sum| against the sum of |offsets|); for a new
+//    boundary vertex only the link's border vertices (v's boundary neighbours) count. The
+//    magnitude keeps the context of versions 2 and 3 (the link's spread along the axis);
+//  - v's boundary, where v is on it: the open bit is sent first in version 4. The normal of v's
+//    boundary, summed from the area vectors of v's link triangles (for a link with a border they
+//    add up to the border loop's, which points into the mesh), picks the axis c it is largest
+//    along; the other two coordinates are coded first (with the lean), then c:
+//    - open walk: w is a boundary vertex, near the tangent plane at v. The prediction along c is
+//      v's, or v's moved to that plane given the other two residuals
+//      (-(N_a r_a + N_b r_b) / N_c), whichever has coded the recent residuals more cheaply (a
+//      running score of each one's residual bit lengths, kept by both sides); its own model,
+//      the context the class of |r_a| + |r_b| (where the tangent step is long the plane is far
+//      off);
+//    - closed walk: w is inside the mesh, so along c it lies on the inward side of v. The
+//      residual is negated when N_c < 0, so that its sign bit learns "inward"; its own model.
+// Measured on the shared meshes with >= 300 vertices (geometry bits per vertex): the frame
+// 0.8 - 2 less on all but the 465-vertex Cylinder (+0.3; the plane alone, always taken, was worse
+// on two of them), the lean 0.6 - 0.9 less on every one. (Moving the prediction towards the
+// link's centroid instead, by scores as for the plane, helped the monkey and the elbow by 0.3 and
+// cost the structured meshes 0.2 - 0.6: it loses their exact zero residuals.)
 //
 // Fields. Where w lies in the tet of v's old star, the field that the level before showed there
 // is the linear interpolation of that tet's corner values, a far better guess for a smooth field
@@ -43,6 +52,7 @@ using GridPoint = std::array<uint32_t, 3>;
 struct SplitPositionModel {
   ValueModel normalOpen, normalClosed;
   uint32_t scorePlane = 0, scoreKeep = 0;  // running residual bit lengths, in 1/16 bits
+  BitModel leanSign[4];                    // the other axes' sign, by lean class
 };
 
 namespace split_detail {
@@ -79,6 +89,34 @@ inline unsigned linkSpreadClass(const Link& link, const std::vector<GridPoint>& 
   return spreadClassOf(deviation / link.verts.size());
 }
 
+// How far v's neighbours lean to one side of v along axis k: the class (0 .. 3) of |sum| against
+// the sum of the distances (below 1/8, 1/4, 1/2 of it, or more) and the side (true: below v). The
+// neighbours: the border vertices of v's link when the new vertex is a boundary vertex (open
+// walk), else all of the link.
+struct Lean {
+  unsigned cls = 0;
+  bool below = false;
+  unsigned spreadClass = kSpreadClasses - 1;  // of the neighbours' mean distance from v along k
+};
+inline Lean leanAlong(const Link& link, const std::vector<GridPoint>& q, uint32_t v, int k,
+                      bool borderOnly) {
+  int64_t sum = 0;
+  uint64_t dev = 0, count = 0;
+  for (uint32_t i = 0; i < link.size(); ++i) {
+    if (borderOnly && !link.onBorder[i]) continue;
+    const int64_t d = int64_t(q[link.verts[i]][k]) - int64_t(q[v][k]);
+    sum += d;
+    dev += uint64_t(absValue(d));
+    ++count;
+  }
+  const uint64_t a = uint64_t(absValue(sum));
+  return {8 * a < dev   ? 0u
+          : 4 * a < dev ? 1u
+          : 2 * a < dev ? 2u
+                        : 3u,
+          sum < 0, count ? spreadClassOf(dev / count) : kSpreadClasses - 2};
+}
+
 }  // namespace split_detail
 
 // The boundary normal at a vertex with an open link: the sum of its link triangles' area vectors
@@ -92,9 +130,43 @@ struct BoundaryFrame {
 void boundaryFrame(const Link& link, const std::vector<GridPoint>& q, unsigned gridBits,
                    BoundaryFrame& out);
 
+namespace split_detail {
+
+// One coordinate under the lean: the magnitude as in versions 2 and 3 (the class of the
+// neighbours' spread), the sign relative to the side they lean to, under the lean's class.
+template <class C>
+int64_t codeLeaning(C& c, ValueModel& m, SplitPositionModel& sm, const Lean& lean, int64_t keep,
+                    int64_t truth) {
+  const int64_t t = lean.below ? 2 * keep - truth : truth;
+  const uint32_t magnitude =
+      codeUnsigned(c, m.residual[lean.spreadClass], uint32_t(absValue(t - keep)));
+  const bool negative = magnitude && c.bit(sm.leanSign[lean.cls], t < keep ? 1u : 0u);
+  const int64_t residual = negative ? -int64_t(magnitude) : int64_t(magnitude);
+  return lean.below ? keep - residual : keep + residual;
+}
+
+// The normal's axis k of a new boundary vertex: predicted by the tangent plane, given the other
+// two axes' residuals r_a and r_b, or by v, whichever has lately done better.
+template <class C>
+int64_t codeNearPlane(C& c, SplitPositionModel& sm, const int64_t n[3], int a, int b, int k,
+                      const int64_t r[3], int64_t keep, int64_t truth) {
+  const int64_t plane =
+      keep + roundDiv(-(n[a] * r[a] + n[b] * r[b]) * (n[k] < 0 ? -1 : 1), absValue(n[k]));
+  const Prediction p{sm.scorePlane <= sm.scoreKeep ? plane : keep,
+                     spreadClassOf(uint64_t(absValue(r[a]) + absValue(r[b])) >> 3)};
+  const int64_t value = codeValue(c, sm.normalOpen, p, truth);
+  // Both sides score both predictions by the bit length of the residual each would have left
+  // (the scores decay by 1/16 a split).
+  sm.scorePlane += 16 * bitLength(uint64_t(absValue(value - plane))) - sm.scorePlane / 16;
+  sm.scoreKeep += 16 * bitLength(uint64_t(absValue(value - keep))) - sm.scoreKeep / 16;
+  return value;
+}
+
+}  // namespace split_detail
+
 // Geometry first: codes the new vertex's position (see the top of this file). `frame`: version
-// 4's boundary frame (else every coordinate is predicted by v's under m, as in versions 2 and 3);
-// `open` is the walk's open bit, already coded (false when v is inside the mesh).
+// 4's lean and boundary frame (else every coordinate is predicted by v's under m, as in versions
+// 2 and 3); `open` is the walk's open bit, already coded (false when v is inside the mesh).
 template <class C>
 bool codeSplitPosition(C& c, ValueModel& m, SplitPositionModel& sm, const std::vector<GridPoint>& q,
                        uint32_t v, const Link& link, bool frame, bool open, const GridPoint& truth,
@@ -103,35 +175,25 @@ bool codeSplitPosition(C& c, ValueModel& m, SplitPositionModel& sm, const std::v
   BoundaryFrame f;
   if (frame && link.open)
     boundaryFrame(link, q, bitLength(gridMax[0] | gridMax[1] | gridMax[2]), f);
-  const int64_t* n = f.normal;
   static constexpr int kOrder[4][3] = {{1, 2, 0}, {0, 2, 1}, {0, 1, 2}, {0, 1, 2}};
   const int* order = kOrder[f.axis < 0 ? 3 : f.axis];
   int64_t r[3] = {0, 0, 0};
   for (int i = 0; i < 3; ++i) {
     const int k = order[i];
     const int64_t keep = q[v][k];
-    Prediction p{keep, linkSpreadClass(link, q, v, k)};
-    ValueModel* model = &m;
-    bool inward = false;  // closed walk: the normal's direction coded as a positive residual
-    int64_t plane = 0;
-    if (k == f.axis && open) {
-      const int a = order[0], b = order[1];
-      plane = keep + roundDiv(-(n[a] * r[a] + n[b] * r[b]) * (n[k] < 0 ? -1 : 1), absValue(n[k]));
-      if (sm.scorePlane <= sm.scoreKeep) p.value = plane;
-      p.spreadClass = spreadClassOf(uint64_t(absValue(r[a]) + absValue(r[b])) >> 3);
-      model = &sm.normalOpen;
-    } else if (k == f.axis) {
-      inward = n[k] < 0;
-      model = &sm.normalClosed;
-    }
-    const int64_t coded =
-        codeValue(c, *model, p, inward ? 2 * keep - int64_t(truth[k]) : int64_t(truth[k]));
-    const int64_t value = inward ? 2 * keep - coded : coded;
-    if (k == f.axis && open) {
-      // Both sides score both predictions by the bit length of the residual each would have left
-      // (the scores decay by 1/16 a split).
-      sm.scorePlane += 16 * bitLength(uint64_t(absValue(value - plane))) - sm.scorePlane / 16;
-      sm.scoreKeep += 16 * bitLength(uint64_t(absValue(value - keep))) - sm.scoreKeep / 16;
+    int64_t value;
+    if (frame && k != f.axis) {
+      value = codeLeaning(c, m, sm, leanAlong(link, q, v, k, link.open && open), keep, truth[k]);
+    } else if (frame && open) {
+      value = codeNearPlane(c, sm, f.normal, order[0], order[1], k, r, keep, truth[k]);
+    } else {
+      // Versions 2 and 3, or the normal's axis of a new inside vertex: then inward (the
+      // normal's direction) is coded as a positive residual, under its own model.
+      const bool inward = frame && f.normal[k] < 0;
+      const Prediction p{keep, linkSpreadClass(link, q, v, k)};
+      const int64_t coded = codeValue(c, frame ? sm.normalClosed : m, p,
+                                      inward ? 2 * keep - int64_t(truth[k]) : int64_t(truth[k]));
+      value = inward ? 2 * keep - coded : coded;
     }
     if (value < 0 || value > gridMax[k]) return false;
     out[k] = uint32_t(value);

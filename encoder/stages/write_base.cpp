@@ -61,6 +61,7 @@ std::string modelledBase(EncodeState& s) {
   canonicalBaseTets(s.base.tets);
   EncodingCoder coder;  // connectivity, geometry and fields in one section (§4.1)
   BaseModels models;
+  models.extremes = s.header.version >= 4;
   size_t components = 0;
   for (uint8_t c : s.fieldComponents) components += c;
   models.fields.assign(components, ValueModel());
