@@ -19,12 +19,13 @@
 //      (-(N_a r_a + N_b r_b) / N_c), whichever has coded the recent residuals more cheaply (a
 //      running score of each one's residual bit lengths, kept by both sides); its own model,
 //      the context the class of |r_a| + |r_b| (where the tangent step is long the plane is far
-//      off);
+//      off); the residual negated where most of v's boundary neighbours lie below the plane
+//      along c (the boundary bends that way, and so its sign bit learns the bend);
 //    - closed walk: w is inside the mesh, so along c it lies on the inward side of v. The
 //      residual is negated when N_c < 0, so that its sign bit learns "inward"; its own model.
 // Measured on the shared meshes with >= 300 vertices (geometry bits per vertex): the frame
 // 0.8 - 2 less on all but the 465-vertex Cylinder (+0.3; the plane alone, always taken, was worse
-// on two of them), the lean 0.6 - 0.9 less on every one. (Moving the prediction towards the
+// on two of them), the lean 0.6 - 0.9 less on every one, the bend 0.03 - 0.34 less on every one. (Moving the prediction towards the
 // link's centroid instead, by scores as for the plane, helped the monkey and the elbow by 0.3 and
 // cost the structured meshes 0.2 - 0.6: it loses their exact zero residuals.)
 //
@@ -145,16 +146,33 @@ int64_t codeLeaning(C& c, ValueModel& m, SplitPositionModel& sm, const Lean& lea
   return lean.below ? keep - residual : keep + residual;
 }
 
+// Whether more of v's boundary neighbours (the border of its link) lie on the normal's side of
+// the tangent plane at v than on the other: the boundary bends that way there.
+inline bool bendsInward(const Link& link, const std::vector<GridPoint>& q, uint32_t v,
+                        const int64_t n[3]) {
+  int64_t side = 0;
+  for (uint32_t i = 0; i < link.size(); ++i) {
+    if (!link.onBorder[i]) continue;
+    int64_t d = 0;  // below 3 * 2^24 * 2^25
+    for (int j = 0; j < 3; ++j) d += n[j] * (int64_t(q[link.verts[i]][j]) - int64_t(q[v][j]));
+    side += d > 0 ? 1 : d < 0 ? -1 : 0;
+  }
+  return side >= 0;
+}
+
 // The normal's axis k of a new boundary vertex: predicted by the tangent plane, given the other
-// two axes' residuals r_a and r_b, or by v, whichever has lately done better.
+// two axes' residuals r_a and r_b, or by v, whichever has lately done better; the residual is
+// negated where the boundary bends against the axis, so that its sign bit learns the bend.
 template <class C>
 int64_t codeNearPlane(C& c, SplitPositionModel& sm, const int64_t n[3], int a, int b, int k,
-                      const int64_t r[3], int64_t keep, int64_t truth) {
+                      const int64_t r[3], int64_t keep, int64_t truth, bool inward) {
   const int64_t plane =
       keep + roundDiv(-(n[a] * r[a] + n[b] * r[b]) * (n[k] < 0 ? -1 : 1), absValue(n[k]));
   const Prediction p{sm.scorePlane <= sm.scoreKeep ? plane : keep,
                      spreadClassOf(uint64_t(absValue(r[a]) + absValue(r[b])) >> 3)};
-  const int64_t value = codeValue(c, sm.normalOpen, p, truth);
+  const bool flip = inward != (n[k] >= 0);
+  const int64_t coded = codeValue(c, sm.normalOpen, p, flip ? 2 * p.value - truth : truth);
+  const int64_t value = flip ? 2 * p.value - coded : coded;
   // Both sides score both predictions by the bit length of the residual each would have left
   // (the scores decay by 1/16 a split).
   sm.scorePlane += 16 * bitLength(uint64_t(absValue(value - plane))) - sm.scorePlane / 16;
@@ -185,7 +203,8 @@ bool codeSplitPosition(C& c, ValueModel& m, SplitPositionModel& sm, const std::v
     if (frame && k != f.axis) {
       value = codeLeaning(c, m, sm, leanAlong(link, q, v, k, link.open && open), keep, truth[k]);
     } else if (frame && open) {
-      value = codeNearPlane(c, sm, f.normal, order[0], order[1], k, r, keep, truth[k]);
+      value = codeNearPlane(c, sm, f.normal, order[0], order[1], k, r, keep, truth[k],
+                            bendsInward(link, q, v, f.normal));
     } else {
       // Versions 2 and 3, or the normal's axis of a new inside vertex: then inward (the
       // normal's direction) is coded as a positive residual, under its own model.

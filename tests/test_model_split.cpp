@@ -51,8 +51,8 @@ TEST(StarInterpolation, ReproducesALinearFieldInsideTheStar) {
   for (unsigned bits : {16u, 24u}) {
     const uint32_t c = 1u << (bits - 1), h = 1u << (bits - 3);
     Star s(c, h, false);
-    std::vector<int64_t> f;
-    for (const GridPoint& p : s.q) f.push_back(linearField(p, bits));
+    std::vector<uint16_t> f;
+    for (const GridPoint& p : s.q) f.push_back(uint16_t(linearField(p, bits)));
     std::mt19937 rng(3);
     const unsigned step = bits - 12;
     for (int i = 0; i < 500; ++i) {
@@ -67,8 +67,7 @@ TEST(StarInterpolation, ReproducesALinearFieldInsideTheStar) {
       ASSERT_TRUE(starWeights(s.link, s.q, 0, p, bits, w));
       EXPECT_GT(w.sum, 0);
       for (int k = 0; k < 4; ++k) EXPECT_GE(w.weight[k], 0) << "the tet that holds p";
-      const int64_t got = interpolate(
-          w, [&](uint32_t x) { return f[x]; }, 65535);
+      const int64_t got = interpolate(&w, -1, f, 1, 0, 65535);
       EXPECT_EQ(got, linearField(p, bits)) << bits << " bits, point " << i;
     }
   }
@@ -77,19 +76,16 @@ TEST(StarInterpolation, ReproducesALinearFieldInsideTheStar) {
 TEST(StarInterpolation, ExtrapolatesOutsideAndClamps) {
   const uint32_t c = 1u << 15, h = 1u << 12;
   Star s(c, h, true);  // the half star: points below z = c are outside it
-  std::vector<int64_t> f;
-  for (const GridPoint& p : s.q) f.push_back(linearField(p));
+  std::vector<uint16_t> f;
+  for (const GridPoint& p : s.q) f.push_back(uint16_t(linearField(p)));
   const GridPoint below{c + 256, c, c - 512};
   StarWeights w;
   ASSERT_TRUE(starWeights(s.link, s.q, 0, below, 16, w));
   EXPECT_LT(std::min(std::min(w.weight[0], w.weight[1]), std::min(w.weight[2], w.weight[3])), 0);
-  EXPECT_EQ(interpolate(
-                w, [&](uint32_t x) { return f[x]; }, 65535),
-            linearField(below));
-  // Far values are clamped to [0, max].
-  EXPECT_EQ(interpolate(
-                w, [&](uint32_t x) { return f[x]; }, 1000),
-            1000);
+  EXPECT_EQ(interpolate(&w, -1, f, 1, 0, 65535), linearField(below));
+  // Far values are clamped to [0, max]; without weights the mean is the prediction.
+  EXPECT_EQ(interpolate(&w, -1, f, 1, 0, 1000), 1000);
+  EXPECT_EQ(interpolate(nullptr, 123, f, 1, 0, 65535), 123);
 }
 
 // Encodes positions with codeSplitPosition (version 4 frame) and decodes them again with fresh
