@@ -60,7 +60,8 @@ TEST(StarInterpolation, ReproducesALinearFieldInsideTheStar) {
       // field is exactly linear).
       int64_t d[3];
       do {
-        for (int64_t& x : d) x = (int64_t(rng() % (2 * (h >> step) + 1)) - (h >> step)) << step;
+        for (int64_t& x : d)
+          x = (int64_t(rng() % (2 * (h >> step) + 1)) - (h >> step)) * (int64_t(1) << step);
       } while (std::abs(d[0]) + std::abs(d[1]) + std::abs(d[2]) > int64_t(h));
       const GridPoint p{uint32_t(c + d[0]), uint32_t(c + d[1]), uint32_t(c + d[2])};
       StarWeights w;
