@@ -9,7 +9,8 @@
 //    residual is negated where the link's offsets from v sum below 0, and its sign is coded
 //    under the class of how strongly they lean (|sum| against the sum of |offsets|); for a new
 //    boundary vertex only the link's border vertices (v's boundary neighbours) count. The
-//    magnitude keeps the context of versions 2 and 3 (the link's spread along the axis);
+//    magnitude's context is, as in versions 2 and 3, the class of those neighbours' mean
+//    distance from v along the axis;
 //  - v's boundary, where v is on it: the open bit is sent first in version 4. The normal of v's
 //    boundary, summed from the area vectors of v's link triangles (for a link with a border they
 //    add up to the border loop's, which points into the mesh), picks the axis c it is largest
@@ -25,9 +26,11 @@
 //      residual is negated when N_c < 0, so that its sign bit learns "inward"; its own model.
 // Measured on the shared meshes with >= 300 vertices (geometry bits per vertex): the frame
 // 0.8 - 2 less on all but the 465-vertex Cylinder (+0.3; the plane alone, always taken, was worse
-// on two of them), the lean 0.6 - 0.9 less on every one, the bend 0.03 - 0.34 less on every one. (Moving the prediction towards the
-// link's centroid instead, by scores as for the plane, helped the monkey and the elbow by 0.3 and
-// cost the structured meshes 0.2 - 0.6: it loses their exact zero residuals.)
+// on two of them), the lean 0.6 - 0.9 less on every one, the bend 0.03 - 0.34 less on every
+// one. (Moving the prediction towards the link's centroid instead, by scores as for the plane,
+// helped the monkey and the elbow by 0.3 and cost the structured meshes 0.2 - 0.6: it loses
+// their exact zero residuals; with a "same as v" bit first, 0.2 - 0.5 on the three large
+// meshes, and still 0.2 - 0.5 more on the octahedron and the Cylinder.)
 //
 // Fields. Where w lies in the tet of v's old star, the field that the level before showed there
 // is the linear interpolation of that tet's corner values, a far better guess for a smooth field
