@@ -80,8 +80,10 @@ bool hasTargets(const MeshResult& m) {
 bool firstPass(const MeshResult& m) {
   return m.summary.firstLevelPercent <= kFirstLevelTarget;
 }
+// By the level from which on every level is within the distance: a first level within it that
+// the next levels leave again does not count.
 bool thresholdPass(const q::Threshold& t, double target) {
-  return t.reached && t.streamPercent <= target;
+  return t.stays && t.stayStreamPercent <= target;
 }
 
 MeshResult measure(const fs::path& file) {
@@ -108,10 +110,16 @@ MeshResult measure(const fs::path& file) {
   return m;
 }
 
+// "first/stays": the bytes at the first level within the distance and from the level on which
+// every level is.
 std::string percentOrNever(const q::Threshold& t) {
   char buf[32];
   if (!t.reached) return "never";
-  std::snprintf(buf, sizeof buf, "%.1f", t.streamPercent);
+  if (!t.stays) {
+    std::snprintf(buf, sizeof buf, "%.1f/never", t.streamPercent);
+    return buf;
+  }
+  std::snprintf(buf, sizeof buf, "%.1f/%.1f", t.streamPercent, t.stayStreamPercent);
   return buf;
 }
 
@@ -123,12 +131,13 @@ void printSummaryTable(const std::vector<MeshResult>& all) {
   std::printf(
       "\nissue 9 targets (meshes of >= %llu tets): first level <= %g %% of the bytes, Hausdorff\n"
       "<= 1 %% of the diagonal by <= %g %%, <= 0.5 %% by <= %g %%, no level's Hausdorff above the\n"
-      "previous level's upper bound (the sampling noise)\n\n",
+      "previous level's upper bound (the sampling noise). The distances' columns: %% of the bytes\n"
+      "at the first level within, and from which on every level is (the verdict's)\n\n",
       (unsigned long long)kTargetMinTets, kFirstLevelTarget, kWithin1Target, kWithin05Target);
-  std::printf("%-28s %8s %6s %14s %14s %14s %12s\n", "mesh", "tets", "levels", "first level %",
+  std::printf("%-28s %8s %6s %14s %16s %16s %12s\n", "mesh", "tets", "levels", "first level %",
               "to 1 % (%)", "to 0.5 % (%)", "rises");
   for (const MeshResult& m : all) {
-    char first[32], to1[32], to05[32], rises[32];
+    char first[32], to1[48], to05[48], rises[32];
     std::snprintf(first, sizeof first, "%.1f %s", m.summary.firstLevelPercent,
                   verdict(m, firstPass(m)));
     std::snprintf(to1, sizeof to1, "%s %s", percentOrNever(m.summary.within1).c_str(),
@@ -137,7 +146,7 @@ void printSummaryTable(const std::vector<MeshResult>& all) {
                   verdict(m, thresholdPass(m.summary.within05, kWithin05Target)));
     std::snprintf(rises, sizeof rises, "%zu %s", m.summary.rises.size(),
                   verdict(m, m.summary.rises.empty()));
-    std::printf("%-28s %8llu %6zu %14s %14s %14s %12s\n", m.name.c_str(),
+    std::printf("%-28s %8llu %6zu %14s %16s %16s %12s\n", m.name.c_str(),
                 (unsigned long long)m.tets, m.rd.levels.size(), first, to1, to05, rises);
   }
 }
@@ -201,6 +210,9 @@ std::string quoted(const std::string& s) {
 std::string thresholdJson(const q::Threshold& t) {
   return t.reached ? num(t.streamPercent) : "null";
 }
+std::string stayJson(const q::Threshold& t) {
+  return t.stays ? num(t.stayStreamPercent) : "null";
+}
 
 std::string levelList(const std::vector<uint32_t>& levels) {
   std::string j = "[";
@@ -236,6 +248,8 @@ std::string meshJson(const MeshResult& m) {
                   ", \"first_level_percent\": " + num(m.summary.firstLevelPercent) +
                   ", \"bytes_percent_within_1_percent\": " + thresholdJson(m.summary.within1) +
                   ", \"bytes_percent_within_0_5_percent\": " + thresholdJson(m.summary.within05) +
+                  ", \"bytes_percent_stays_within_1_percent\": " + stayJson(m.summary.within1) +
+                  ", \"bytes_percent_stays_within_0_5_percent\": " + stayJson(m.summary.within05) +
                   ", \"hausdorff_rises\": " + std::to_string(m.summary.rises.size()) +
                   ", \"targets_apply\": " + (hasTargets(m) ? "true" : "false") +
                   interfaceSummaryJson(m) +
@@ -266,6 +280,7 @@ const char* kHelp =
     "quality` does: cumulative bytes, % of the stream, vertices, tets, symmetric Hausdorff and\n"
     "RMS distance of the boundary (% of the bbox diagonal) and the volume difference. Then issue\n"
     "9's figures per mesh: % of the bytes at the first level, until Hausdorff <= 1 % and <= 0.5 %\n"
+    "(at a first level, and from which level on every level is: the verdict's)\n"
     "of the diagonal, and the levels whose Hausdorff rises above the previous level's upper\n"
     "bound. Verdicts (PASS/MISS) for meshes of at least 1,000 tets; misses are not errors.\n"
     "For meshes with region label sets, issue 12's figures too: each set's interface measured\n"

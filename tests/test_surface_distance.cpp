@@ -447,3 +447,31 @@ TEST(SurfaceDistance, WithinTheBoundarysErrorRule) {
   i.distance.hausdorff = std::nan("");
   EXPECT_FALSE(withinBoundaryError(i, 100));
 }
+
+TEST(SurfaceDistance, ThresholdsFirstWithinAndStayingWithin) {
+  // Hausdorff per level: 3, 0.8 (a coarse level that is within 1 %), 2, 0.9, 0.4, 0.
+  RateDistortion rd;
+  const double h[] = {3, 0.8, 2, 0.9, 0.4, 0};
+  for (uint32_t i = 0; i < 6; ++i) {
+    LevelQuality q;
+    q.level = i;
+    q.streamPercent = 10.0 * (i + 1);
+    q.hausdorff = h[i];
+    rd.levels.push_back(q);
+  }
+  const RdSummary s = summarize(rd);
+  EXPECT_TRUE(s.within1.reached);
+  EXPECT_EQ(s.within1.level, 1u);
+  EXPECT_DOUBLE_EQ(s.within1.streamPercent, 20);
+  EXPECT_TRUE(s.within1.stays);
+  EXPECT_EQ(s.within1.stayLevel, 3u);
+  EXPECT_DOUBLE_EQ(s.within1.stayStreamPercent, 40);
+  EXPECT_EQ(s.within05.level, 4u);
+  EXPECT_EQ(s.within05.stayLevel, 4u);
+  // A last level outside the distance: reached at a first level, but it does not stay.
+  rd.levels.back().hausdorff = 0.95;
+  const RdSummary t = summarize(rd);
+  EXPECT_TRUE(t.within05.reached);
+  EXPECT_FALSE(t.within05.stays);
+  EXPECT_TRUE(t.within1.stays);
+}

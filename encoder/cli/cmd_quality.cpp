@@ -25,7 +25,8 @@ const char* kQualityHelp =
     "the level's boundary surface and the input's, in % of the input's bounding-box diagonal,\n"
     "and the relative volume difference |V_level - V_input| / V_input in %. Then the share of the\n"
     "bytes at the first level, until the Hausdorff distance is within 1 % and 0.5 % of the\n"
-    "diagonal, and the levels where it rises beyond the sampling noise.\n"
+    "diagonal (at a first level, and from which level on every level is), and the levels where\n"
+    "it rises beyond the sampling noise.\n"
     "\n"
     "With region label sets in the stream (materials, subdomains, physical groups), each set's\n"
     "interface surface too: the faces between two tets whose labels in that set differ, against\n"
@@ -128,10 +129,12 @@ void interfaceSummaryJson(Json& j, const quality::RateDistortion& rd,
       .value("interface_worst_set", s.worstSet);
 }
 
-void thresholdJson(Json& j, const char* levelKey, const char* percentKey,
-                   const quality::Threshold& t) {
+void thresholdJson(Json& j, const char* levelKey, const char* percentKey, const char* stayLevelKey,
+                   const char* stayPercentKey, const quality::Threshold& t) {
   j.value(levelKey, nanUnless(t.reached, double(t.level)))
-      .value(percentKey, nanUnless(t.reached, t.streamPercent));
+      .value(percentKey, nanUnless(t.reached, t.streamPercent))
+      .value(stayLevelKey, nanUnless(t.stays, double(t.stayLevel)))
+      .value(stayPercentKey, nanUnless(t.stays, t.stayStreamPercent));
 }
 
 void printJson(const std::string& input, const std::string& stream, uint64_t samples,
@@ -148,8 +151,11 @@ void printJson(const std::string& input, const std::string& stream, uint64_t sam
       .value("input_volume", rd.inputVolume)
       .value("samples", samples)
       .value("first_level_percent", s.firstLevelPercent);
-  thresholdJson(j, "level_within_1_percent", "bytes_percent_within_1_percent", s.within1);
-  thresholdJson(j, "level_within_0_5_percent", "bytes_percent_within_0_5_percent", s.within05);
+  thresholdJson(j, "level_within_1_percent", "bytes_percent_within_1_percent",
+                "level_stays_within_1_percent", "bytes_percent_stays_within_1_percent", s.within1);
+  thresholdJson(j, "level_within_0_5_percent", "bytes_percent_within_0_5_percent",
+                "level_stays_within_0_5_percent", "bytes_percent_stays_within_0_5_percent",
+                s.within05);
   j.value("hausdorff_worst_gap", s.worstGap);
   levelListJson(j, "hausdorff_rises", s.rises);
   interfaceSummaryJson(j, rd, s.interfaces);

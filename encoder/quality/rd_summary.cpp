@@ -16,6 +16,11 @@ Threshold firstWithin(const RateDistortion& rd, double percent) {
       t.streamPercent = q.streamPercent;
       break;
     }
+  for (size_t i = rd.levels.size(); i-- > 0 && rd.levels[i].hausdorff <= percent;) {
+    t.stays = true;
+    t.stayLevel = rd.levels[i].level;
+    t.stayStreamPercent = rd.levels[i].streamPercent;
+  }
   return t;
 }
 

@@ -1,6 +1,8 @@
 // The figures issue 9 sets targets for, read off a rate-distortion curve: the share of the
 // stream's bytes at the first level, the share until the boundary is within 1 % and 0.5 % of the
-// diagonal, and the levels whose Hausdorff distance rises above the level before beyond the
+// diagonal (at the first level that is, and from the level on which every later one is: a coarse
+// level can be exact and the finer ones after it not, until the collapses that dent them are
+// undone), and the levels whose Hausdorff distance rises above the level before beyond the
 // sampling noise: a level whose distance found exceeds the previous level's upper bound (the
 // refinement bounds the true distance, within 0.1 % where it converged; refine_worst.h). With
 // region sets, issue 12's: the levels whose interfaces are not within the boundary's error
@@ -20,6 +22,11 @@ struct Threshold {
   bool reached = false;
   uint32_t level = 0;        // the first level within it
   double streamPercent = 0;  // its bytes, % of the stream
+  // The first level from which on every level is within it (reached: the last level is), and
+  // its bytes.
+  bool stays = false;
+  uint32_t stayLevel = 0;
+  double stayStreamPercent = 0;
 };
 
 struct InterfaceSummary {

@@ -9,10 +9,20 @@ namespace {
 
 std::string thresholdLine(const Threshold& t) {
   char line[160];
-  if (t.reached)
+  if (t.reached && t.stays && t.stayLevel != t.level)
+    std::snprintf(line, sizeof line,
+                  "Hausdorff <= %g %% of the diagonal: first at level %u, at %.2f %% of the "
+                  "bytes; at every level from level %u, at %.2f %%\n",
+                  t.hausdorffPercent, t.level, t.streamPercent, t.stayLevel, t.stayStreamPercent);
+  else if (t.reached && t.stays)
     std::snprintf(line, sizeof line,
                   "Hausdorff <= %g %% of the diagonal: from level %u, at %.2f %% "
                   "of the bytes\n",
+                  t.hausdorffPercent, t.level, t.streamPercent);
+  else if (t.reached)
+    std::snprintf(line, sizeof line,
+                  "Hausdorff <= %g %% of the diagonal: first at level %u, at %.2f %% of the "
+                  "bytes, but not at the last level\n",
                   t.hausdorffPercent, t.level, t.streamPercent);
   else
     std::snprintf(line, sizeof line, "Hausdorff <= %g %% of the diagonal: at no level\n",
