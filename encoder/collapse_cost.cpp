@@ -13,6 +13,12 @@ namespace {
 // boundary regions): an edge as long as the diagonal weighs as much as 0.01 % of it.
 constexpr double kLengthWeight = 1e-4;
 
+// Default mode: the weight of the reverse distance (see collapse_cost.h) beside the quadric's.
+// Measured on the shared meshes with 0.5, 0.75 and 1 (the mean of log10 Hausdorff over the bytes,
+// the levels that rise, the bytes until the boundary stays within 1 % and 0.5 %): 3/4 did best
+// on the first two, and every weight did better than none on every mesh but the Cylinder.
+constexpr double kReverseWeight = 0.75;
+
 glm::dvec3 toVec(const std::array<int32_t, 3>& q) {
   return {double(q[0]), double(q[1]), double(q[2])};
 }
@@ -53,10 +59,14 @@ double PaperCost::operator()(uint32_t v2, uint32_t v1) const {
 
 // ---- Default mode -----------------------------------------------------------------------------
 
-VisibleCost::VisibleCost(const QuantizedMesh& m, std::vector<glm::dvec3> pos,
-                         const std::vector<Tri>& boundary, const std::vector<glm::dvec3>& normals,
-                         const FeatureEdges& features)
-    : m_(m), pos_(std::move(pos)), quadric_(pos_.size()), fieldError_(pos_.size(), 0.0) {
+VisibleCost::VisibleCost(const QuantizedMesh& m, const CollapseMesh& mesh,
+                         std::vector<glm::dvec3> pos, const std::vector<Tri>& boundary,
+                         const std::vector<glm::dvec3>& normals, const FeatureEdges& features)
+    : m_(m),
+      mesh_(mesh),
+      pos_(std::move(pos)),
+      quadric_(pos_.size()),
+      fieldError_(pos_.size(), 0.0) {
   for (size_t i = 0; i < boundary.size(); ++i) {
     const Tri& f = boundary[i];
     const glm::dvec3& n = normals[i];
@@ -93,8 +103,29 @@ double VisibleCost::fieldChange(uint32_t v2, uint32_t v1) const {
   return change;
 }
 
+// The largest distance of v2 from the planes of its boundary faces with v1 in its place (the
+// faces through v1 vanish in the collapse; a face that would be flat has no plane and is skipped:
+// the collapse checks refuse it).
+double VisibleCost::reverseDistance(uint32_t v2, uint32_t v1) const {
+  double worst = 0;
+  for (const Tri& f : mesh_.boundaryFaces(v2)) {
+    if (f[0] == v1 || f[1] == v1 || f[2] == v1) continue;
+    glm::dvec3 c[3];
+    for (int i = 0; i < 3; ++i) c[i] = pos_[f[i] == v2 ? v1 : f[i]];
+    const glm::dvec3 n = glm::cross(c[1] - c[0], c[2] - c[0]);
+    const double len = glm::length(n);
+    if (len > 0) worst = std::max(worst, std::abs(glm::dot(n, pos_[v2] - c[0])) / len);
+  }
+  return worst;
+}
+
 double VisibleCost::visibleError(uint32_t v2, uint32_t v1) const {
-  const double surface = std::sqrt(std::max(0.0, quadric_[v2].eval(pos_[v1])));
+  double squared = std::max(0.0, quadric_[v2].eval(pos_[v1]));
+  if (mesh_.onBoundary(v2)) {
+    const double r = kReverseWeight * reverseDistance(v2, v1);
+    squared += r * r;
+  }
+  const double surface = std::sqrt(squared);
   const double field = m_.fields.empty() ? 0.0 : fieldError_[v2] + fieldChange(v2, v1);
   return std::max(surface, field);
 }

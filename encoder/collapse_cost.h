@@ -13,8 +13,13 @@
 // square root of a quadric of unit-weight planes (the boundary faces merged into v2 so far, and
 // at feature edges the planes through the edge across each face, which keep feature lines and
 // corners until their error is the cheapest left): it is at least the distance from v1 to the
-// farthest of those planes. The field error is bounded by the change at v2 plus what v2 already
-// carries from the vertices merged into it.
+// farthest of those planes. That measures one direction only, how far the new surface at v1 is
+// from the old one; the other, how far the old surface is from the new, is taken at v2 itself:
+// its distance from the planes of the boundary faces that replace its own (v2's faces with v1 in
+// its place), and the two are summed in squares, that one weighted 3/4. A quadric alone misses a
+// dent where v1 lies on v2's planes but the new faces cut under v2 (a bump flattened, a curved
+// surface cut by a long chord). The field error is bounded by the change at v2 plus what v2
+// already carries from the vertices merged into it.
 #pragma once
 
 #include <array>
@@ -71,8 +76,10 @@ class VisibleCost {
  public:
   // `pos`: positions in units of the bounding box diagonal; `boundary` and `normals`: the input's
   // boundary faces and their unit normals in those units.
-  VisibleCost(const QuantizedMesh& m, std::vector<glm::dvec3> pos, const std::vector<Tri>& boundary,
-              const std::vector<glm::dvec3>& normals, const FeatureEdges& features);
+  // `mesh`: the mesh being simplified, whose boundary faces the reverse distance reads.
+  VisibleCost(const QuantizedMesh& m, const CollapseMesh& mesh, std::vector<glm::dvec3> pos,
+              const std::vector<Tri>& boundary, const std::vector<glm::dvec3>& normals,
+              const FeatureEdges& features);
   double operator()(uint32_t v2, uint32_t v1) const;
   // The visible part alone: surface or field error, whichever is larger.
   double visibleError(uint32_t v2, uint32_t v1) const;
@@ -82,8 +89,10 @@ class VisibleCost {
 
  private:
   double fieldChange(uint32_t v2, uint32_t v1) const;
+  double reverseDistance(uint32_t v2, uint32_t v1) const;
 
   const QuantizedMesh& m_;
+  const CollapseMesh& mesh_;
   std::vector<glm::dvec3> pos_;
   std::vector<Quadric> quadric_;
   std::vector<double> fieldError_;  // what each vertex carries from the vertices merged into it
