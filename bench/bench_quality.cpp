@@ -132,10 +132,12 @@ void printSummaryTable(const std::vector<MeshResult>& all) {
       "\nissue 9 targets (meshes of >= %llu tets): first level <= %g %% of the bytes, Hausdorff\n"
       "<= 1 %% of the diagonal by <= %g %%, <= 0.5 %% by <= %g %%, no level's Hausdorff above the\n"
       "previous level's upper bound (the sampling noise). The distances' columns: %% of the bytes\n"
-      "at the first level within, and from which on every level is (the verdict's)\n\n",
+      "at the first level within, and from which on every level is (the verdict's). mean log H:\n"
+      "the mean of log10(Hausdorff %%) over the bytes received (the whole curve; lower is "
+      "better)\n\n",
       (unsigned long long)kTargetMinTets, kFirstLevelTarget, kWithin1Target, kWithin05Target);
-  std::printf("%-28s %8s %6s %14s %16s %16s %12s\n", "mesh", "tets", "levels", "first level %",
-              "to 1 % (%)", "to 0.5 % (%)", "rises");
+  std::printf("%-28s %8s %6s %14s %16s %16s %12s %11s\n", "mesh", "tets", "levels", "first level %",
+              "to 1 % (%)", "to 0.5 % (%)", "rises", "mean log H");
   for (const MeshResult& m : all) {
     char first[32], to1[48], to05[48], rises[32];
     std::snprintf(first, sizeof first, "%.1f %s", m.summary.firstLevelPercent,
@@ -146,8 +148,9 @@ void printSummaryTable(const std::vector<MeshResult>& all) {
                   verdict(m, thresholdPass(m.summary.within05, kWithin05Target)));
     std::snprintf(rises, sizeof rises, "%zu %s", m.summary.rises.size(),
                   verdict(m, m.summary.rises.empty()));
-    std::printf("%-28s %8llu %6zu %14s %16s %16s %12s\n", m.name.c_str(),
-                (unsigned long long)m.tets, m.rd.levels.size(), first, to1, to05, rises);
+    std::printf("%-28s %8llu %6zu %14s %16s %16s %12s %11.3f\n", m.name.c_str(),
+                (unsigned long long)m.tets, m.rd.levels.size(), first, to1, to05, rises,
+                m.summary.meanLogHausdorff);
   }
 }
 
@@ -251,6 +254,7 @@ std::string meshJson(const MeshResult& m) {
                   ", \"bytes_percent_stays_within_1_percent\": " + stayJson(m.summary.within1) +
                   ", \"bytes_percent_stays_within_0_5_percent\": " + stayJson(m.summary.within05) +
                   ", \"hausdorff_rises\": " + std::to_string(m.summary.rises.size()) +
+                  ", \"mean_log10_hausdorff\": " + num(m.summary.meanLogHausdorff) +
                   ", \"targets_apply\": " + (hasTargets(m) ? "true" : "false") +
                   interfaceSummaryJson(m) +
                   ", \"plot\": " + (m.plot.empty() ? "null" : quoted(m.plot)) + ", \"levels\": [";

@@ -459,7 +459,12 @@ TEST(SurfaceDistance, ThresholdsFirstWithinAndStayingWithin) {
     q.hausdorff = h[i];
     rd.levels.push_back(q);
   }
+  rd.quantizationFloor = 0.001;
   const RdSummary s = summarize(rd);
+  // Each level's distance held until the next level's bytes (the last's until 100 %, at the
+  // floor), 100 % before the first.
+  const double mean = 0.1 * 2 + 0.1 * std::log10(3.0 * 0.8 * 2 * 0.9 * 0.4) + 0.4 * -3;
+  EXPECT_NEAR(s.meanLogHausdorff, mean, 1e-12);
   EXPECT_TRUE(s.within1.reached);
   EXPECT_EQ(s.within1.level, 1u);
   EXPECT_DOUBLE_EQ(s.within1.streamPercent, 20);

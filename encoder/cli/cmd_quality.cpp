@@ -157,6 +157,7 @@ void printJson(const std::string& input, const std::string& stream, uint64_t sam
                 "level_stays_within_0_5_percent", "bytes_percent_stays_within_0_5_percent",
                 s.within05);
   j.value("hausdorff_worst_gap", s.worstGap);
+  j.value("mean_log10_hausdorff", s.meanLogHausdorff);
   levelListJson(j, "hausdorff_rises", s.rises);
   interfaceSummaryJson(j, rd, s.interfaces);
   j.beginArray("levels");

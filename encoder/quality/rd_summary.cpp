@@ -1,6 +1,7 @@
 #include "encoder/quality/rd_summary.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace tetspray::quality {
 
@@ -67,7 +68,11 @@ RdSummary summarize(const RateDistortion& rd) {
     if (q.hausdorff > 0)
       s.worstGap = std::max(s.worstGap, (q.hausdorffBound - q.hausdorff) / q.hausdorff);
     if (i > 0 && q.hausdorff > rd.levels[i - 1].hausdorffBound) s.rises.push_back(q.level);
+    const double until = i + 1 < rd.levels.size() ? rd.levels[i + 1].streamPercent : 100.0;
+    const double h = std::max({q.hausdorff, rd.quantizationFloor, 1e-12});
+    s.meanLogHausdorff += std::max(0.0, until - q.streamPercent) / 100 * std::log10(h);
   }
+  s.meanLogHausdorff += s.firstLevelPercent / 100 * 2;  // log10(100 %)
   s.interfaces = summarizeInterfaces(rd);
   return s;
 }

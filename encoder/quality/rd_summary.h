@@ -51,6 +51,11 @@ struct RdSummary {
   Threshold within1, within05;
   std::vector<uint32_t> rises;  // levels whose Hausdorff rises beyond the noise
   double worstGap = 0;  // the largest (bound - found) / found over the levels: the sampling noise
+  // The whole curve in one figure, to compare simplifiers by (the thresholds above jump between
+  // plateaus at the smallest change): the mean of log10(Hausdorff %) over the share of the bytes
+  // received, the Hausdorff distance held from each level's bytes to the next level's, 100 %
+  // before the first level, and never below the quantization floor. Lower is better.
+  double meanLogHausdorff = 0;
   InterfaceSummary interfaces;
 };
 
