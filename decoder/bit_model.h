@@ -20,6 +20,25 @@ constexpr unsigned kProbBits = 15;
 constexpr uint32_t kProbOne = 1u << kProbBits;
 constexpr unsigned kMaxShift = 7;
 
+namespace bit_model_detail {
+
+// The shift after `seen` bits (seen < 256): 1 for 0 or 1 bit, then one more at every doubling,
+// up to kMaxShift from 64 on. A table, because the comparisons it replaces sat in the decoder's
+// innermost loop.
+struct ShiftTable {
+  uint8_t shift[256];
+  constexpr ShiftTable() : shift() {
+    for (unsigned seen = 0; seen < 256; ++seen) {
+      unsigned s = 1;  // seen < 2
+      while (s < kMaxShift && seen >= (1u << s)) ++s;
+      shift[seen] = uint8_t(s);
+    }
+  }
+};
+inline constexpr ShiftTable kShifts{};
+
+}  // namespace bit_model_detail
+
 struct BitModel {
   uint16_t p = kProbOne / 2;
   // Bits coded so far, saturating at 255. 16 bits wide although 8 would do (the struct is 4 bytes
@@ -28,13 +47,7 @@ struct BitModel {
   uint16_t seen = 0;
 
   void update(uint32_t bit) {
-    const unsigned shift = seen < 2    ? 1
-                           : seen < 4  ? 2
-                           : seen < 8  ? 3
-                           : seen < 16 ? 4
-                           : seen < 32 ? 5
-                           : seen < 64 ? 6
-                                       : kMaxShift;
+    const unsigned shift = bit_model_detail::kShifts.shift[seen];
     if (bit)
       p = uint16_t(p - (p >> shift));
     else

@@ -26,6 +26,7 @@
 #include "decoder/model_split.h"
 #include "decoder/model_values.h"
 #include "decoder/model_walk.h"
+#include "decoder/orient.h"
 #include "decoder/refine.h"
 
 namespace tetspray {
@@ -117,13 +118,27 @@ struct Scratch {
 // when every split passes (decoder/level_check.h): no later split of the step touches these tets
 // (requirement 1 of the batch), and positions never change. Testing each split at once, while
 // its tets are still in cache, costs a fraction of a pass over the chunk's tets at its end.
-// `newProved`: in geometry-first streams the walk only ever offers a step whose new tet is
-// positive (decoder/model_walk.h), so the new tets need no second test.
+// Geometry first (`proved`), the walk's ranking has already tested some of these tets
+// (decoder/model_walk.h): it only ever offers a step whose new tet is positive, so the new tets
+// need no second test, and link.relabelMemo holds the answer for each triangle whose tet it asked
+// about with v replaced by the new vertex — the same determinant, up to the order of its rows.
+// The undo entries from undoFirst on are the triangles of link.side, in triangle order
+// (applySplit).
 inline bool splitIsPositive(const RefineMesh& mesh, const std::vector<GridPoint>& q,
-                            size_t firstNew, bool newProved,
+                            const Link& link, size_t firstNew, bool proved,
                             const std::vector<std::pair<uint32_t, Tet>>& undo, size_t undoFirst) {
-  return (newProved || firstNonPositiveFrom(mesh.tets, q, firstNew) == kNone) &&
-         firstNonPositive(mesh.tets, q, undo, undoFirst) == kNone;
+  if (!proved) {
+    return firstNonPositiveFrom(mesh.tets, q, firstNew) == kNone &&
+           firstNonPositive(mesh.tets, q, undo, undoFirst) == kNone;
+  }
+  size_t i = undoFirst;
+  for (size_t t = 0; t < link.tris.size(); ++t) {
+    if (!link.side[t]) continue;
+    const Tet& tet = mesh.tets[undo[i++].first];
+    if (link.relabelMemo[t] != 1 && orient3dExact(q[tet[0]], q[tet[1]], q[tet[2]], q[tet[3]]) <= 0)
+      return false;
+  }
+  return true;
 }
 
 template <class C>
@@ -238,7 +253,7 @@ LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, Lo
       return fail(LodFailure::BadValue, v);
     if (!geom.ok() || !fld.ok()) return fail(LodFailure::CutShort, v);
     if (t.checkOrientation && t.undo &&
-        !splitIsPositive(mesh, q, firstNew, t.geometryFirst, *t.undo, undoFirst))
+        !splitIsPositive(mesh, q, link, firstNew, t.geometryFirst, *t.undo, undoFirst))
       return fail(LodFailure::NotPositive, v);
     // Requirement 1 of the batch: nothing that touches this split's stars is split in this step.
     // The neighbours of v and of the new vertex are, together, v's link before the split and

@@ -86,7 +86,12 @@ void rankByRing(const Link& link, const WalkGeometry& g, const std::vector<uint3
     if (known[x] == shift + 1) continue;
     known[x] = uint16_t(shift + 1);
     int64_t y[3];
-    for (int k = 0; k < 3; ++k) y[k] = divPow2(offset(q[link.verts[x]], k), shift);
+    const GridPoint& p = q[link.verts[x]];
+    if (shift == 0) {  // the common case, without the shifts' sign tests
+      for (int k = 0; k < 3; ++k) y[k] = offset(p, k);
+    } else {
+      for (int k = 0; k < 3; ++k) y[k] = divPow2(offset(p, k), shift);
+    }
     const int64_t dot = y[0] * d[0] + y[1] * d[1] + y[2] * d[2];  // h L
     const int64_t yy = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
     const int64_t rl2 = yy * dd - dot * dot;  // (r L)^2, < 2^60 with 15-bit components

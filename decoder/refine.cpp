@@ -55,15 +55,19 @@ bool buildSmallLink(Link& link) {
   }
   link.onBorder.assign(d, 0);
   link.open = false;
-  link.nbrs.clear();
+  // Each triangle gives at most 3 undirected edges, each listed from both ends.
+  link.nbrs.resize(link.tris.size() * 6);
   link.nbrStart.resize(d + 1);
   link.nbrStart[0] = 0;
+  uint32_t* const nbrs = link.nbrs.data();
+  uint32_t count = 0;
   for (uint32_t a = 0; a < d; ++a) {
     // An edge seen in one direction only lies on the border.
     if (out[a] != in[a]) link.onBorder[a] = 1, link.open = true;
-    for (uint64_t m = out[a] | in[a]; m; m &= m - 1) link.nbrs.push_back(lowestBit(m));
-    link.nbrStart[a + 1] = uint32_t(link.nbrs.size());
+    for (uint64_t m = out[a] | in[a]; m; m &= m - 1) nbrs[count++] = lowestBit(m);
+    link.nbrStart[a + 1] = count;
   }
+  link.nbrs.resize(count);
   return true;
 }
 
