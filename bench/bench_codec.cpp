@@ -399,6 +399,7 @@ void measureDecode(const std::string& stream, Perf& p) {
     gPeakBytes.store(baseline);
     const auto t = Clock::now();
     tetspray::Decoder d;
+    d.countSymbolCosts(false);  // as the C API decodes
     const tetspray::DecodeStatus s = d.append(bytes, stream.size());
     const double seconds = since(t);
     const uint64_t peak = gPeakBytes.load() - baseline;
@@ -428,6 +429,7 @@ void measureViewerDecode(const std::string& stream, Perf& p) {
     gPeakBytes.store(baseline);
     const auto t = Clock::now();
     tetspray::Decoder d;
+    d.countSymbolCosts(false);  // as the C API decodes
     size_t at = 0;
     tetspray::DecodeStatus s = tetspray::DecodeStatus::NeedMoreData;
     for (size_t end : ends) {
@@ -461,6 +463,7 @@ void measureLevelCosts(const std::string& stream, Perf& p) {
   auto every = [&](auto read) {
     const auto t = Clock::now();
     tetspray::Decoder d;
+    d.countSymbolCosts(false);  // as the C API decodes
     size_t at = 0;
     for (size_t end : ends) {
       const uint32_t before = d.levelCount();
@@ -474,6 +477,7 @@ void measureLevelCosts(const std::string& stream, Perf& p) {
   auto last = [&](auto read) {
     const auto t = Clock::now();
     tetspray::Decoder d;
+    d.countSymbolCosts(false);  // as the C API decodes
     if (d.append(bytes, stream.size()) != tetspray::DecodeStatus::Complete)
       throw std::runtime_error("the stream of " + p.name + " does not decode");
     checksum += read(d);

@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     {
       const auto t = Clock::now();
       tetspray::Decoder d;
+      d.countSymbolCosts(false);  // as the C API decodes
       const tetspray::DecodeStatus st = d.append(s.data(), s.size());
       const double sec = std::chrono::duration<double>(Clock::now() - t).count();
       if (st != tetspray::DecodeStatus::Complete)
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
     }
     {
       tetspray::Decoder d;
+      d.countSymbolCosts(false);  // as the C API decodes
       if (d.append(s.data(), baseEnd) == tetspray::DecodeStatus::Error || d.levelCount() != 1)
         return fail("the header and base chunk do not decode to the base level");
       baseTets = d.tetCount();

@@ -6,7 +6,7 @@
 #include "decoder/tetspray.h"
 
 struct tetspray_decoder {
-  explicit tetspray_decoder(uint32_t maxLod) : d(maxLod) {}
+  explicit tetspray_decoder(uint32_t maxLod) : d(maxLod) { d.countSymbolCosts(false); }
   tetspray::Decoder d;
   bool outOfMemory = false;
 };

@@ -99,7 +99,7 @@ void Decoder::prepareCells() {
 // The cell section of a chunk: in the BASE chunk the label tables, then the data of the tets
 // from `from` to the end of the level. The tets are known valid (checked before this is called).
 bool Decoder::decodeCells(const uint8_t* s, uint32_t bytes, uint32_t from, bool base) {
-  DecodingCoder c(s, bytes);
+  DecodingCoder c(s, bytes, symbolCosts_);
   if (base && !codeLabelTables(c, cellModels_, stats_.cellCosts, regionTables_, header_.tets))
     return fail(DecodeError::BadChunk, "a region set's label table is invalid or cut short");
   CellTarget t;

@@ -60,7 +60,7 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
   if (uint64_t(pl.sectionBytes[0]) * format::kMarksPerByte < v0)
     return fail(DecodeError::BadChunk, "LOD chunk too short for its marking bits");
   reserveBoundaryFaces(size_t(tAfter));
-  SectionCoders coders(pl);
+  SectionCoders coders(pl, symbolCosts_);
   DecodingCoder &conn = coders.conn, &geom = coders.geom, &fld = coders.fld;
   const LodCosts before = stats_.lodCosts;
   LodTarget t;

@@ -105,7 +105,7 @@ bool Decoder::decodeBaseV2(const uint8_t* p, uint32_t size) {
     return fail(DecodeError::LimitExceeded, "a base chunk of " + std::to_string(size) +
                                                 " bytes cannot hold " + std::to_string(nt) +
                                                 " tets on " + std::to_string(nv) + " vertices");
-  SectionCoders coders(pl);
+  SectionCoders coders(pl, symbolCosts_);
   DecodingCoder &conn = coders.conn, &geom = coders.geom, &fld = coders.fld;
   StreamSource src;
   const uint32_t grid[3] = {gridMax(0), gridMax(1), gridMax(2)};

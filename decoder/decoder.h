@@ -100,6 +100,10 @@ class Decoder {
   DecodeError error() const { return error_; }
   const std::string& errorMessage() const { return message_; }
   const DecodeStats& stats() const { return stats_; }
+  // Whether to measure each symbol kind's information content (DecodeStats' costs, and the split
+  // of a shared section's bytes between connectivity, geometry and fields): on unless turned off
+  // before the first append(). The C API turns it off, as it reports no statistics.
+  void countSymbolCosts(bool on) { symbolCosts_ = on; }
 
   // The whole mesh at the current level as a TetMesh (a copy).
   TetMesh toMesh();
@@ -148,6 +152,7 @@ class Decoder {
   size_t bufferStart_ = 0;
   uint64_t consumed_ = 0;  // stream offset of buffer_[bufferStart_]
   bool haveHeader_ = false;
+  bool symbolCosts_ = true;
   bool done_ = false;
   format::Header header_;
   uint32_t levels_ = 0;

@@ -39,10 +39,10 @@ struct StreamSource {
 struct SectionCoders {
   DecodingCoder own[3];
   DecodingCoder &conn, &geom, &fld;
-  explicit SectionCoders(const Payload& pl)
-      : own{{pl.section[0], pl.sectionBytes[0]},
-            {pl.section[1], pl.sectionBytes[1]},
-            {pl.section[2], pl.sectionBytes[2]}},
+  SectionCoders(const Payload& pl, bool metered)
+      : own{{pl.section[0], pl.sectionBytes[0], metered},
+            {pl.section[1], pl.sectionBytes[1], metered},
+            {pl.section[2], pl.sectionBytes[2], metered}},
         conn(own[0]),
         geom(pl.shared ? own[0] : own[1]),
         fld(pl.shared ? own[0] : own[2]) {}

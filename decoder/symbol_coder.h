@@ -68,19 +68,23 @@ struct CostMeter {
 class DecodingCoder {
  public:
   DecodingCoder() = default;
-  DecodingCoder(const uint8_t* data, size_t size)
-      : rd_(size ? RangeDecoder(data, size) : RangeDecoder()), empty_(size == 0) {}
+  // metered: add each bit's cost to cost.sink. A decoder that never reports the costs leaves it
+  // off: the meter's lookup and sum at every decoded bit are 2 % of a decode's instructions.
+  DecodingCoder(const uint8_t* data, size_t size, bool metered = true)
+      : rd_(size ? RangeDecoder(data, size) : RangeDecoder()),
+        empty_(size == 0),
+        metered_(metered) {}
 
   uint32_t bit(BitModel& m, uint32_t /*ignored*/ = 0) {
     if (empty_) return readEmpty();
     const BitModel before = m;
     const uint32_t b = rd_.bit(m);
-    cost.add(before, b);
+    if (metered_) cost.add(before, b);
     return b;
   }
   uint32_t direct(uint32_t /*ignored*/, unsigned n) {
     if (empty_ && n) return readEmpty();
-    cost.addDirect(n);
+    if (metered_) cost.addDirect(n);
     return rd_.direct(n);
   }
   bool ok() const { return !overrun_ && (empty_ || rd_.ok()); }
@@ -95,7 +99,7 @@ class DecodingCoder {
   }
 
   RangeDecoder rd_;
-  bool empty_ = true, overrun_ = false;
+  bool empty_ = true, overrun_ = false, metered_ = true;
 };
 
 }  // namespace tetspray

@@ -414,6 +414,35 @@ TEST(DecoderStream, StopAfterLevelMatchesChunkByChunk) {
   }
 }
 
+// The symbol-cost meter is statistics only: without it every level is the same, chunk by
+// chunk, and the costs it would have measured stay zero.
+TEST(DecoderStream, LevelsDoNotDependOnTheCostMeter) {
+  for (const TestStream* t : {&defaultStream(), &walkFirstStream()}) {
+    Decoder metered, unmetered;
+    unmetered.countSymbolCosts(false);
+    const Framing& f = t->framing;
+    size_t at = 0;
+    std::vector<size_t> ends = {f.headerBytes};
+    for (const ChunkInfo& c : f.chunks) ends.push_back(c.end());
+    for (size_t k = 0; k < ends.size(); ++k) {
+      const size_t end = ends[k];
+      const auto* p = reinterpret_cast<const uint8_t*>(t->bytes.data()) + at;
+      metered.append(p, end - at);
+      unmetered.append(p, end - at);
+      at = end;
+      ASSERT_EQ(unmetered.levelCount(), metered.levelCount()) << streamName(*t);
+      EXPECT_TRUE(snapshot(unmetered) == snapshot(metered))
+          << streamName(*t) << ", chunk " << k << ": "
+          << firstDifference(snapshot(unmetered), snapshot(metered));
+    }
+    EXPECT_EQ(unmetered.status(), DecodeStatus::Complete) << unmetered.errorMessage();
+    EXPECT_GT(metered.stats().lodCosts.marks + metered.stats().lodCosts.step, 0u);
+    EXPECT_EQ(unmetered.stats().lodCosts.marks + unmetered.stats().lodCosts.step +
+                  unmetered.stats().lodCosts.geometry,
+              0u);
+  }
+}
+
 TEST(DecoderStream, PiecesOfAnySizeGiveTheSameLevels) {
   std::mt19937_64 rng(2024);
   for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
