@@ -60,10 +60,12 @@ double PaperCost::operator()(uint32_t v2, uint32_t v1) const {
 // ---- Default mode -----------------------------------------------------------------------------
 
 VisibleCost::VisibleCost(const QuantizedMesh& m, const CollapseMesh& mesh,
-                         std::vector<glm::dvec3> pos, const std::vector<Tri>& boundary,
-                         const std::vector<glm::dvec3>& normals, const FeatureEdges& features)
+                         const RegionInterfaces& interfaces, std::vector<glm::dvec3> pos,
+                         const std::vector<Tri>& boundary, const std::vector<glm::dvec3>& normals,
+                         const FeatureEdges& features)
     : m_(m),
       mesh_(mesh),
+      interfaces_(interfaces),
       pos_(std::move(pos)),
       quadric_(pos_.size()),
       fieldError_(pos_.size(), 0.0) {
@@ -103,12 +105,12 @@ double VisibleCost::fieldChange(uint32_t v2, uint32_t v1) const {
   return change;
 }
 
-// The largest distance of v2 from the planes of its boundary faces with v1 in its place (the
-// faces through v1 vanish in the collapse; a face that would be flat has no plane and is skipped:
-// the collapse checks refuse it).
-double VisibleCost::reverseDistance(uint32_t v2, uint32_t v1) const {
+// The largest distance of v2 from the planes of its faces (boundary or interface) with v1 in its
+// place (the faces through v1 vanish in the collapse; a face that would be flat has no plane and
+// is skipped: the collapse checks refuse it).
+double VisibleCost::reverseDistance(const std::vector<Tri>& faces, uint32_t v2, uint32_t v1) const {
   double worst = 0;
-  for (const Tri& f : mesh_.boundaryFaces(v2)) {
+  for (const Tri& f : faces) {
     if (f[0] == v1 || f[1] == v1 || f[2] == v1) continue;
     glm::dvec3 c[3];
     for (int i = 0; i < 3; ++i) c[i] = pos_[f[i] == v2 ? v1 : f[i]];
@@ -119,13 +121,27 @@ double VisibleCost::reverseDistance(uint32_t v2, uint32_t v1) const {
   return worst;
 }
 
+// For v2 on a region interface: the reverse distance over its interface faces, weighted as the
+// boundary's (into `reverse`, where it is larger), and the bound of the fins the collapse
+// removes, as the result.
+double VisibleCost::interfaceErrors(uint32_t v2, uint32_t v1, double& reverse) const {
+  interfaces_.facesThrough(v2, faces_);
+  if (faces_.empty()) return 0;
+  reverse = std::max(reverse, kReverseWeight * reverseDistance(faces_, v2, v1));
+  interfaces_.finsRemoved(v2, v1, fins_);
+  double fin = 0;
+  for (const auto& ab : fins_)
+    for (uint32_t x : ab) fin = std::max(fin, glm::length(pos_[x] - pos_[v1]));
+  return fin;
+}
+
 double VisibleCost::visibleError(uint32_t v2, uint32_t v1) const {
   double squared = std::max(0.0, quadric_[v2].eval(pos_[v1]));
-  if (mesh_.onBoundary(v2)) {
-    const double r = kReverseWeight * reverseDistance(v2, v1);
-    squared += r * r;
-  }
-  const double surface = std::sqrt(squared);
+  double reverse = mesh_.onBoundary(v2) ? reverseDistance(mesh_.boundaryFaces(v2), v2, v1) : 0;
+  reverse *= kReverseWeight;
+  const double fin = interfaceErrors(v2, v1, reverse);
+  squared += reverse * reverse;
+  const double surface = std::max(std::sqrt(squared), fin);
   const double field = m_.fields.empty() ? 0.0 : fieldError_[v2] + fieldChange(v2, v1);
   return std::max(surface, field);
 }

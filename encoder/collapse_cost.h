@@ -20,6 +20,12 @@
 // dent where v1 lies on v2's planes but the new faces cut under v2 (a bump flattened, a curved
 // surface cut by a long chord). The field error is bounded by the change at v2 plus what v2
 // already carries from the vertices merged into it.
+// Region interfaces (issue 12) are surfaces like the boundary: their faces join the quadrics, the
+// reverse distance of a vertex on one is taken over its interface faces too, and a collapse that
+// removes a fin of the interface (region_interfaces.h) costs at least the distance from v1 of the
+// fin's far corners, a bound on how far the lost faces lie from the interface that stays (v1 is
+// on it). Jagged interfaces of Delaunay meshes are full of such fins, and their quadrics and
+// reverse distances, taken at the nearly coincident faces' planes, cost them nothing.
 #pragma once
 
 #include <array>
@@ -29,6 +35,7 @@
 
 #include "encoder/collapse_mesh.h"
 #include "encoder/feature_edges.h"
+#include "encoder/region_interfaces.h"
 #include "encoder/simplify.h"
 
 namespace tetspray {
@@ -76,10 +83,11 @@ class VisibleCost {
  public:
   // `pos`: positions in units of the bounding box diagonal; `boundary` and `normals`: the input's
   // boundary faces and their unit normals in those units.
-  // `mesh`: the mesh being simplified, whose boundary faces the reverse distance reads.
-  VisibleCost(const QuantizedMesh& m, const CollapseMesh& mesh, std::vector<glm::dvec3> pos,
-              const std::vector<Tri>& boundary, const std::vector<glm::dvec3>& normals,
-              const FeatureEdges& features);
+  // `mesh`: the mesh being simplified, whose boundary faces the reverse distance reads, and
+  // `interfaces` its region interfaces (`boundary` holds their input faces as well).
+  VisibleCost(const QuantizedMesh& m, const CollapseMesh& mesh, const RegionInterfaces& interfaces,
+              std::vector<glm::dvec3> pos, const std::vector<Tri>& boundary,
+              const std::vector<glm::dvec3>& normals, const FeatureEdges& features);
   double operator()(uint32_t v2, uint32_t v1) const;
   // The visible part alone: surface or field error, whichever is larger.
   double visibleError(uint32_t v2, uint32_t v1) const;
@@ -89,10 +97,14 @@ class VisibleCost {
 
  private:
   double fieldChange(uint32_t v2, uint32_t v1) const;
-  double reverseDistance(uint32_t v2, uint32_t v1) const;
+  double reverseDistance(const std::vector<Tri>& faces, uint32_t v2, uint32_t v1) const;
+  double interfaceErrors(uint32_t v2, uint32_t v1, double& reverse) const;
 
   const QuantizedMesh& m_;
   const CollapseMesh& mesh_;
+  const RegionInterfaces& interfaces_;
+  mutable std::vector<Tri> faces_;                     // scratch
+  mutable std::vector<std::array<uint32_t, 2>> fins_;  // scratch
   std::vector<glm::dvec3> pos_;
   std::vector<Quadric> quadric_;
   std::vector<double> fieldError_;  // what each vertex carries from the vertices merged into it

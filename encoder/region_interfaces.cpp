@@ -77,6 +77,57 @@ bool RegionInterfaces::allows(uint32_t v2, uint32_t v1) const {
                      [&](const Count& n) { return n.ring > 0 && n.ring < alive_[n.cls]; });
 }
 
+uint32_t RegionInterfaces::across(uint32_t v, uint32_t t, uint32_t a, uint32_t b) const {
+  for (uint32_t u : mesh_.star(v)) {
+    if (u == t) continue;
+    const Tet& q = mesh_.tet(u);
+    if (hasTetVertex(q, a) && hasTetVertex(q, b)) return u;
+  }
+  return kNone;
+}
+
+bool RegionInterfaces::onInterface(uint32_t v) const {
+  if (tetClass_.empty()) return false;
+  const std::vector<uint32_t>& star = mesh_.star(v);
+  return std::any_of(star.begin(), star.end(),
+                     [&](uint32_t t) { return tetClass_[t] != tetClass_[star[0]]; });
+}
+
+void RegionInterfaces::facesThrough(uint32_t v, std::vector<Tri>& out) const {
+  out.clear();
+  if (!onInterface(v)) return;
+  for (uint32_t t : mesh_.star(v)) {
+    const Tet& tet = mesh_.tet(t);
+    uint32_t o[3], k = 0;
+    for (uint32_t x : tet)
+      if (x != v) o[k++] = x;
+    // The faces (v, o[i], o[j]); each shared pair is seen from both tets: keep it from the
+    // tet of the lower index.
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t a = o[i], b = o[(i + 1) % 3];
+      const uint32_t u = across(v, t, a, b);
+      if (u != kNone && u > t && tetClass_[u] != tetClass_[t]) out.push_back({v, a, b});
+    }
+  }
+}
+
+void RegionInterfaces::finsRemoved(uint32_t v2, uint32_t v1,
+                                   std::vector<std::array<uint32_t, 2>>& out) const {
+  out.clear();
+  if (!onInterface(v2)) return;
+  for (uint32_t t : mesh_.star(v2)) {
+    const Tet& tet = mesh_.tet(t);
+    if (!hasTetVertex(tet, v1)) continue;
+    uint32_t o[2], k = 0;
+    for (uint32_t x : tet)
+      if (x != v1 && x != v2) o[k++] = x;
+    const uint32_t x = across(v2, t, o[0], o[1]), y = across(v1, t, o[0], o[1]);
+    if (x == kNone || y == kNone) continue;
+    const uint32_t c = tetClass_[t];
+    if (tetClass_[x] == tetClass_[y] && tetClass_[x] != c) out.push_back({o[0], o[1]});
+  }
+}
+
 void RegionInterfaces::collapsing(uint32_t v2, uint32_t v1) {
   if (tetClass_.empty()) return;
   for (uint32_t t : mesh_.star(v2))

@@ -39,6 +39,19 @@ class RegionInterfaces {
   // Called just before the collapse of v2 onto v1 is performed: counts the tets it removes.
   void collapsing(uint32_t v2, uint32_t v1);
 
+  // What the collapse costs read of the interfaces (collapse_cost.h):
+  // Whether v's tets belong to two classes or more (v lies on an interface).
+  bool onInterface(uint32_t v) const;
+  // The faces through v that two tets of different classes share (their corners in no
+  // particular orientation).
+  void facesThrough(uint32_t v, std::vector<Tri>& out) const;
+  // The fins the collapse of v2 onto v1 removes: a tet (v1, v2, a, b) around the edge whose
+  // faces opposite v1 and opposite v2 both lie on an interface, between it and two tets of one
+  // other class. The collapse glues those two tets together, so the interface loses both faces,
+  // however far a and b reach, while a quadric at v1 sees v2's planes pass close to it. One
+  // (a, b) per fin.
+  void finsRemoved(uint32_t v2, uint32_t v1, std::vector<std::array<uint32_t, 2>>& out) const;
+
  private:
   const CollapseMesh& mesh_;
   std::vector<uint32_t> tetClass_;
@@ -49,6 +62,10 @@ class RegionInterfaces {
     uint32_t star, ring;
   };
   mutable std::vector<Count> counts_;
+
+  // The tet of v's star other than t that has the corners a and b as well (across the face
+  // (v, a, b) of t), or kNone at the boundary.
+  uint32_t across(uint32_t v, uint32_t t, uint32_t a, uint32_t b) const;
 };
 
 }  // namespace tetspray

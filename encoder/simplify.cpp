@@ -129,8 +129,8 @@ class Simplifier {
       seen.insert(seen.end(), inner.begin(), inner.end());
       faceNormals(seen, shape, normals, doubleAreas);
       features_ = std::make_unique<FeatureEdges>(nv, seen, toArrays(normals), opt_.featureAngleDeg);
-      visibleCost_ =
-          std::make_unique<VisibleCost>(m, mesh_, std::move(shape), seen, normals, *features_);
+      visibleCost_ = std::make_unique<VisibleCost>(m, mesh_, interfaces_, std::move(shape), seen,
+                                                   normals, *features_);
     }
   }
 

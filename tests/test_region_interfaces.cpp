@@ -104,6 +104,40 @@ TEST(RegionInterfaces, InterfaceFacesAreThoseBetweenClasses) {
   EXPECT_EQ(s, (Tri{1, 2, 3}));
 }
 
+// What the collapse costs read (encoder/collapse_cost.h): a tet (0, 1, 2, 3) of class 0 between
+// two tets of class 1, across its faces (1, 2, 3) and (0, 2, 3), is a fin of the interface that
+// the collapse of 1 onto 0 removes; with the tet across (0, 2, 3) of class 0 it is not.
+TEST(RegionInterfaces, FinsAndFacesThroughAVertex) {
+  QuantizedMesh m;
+  m.q = {{0, 0, 0}, {0, 0, 10}, {10, 0, 5}, {0, 10, 5}, {10, 10, 20}, {10, 10, -10}};
+  m.tets = {{0, 1, 2, 3}, {1, 2, 3, 4}, {0, 2, 3, 5}};
+  const CollapseMesh mesh(m);
+  std::vector<Tri> faces;
+  std::vector<std::array<uint32_t, 2>> fins;
+  {
+    const RegionInterfaces interfaces(mesh, {0, 1, 1});
+    EXPECT_TRUE(interfaces.onInterface(1));
+    EXPECT_FALSE(interfaces.onInterface(4));
+    interfaces.facesThrough(1, faces);
+    ASSERT_EQ(faces.size(), 1u);
+    std::sort(faces[0].begin(), faces[0].end());
+    EXPECT_EQ(faces[0], (Tri{1, 2, 3}));
+    interfaces.facesThrough(4, faces);
+    EXPECT_TRUE(faces.empty());
+    interfaces.finsRemoved(1, 0, fins);
+    ASSERT_EQ(fins.size(), 1u);
+    std::sort(fins[0].begin(), fins[0].end());
+    EXPECT_EQ(fins[0], (std::array<uint32_t, 2>{2, 3}));
+  }
+  {
+    const RegionInterfaces interfaces(mesh, {0, 1, 0});
+    interfaces.finsRemoved(1, 0, fins);
+    EXPECT_TRUE(fins.empty()) << "the face (0, 2, 3) stays inside class 0: the interface moves";
+    interfaces.facesThrough(0, faces);
+    EXPECT_TRUE(faces.empty()) << "vertex 0's tets are all of class 0";
+  }
+}
+
 TEST(RegionInterfaces, EveryLevelKeepsBothRegionsAndTheirInterface) {
   TempDir dir;
   const TetMesh mesh = twoRegionBox(dir);
