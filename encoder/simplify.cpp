@@ -72,7 +72,9 @@ std::vector<std::array<double, 3>> toArrays(const std::vector<glm::dvec3>& v) {
 
 // Positions in the input's shape (grid steps times their lengths), in units of the bounding box
 // diagonal of the live vertices.
-std::vector<glm::dvec3> shapePositions(const QuantizedMesh& m, const CollapseMesh& mesh) {
+// `cell`: the diagonal of a grid cell in those units.
+std::vector<glm::dvec3> shapePositions(const QuantizedMesh& m, const CollapseMesh& mesh,
+                                       double& cell) {
   const glm::dvec3 step(m.step[0], m.step[1], m.step[2]);
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
   for (uint32_t v = 0; v < m.q.size(); ++v) {
@@ -82,6 +84,7 @@ std::vector<glm::dvec3> shapePositions(const QuantizedMesh& m, const CollapseMes
   }
   const double diag = glm::length(hi - lo);
   const double scale = diag > 0 ? 1 / diag : 1;
+  cell = glm::length(step) * scale;
   std::vector<glm::dvec3> out(m.q.size());
   for (uint32_t v = 0; v < m.q.size(); ++v) out[v] = toVec(m.q[v]) * step * scale;
   return out;
@@ -115,7 +118,9 @@ class Simplifier {
                                                  opt_.featureAngleDeg);
       paperCost_ = std::make_unique<PaperCost>(mesh_, m.q, normals, doubleAreas);
     } else {
-      std::vector<glm::dvec3> shape = shapePositions(m, mesh_);
+      double cell = 0;
+      std::vector<glm::dvec3> shape = shapePositions(m, mesh_, cell);
+      unseen_ = cell / 2;
       // The error quadrics and the feature edges see the region interfaces as they see the
       // boundary (issue 12): without the interface's creases, junctions of three regions and the
       // curves where it meets the boundary among the feature edges, their feature planes were
@@ -302,10 +307,43 @@ class Simplifier {
       chosen.push_back({visibleCost_->visibleError(v2, v1), c, v2, v1});
     }
     std::sort(chosen.begin(), chosen.end());
-    const size_t take = std::min<size_t>(capped(chosen), mesh_.aliveVertices() - target);
+    const std::vector<Choice>& taken = withinBudget(chosen);
+    const size_t take = std::min<size_t>(taken.size(), mesh_.aliveVertices() - target);
     std::vector<Collapse> batch;
-    for (size_t i = 0; i < take; ++i) batch.push_back(perform(chosen[i].v2, chosen[i].v1));
+    for (size_t i = 0; i < take; ++i) batch.push_back(perform(taken[i].v2, taken[i].v1));
     return batch;
+  }
+
+  // The sorted choices a batch takes (issue 12: a region interface may not be moved by more than
+  // the boundary's error budget). Collapses of vertices on the boundary or inside one region set
+  // the cap (capped()); those of a vertex on an interface, and not on the boundary, are taken
+  // where they cost no more than that cap, or than half a grid cell (less than the quantization
+  // moves every vertex by). Two reasons. A jagged interface is full of features whose removal
+  // costs more than the boundary's collapses at the same level, and in the same share they raised
+  // the cap, which made every boundary collapse up to them free. And while the boundary's
+  // collapses are exact, the interface's flat parts would otherwise wait and then go all at once.
+  // Where nothing else is left, the interface's collapses are taken by the share alone, so that
+  // simplification never stops while valid collapses remain.
+  const std::vector<Choice>& withinBudget(const std::vector<Choice>& chosen) {
+    surface_.clear();
+    inner_.clear();
+    for (const Choice& c : chosen)
+      (!mesh_.onBoundary(c.v2) && interfaces_.onInterface(c.v2) ? inner_ : surface_).push_back(c);
+    if (inner_.empty()) {
+      surface_.resize(capped(surface_));
+      return surface_;
+    }
+    size_t n = surface_.empty() ? 0 : capped(surface_);
+    surface_.resize(n);
+    const double budget = std::max(cap_, unseen_);
+    for (const Choice& c : inner_)
+      if (c.error <= budget) surface_.push_back(c);
+    if (surface_.empty()) {
+      n = std::max<size_t>(1, size_t(std::ceil(batchShare() * inner_.size())));
+      surface_.assign(inner_.begin(), inner_.begin() + n);
+    }
+    std::sort(surface_.begin(), surface_.end());
+    return surface_;
   }
 
   // kBatchShare at the input's size, growing linearly in log(vertices) to 1 at a single vertex.
@@ -338,6 +376,8 @@ class Simplifier {
   double cap_ = 0;              // default mode: the most visible error a collapse brought in
   // Scratch space, reused to keep allocation out of the inner loops.
   std::vector<std::pair<double, uint32_t>> tries_, order_;
+  std::vector<Choice> surface_, inner_;
+  double unseen_ = 0;  // half a grid cell's diagonal: what the quantization moves a vertex by
 };
 
 }  // namespace
