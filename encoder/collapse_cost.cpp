@@ -139,7 +139,7 @@ double VisibleCost::visibleError(uint32_t v2, uint32_t v1) const {
   double squared = std::max(0.0, quadric_[v2].eval(pos_[v1]));
   double reverse = mesh_.onBoundary(v2) ? reverseDistance(mesh_.boundaryFaces(v2), v2, v1) : 0;
   reverse *= kReverseWeight;
-  const double fin = interfaceErrors(v2, v1, reverse);
+  const double fin = interfaces_.any() ? interfaceErrors(v2, v1, reverse) : 0;
   squared += reverse * reverse;
   const double surface = std::max(std::sqrt(squared), fin);
   const double field = m_.fields.empty() ? 0.0 : fieldError_[v2] + fieldChange(v2, v1);

@@ -40,6 +40,8 @@ class RegionInterfaces {
   void collapsing(uint32_t v2, uint32_t v1);
 
   // What the collapse costs read of the interfaces (collapse_cost.h):
+  // Whether the mesh has interfaces at all (two classes or more).
+  bool any() const { return !tetClass_.empty(); }
   // Whether v's tets belong to two classes or more (v lies on an interface).
   bool onInterface(uint32_t v) const;
   // The faces through v that two tets of different classes share (their corners in no

@@ -325,6 +325,11 @@ class Simplifier {
   // Where nothing else is left, the interface's collapses are taken by the share alone, so that
   // simplification never stops while valid collapses remain.
   const std::vector<Choice>& withinBudget(const std::vector<Choice>& chosen) {
+    if (!interfaces_.any()) {
+      surface_.assign(chosen.begin(), chosen.end());
+      surface_.resize(capped(surface_));
+      return surface_;
+    }
     surface_.clear();
     inner_.clear();
     for (const Choice& c : chosen)
