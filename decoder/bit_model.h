@@ -23,8 +23,21 @@ constexpr unsigned kMaxShift = 7;
 namespace bit_model_detail {
 
 // The shift after `seen` bits (seen < 256): 1 for 0 or 1 bit, then one more at every doubling,
-// up to kMaxShift from 64 on. A table, because the comparisons it replaces sat in the decoder's
-// innermost loop.
+// up to kMaxShift from 64 on. Natively a table: the comparisons sat in the decoder's innermost
+// loop (the table saves 1.6 % of a decode's instructions). The WebAssembly build keeps the
+// comparisons: with the table the module was 600 bytes larger gzipped, through what the lookup
+// changed in inlining, and its budget is 40 KB. Both give the same shift.
+#if defined(__EMSCRIPTEN__)
+inline unsigned shiftAfter(unsigned seen) {
+  return seen < 2    ? 1
+         : seen < 4  ? 2
+         : seen < 8  ? 3
+         : seen < 16 ? 4
+         : seen < 32 ? 5
+         : seen < 64 ? 6
+                     : kMaxShift;
+}
+#else
 struct ShiftTable {
   uint8_t shift[256];
   constexpr ShiftTable() : shift() {
@@ -36,6 +49,10 @@ struct ShiftTable {
   }
 };
 inline constexpr ShiftTable kShifts{};
+inline unsigned shiftAfter(unsigned seen) {
+  return kShifts.shift[seen];
+}
+#endif
 
 }  // namespace bit_model_detail
 
@@ -47,7 +64,7 @@ struct BitModel {
   uint16_t seen = 0;
 
   void update(uint32_t bit) {
-    const unsigned shift = bit_model_detail::kShifts.shift[seen];
+    const unsigned shift = bit_model_detail::shiftAfter(seen);
     if (bit)
       p = uint16_t(p - (p >> shift));
     else
