@@ -39,6 +39,15 @@ int fail(const std::string& message) {
   return 1;
 }
 
+// Turns the symbol-cost meter off, as the C API decodes. bench/build-v1 compiles this file against
+// version 1's decoder too, which has no meter: the overload for it does nothing.
+template <class D>
+auto meterOff(D& d, int) -> decltype(d.countSymbolCosts(false), void()) {
+  d.countSymbolCosts(false);
+}
+template <class D>
+void meterOff(D&, long) {}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,7 +72,7 @@ int main(int argc, char** argv) {
     {
       const auto t = Clock::now();
       tetspray::Decoder d;
-      d.countSymbolCosts(false);  // as the C API decodes
+      meterOff(d, 0);
       const tetspray::DecodeStatus st = d.append(s.data(), s.size());
       const double sec = std::chrono::duration<double>(Clock::now() - t).count();
       if (st != tetspray::DecodeStatus::Complete)
@@ -74,7 +83,7 @@ int main(int argc, char** argv) {
     }
     {
       tetspray::Decoder d;
-      d.countSymbolCosts(false);  // as the C API decodes
+      meterOff(d, 0);
       if (d.append(s.data(), baseEnd) == tetspray::DecodeStatus::Error || d.levelCount() != 1)
         return fail("the header and base chunk do not decode to the base level");
       baseTets = d.tetCount();
