@@ -1,4 +1,4 @@
-// Per-tet data of stream versions 2 to 4 (docs/FORMAT.md §13, header flag kFlagCellData): the
+// Per-tet data of stream versions 2 to 5 (docs/FORMAT.md §13, header flag kFlagCellData): the
 // header's cell descriptions, the cell sections of the BASE and LOD chunks (decoder/cell_stage.h),
 // and the arrays handed out per level.
 #include <cmath>

@@ -1,4 +1,4 @@
-// Default-mode LOD chunks of stream versions 2 to 4 (docs/FORMAT.md §4.2, §5 – §7): the checks
+// Default-mode LOD chunks of stream versions 2 to 5 (docs/FORMAT.md §4.2, §5 – §7): the checks
 // around the stage that decoder/lod_stage.h shares with the encoder. The payload layouts and the
 // base chunk, which run once per chunk or once per stream, are in decoder/decode_v2_base.cpp.
 #include <string>
@@ -73,6 +73,7 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
   t.gridBits = header_.coordBits;
   t.geometryFirst = header_.flags & format::kFlagGeometryFirst;
   t.starPredictors = header_.version >= 4;
+  t.version5 = header_.version >= 5;
   t.step = levels_;
   t.undo = &undo_;
   t.checkOrientation = true;  // each split's tets, at once (no checkSplits() pass at the end)

@@ -1,4 +1,4 @@
-// Default-mode chunks of stream versions 2 to 4 (docs/FORMAT.md §4): the payload layouts, the
+// Default-mode chunks of stream versions 2 to 5 (docs/FORMAT.md §4): the payload layouts, the
 // models and the base chunk, the parts that run once per chunk or once per stream. The two
 // versions code the same symbols with the same models; version 3 packs a payload's counts as
 // varints and its connectivity, geometry and fields into one range-coded section, where version 2

@@ -113,6 +113,7 @@ class Decoder {
   void recoverFromAllocationFailure();
 
  private:
+  friend struct DecoderTestAccess;  // tests/test_decoder_stream.cpp reads the models' state
   // [[gnu::cold]] marks what runs once per stream (the header, the base) or only in paper mode,
   // a reference mode rather than a fast one: compilers optimise it for size and keep it out of
   // its callers, so that the inner loop's code stays small (a smaller WebAssembly module).

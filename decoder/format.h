@@ -1,5 +1,5 @@
-// The .spray stream format, version 4, and the versions 3 and 2 it grew from (docs/FORMAT.md is
-// the full description).
+// The .spray stream format, version 5, and the versions 4, 3 and 2 it grew from (docs/FORMAT.md
+// is the full description).
 //
 // Little-endian throughout. A fixed header (magic, version, counts, bounding box, quantization,
 // field descriptions), then chunks, each [u32 payload bytes][u8 type][payload]: one BASE chunk
@@ -14,7 +14,10 @@
 // a base coordinate may be coded as 0 or gridMax in two bits (decoder/base_stage.h); in LOD
 // chunks (decoder/model_split.h) a geometry-first position comes after the open bit and is coded
 // with the lean of v's link and in v's boundary frame, and field values are interpolated in v's
-// old star.
+// old star. Version 5 keeps version 4's layouts and predictions and refines three contexts
+// (decoder/model_marks.h, model_walk.h, model_split.h): marking and open bits by the vertex's
+// boundary degree, no marking bits after a step's last split, and the magnitudes a geometry-first
+// lean codes by half-bit spread classes.
 #pragma once
 
 #include <cstdint>
@@ -24,7 +27,7 @@
 namespace tetspray::format {
 
 constexpr uint8_t kMagic[4] = {'T', 'S', 'P', 'R'};
-constexpr uint16_t kVersion = 4;        // what the encoder writes
+constexpr uint16_t kVersion = 5;        // what the encoder writes
 constexpr uint16_t kOldestVersion = 2;  // the oldest the decoder reads
 // Version 3's default-mode payload counts: LEB128 varints, at most 5 bytes, minimal (§4).
 constexpr size_t kMaxVarintBytes = 5;

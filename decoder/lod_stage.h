@@ -1,4 +1,4 @@
-// One refinement step of stream versions 2 to 4 (docs/FORMAT.md §4.2, §5 – §7), written once for
+// One refinement step of stream versions 2 to 5 (docs/FORMAT.md §4.2, §5 – §7), written once for
 // both directions: the decoder runs it with DecodingCoders and a source that knows nothing, the
 // encoder (encoder/write_lods.cpp) with EncodingCoders and a source that knows the simplifier's
 // answers. Everything either side decides — which vertices are visited, which marking bits are
@@ -60,6 +60,10 @@ struct LodTarget {
   // Version 4's predictions (decoder/model_split.h): the open bit before a geometry-first
   // position, the boundary frame for it, field values interpolated in v's old star.
   bool starPredictors = false;
+  // Version 5's contexts: marking and open bits by the boundary degree, no marking bits after the
+  // step's last split (decoder/model_marks.h), geometry-first magnitudes by half-bit spread
+  // classes (decoder/model_split.h).
+  bool version5 = false;
   uint32_t step = 1;  // 1 for the first LOD chunk
   std::vector<std::pair<uint32_t, Tet>>* undo = nullptr;
   // Decoding: test every tet a split makes or relabels for positive orientation (the encoder's
@@ -193,6 +197,11 @@ LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, Lo
   std::vector<GridPoint>& q = *t.q;
   LodOutcome out;
   const uint32_t v0 = mesh.vertexCount();
+  // The boundary degrees are kept in every version (a few instructions a split), so that the
+  // loop below has no version test to duplicate it over: versions 2 to 4 mask them out.
+  if (!models.history.borderReady) initBorderDegrees(mesh, models.history);
+  const unsigned mask5 = t.version5 ? ~0u : 0u;
+  const uint32_t lastSplit = t.version5 ? splits : UINT32_MAX;  // version 5 stops there
   models.history.resize(v0);
   const WalkSinks sinks{&costs.open, &costs.start, &costs.step, &costs.stop};
   auto fail = [&](LodFailure f, uint32_t v) {
@@ -202,26 +211,31 @@ LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, Lo
   };
   for (uint32_t v = 0; v < v0; ++v) {
     MarkHistory& h = models.history;
+    if (out.splits == lastSplit) break;  // no vertex left to mark
     if (h.blockedIn[v] == t.step) continue;
     conn.cost.sink = &costs.marks;
     const unsigned age = h.age(v, t.step);
-    if (!codeMark(conn, models.marks, age, mesh.vertexTets[v].size(), src.marked(v))) continue;
+    const unsigned border = MarkModel::borderClass(h.borderDegree[v]) & mask5;
+    if (!codeMark(conn, models.marks, age, mesh.vertexTets[v].size(), border, src.marked(v)))
+      continue;
     if (out.splits == splits) return fail(LodFailure::TooManyMarks, v);
     if (!buildLink(mesh, v, link) || link.size() < 3) return fail(LodFailure::BadLink, v);
     const uint32_t created = mesh.vertexCount();
     WalkGeometry g;
-    int codedOpen = -1;  // the open bit, when version 4 sends it before the position
+    int codedOpen = -1;  // the open bit, when sent before the position (version 4) or walk (5)
     const Walk* truth = src.walk(v, link);
+    if (link.open && (t.version5 || (t.geometryFirst && t.starPredictors))) {
+      conn.cost.sink = &costs.open;
+      BitModel& m = models.walk.open[border][MarkModel::starClass(link.tris.size()) & mask5];
+      codedOpen = int(conn.bit(m, truth && truth->open ? 1u : 0u));
+    }
     if (t.geometryFirst) {
       // Predicted by v alone: the new vertex is one short edge away, in an unknown direction; the
       // link's spread around v sets the context.
-      if (t.starPredictors && link.open) {
-        conn.cost.sink = &costs.open;
-        codedOpen = int(conn.bit(models.walk.open, truth && truth->open ? 1u : 0u));
-      }
       geom.cost.sink = &costs.geometry;
       if (!codeSplitPosition(geom, models.geometry, models.split, q, v, link, t.starPredictors,
-                             codedOpen > 0, src.position(created), t.gridMax, g.created))
+                             t.version5, codedOpen > 0, src.position(created), t.gridMax,
+                             g.created))
         return fail(LodFailure::BadValue, v);
       g.q = &q;
       g.v = v;
@@ -234,6 +248,7 @@ LodOutcome codeLod(C& conn, C& geom, C& fld, LodModels& models, LodTarget& t, Lo
     if (mesh.tets.size() + edges > tetsAfter) return fail(LodFailure::TooManyTets, v);
     const size_t firstNew = mesh.tets.size(), undoFirst = t.undo ? t.undo->size() : 0;
     if (!applySplit(mesh, v, link, walk, t.undo)) return fail(LodFailure::NoSeparation, v);
+    updateBorderDegrees(link, walk, v, created, h);
     src.split(v, created);
     ++out.splits;
     // The new vertex's neighbours predict its position (walk first) and its field values.

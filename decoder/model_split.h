@@ -54,9 +54,11 @@ using GridPoint = std::array<uint32_t, 3>;
 
 // What version 4's position model keeps between splits (part of LodModels).
 struct SplitPositionModel {
+  static constexpr unsigned kFineClasses = 52;  // half-bit classes of values below 2^25, + none
   ValueModel normalOpen, normalClosed;
   uint32_t scorePlane = 0, scoreKeep = 0;  // running residual bit lengths, in 1/16 bits
   BitModel leanSign[4];                    // the other axes' sign, by lean class
+  IntModel leanMagnitude[kFineClasses];    // version 5: the other axes' magnitude, by fine class
 };
 
 namespace split_detail {
@@ -84,6 +86,15 @@ inline unsigned spreadClassOf(uint64_t meanDeviation) {
   return k < kSpreadClasses - 1 ? k : kSpreadClasses - 2;
 }
 
+// Version 5's half-bit classes: 0 and 1 for 0 and 1, then two per bit length, by the bit below
+// the leading one (2 for 2, 3 for 3, 4 for 4 - 5, 5 for 6 - 7, ...), up to kFineClasses - 2.
+inline unsigned fineClassOf(uint64_t meanDeviation) {
+  const unsigned k = bitLength(meanDeviation);
+  if (k < 2) return k;
+  const unsigned c = 2 * k - 2 + unsigned((meanDeviation >> (k - 2)) & 1u);
+  return c < SplitPositionModel::kFineClasses - 1 ? c : SplitPositionModel::kFineClasses - 2;
+}
+
 // The version 2/3 context of coordinate k: the class of v's link vertices' mean distance from v
 // along k.
 inline unsigned linkSpreadClass(const Link& link, const std::vector<GridPoint>& q, uint32_t v,
@@ -101,6 +112,7 @@ struct Lean {
   unsigned cls = 0;
   bool below = false;
   unsigned spreadClass = kSpreadClasses - 1;  // of the neighbours' mean distance from v along k
+  unsigned fineClass = SplitPositionModel::kFineClasses - 1;  // the same in half-bit classes
 };
 inline Lean leanAlong(const Link& link, const std::vector<GridPoint>& q, uint32_t v, int k,
                       bool borderOnly) {
@@ -118,7 +130,8 @@ inline Lean leanAlong(const Link& link, const std::vector<GridPoint>& q, uint32_
           : 4 * a < dev ? 1u
           : 2 * a < dev ? 2u
                         : 3u,
-          sum < 0, count ? spreadClassOf(dev / count) : kSpreadClasses - 2};
+          sum < 0, count ? spreadClassOf(dev / count) : kSpreadClasses - 2,
+          count ? fineClassOf(dev / count) : SplitPositionModel::kFineClasses - 1};
 }
 
 }  // namespace split_detail
@@ -137,13 +150,14 @@ void boundaryFrame(const Link& link, const std::vector<GridPoint>& q, unsigned g
 namespace split_detail {
 
 // One coordinate under the lean: the magnitude as in versions 2 and 3 (the class of the
-// neighbours' spread), the sign relative to the side they lean to, under the lean's class.
+// neighbours' spread; version 5: its half-bit class, `fine`), the sign relative to the side they
+// lean to, under the lean's class.
 template <class C>
-int64_t codeLeaning(C& c, ValueModel& m, SplitPositionModel& sm, const Lean& lean, int64_t keep,
-                    int64_t truth) {
+int64_t codeLeaning(C& c, ValueModel& m, SplitPositionModel& sm, const Lean& lean, bool fine,
+                    int64_t keep, int64_t truth) {
   const int64_t t = lean.below ? 2 * keep - truth : truth;
-  const uint32_t magnitude =
-      codeUnsigned(c, m.residual[lean.spreadClass], uint32_t(absValue(t - keep)));
+  IntModel& im = fine ? sm.leanMagnitude[lean.fineClass] : m.residual[lean.spreadClass];
+  const uint32_t magnitude = codeUnsigned(c, im, uint32_t(absValue(t - keep)));
   const bool negative = magnitude && c.bit(sm.leanSign[lean.cls], t < keep ? 1u : 0u);
   const int64_t residual = negative ? -int64_t(magnitude) : int64_t(magnitude);
   return lean.below ? keep - residual : keep + residual;
@@ -187,11 +201,12 @@ int64_t codeNearPlane(C& c, SplitPositionModel& sm, const int64_t n[3], int a, i
 
 // Geometry first: codes the new vertex's position (see the top of this file). `frame`: version
 // 4's lean and boundary frame (else every coordinate is predicted by v's under m, as in versions
-// 2 and 3); `open` is the walk's open bit, already coded (false when v is inside the mesh).
+// 2 and 3); `fine`: version 5's half-bit classes for the lean's magnitudes; `open` is the walk's
+// open bit, already coded (false when v is inside the mesh).
 template <class C>
 bool codeSplitPosition(C& c, ValueModel& m, SplitPositionModel& sm, const std::vector<GridPoint>& q,
-                       uint32_t v, const Link& link, bool frame, bool open, const GridPoint& truth,
-                       const uint32_t gridMax[3], GridPoint& out) {
+                       uint32_t v, const Link& link, bool frame, bool fine, bool open,
+                       const GridPoint& truth, const uint32_t gridMax[3], GridPoint& out) {
   using namespace split_detail;
   BoundaryFrame f;
   if (frame && link.open)
@@ -204,7 +219,8 @@ bool codeSplitPosition(C& c, ValueModel& m, SplitPositionModel& sm, const std::v
     const int64_t keep = q[v][k];
     int64_t value;
     if (frame && k != f.axis) {
-      value = codeLeaning(c, m, sm, leanAlong(link, q, v, k, link.open && open), keep, truth[k]);
+      value =
+          codeLeaning(c, m, sm, leanAlong(link, q, v, k, link.open && open), fine, keep, truth[k]);
     } else if (frame && open) {
       value = codeNearPlane(c, sm, f.normal, order[0], order[1], k, r, keep, truth[k],
                             bendsInward(link, q, v, f.normal));

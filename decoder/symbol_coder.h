@@ -1,4 +1,4 @@
-// One model, two directions: every symbol model of stream versions 2 to 4 (decoder/model_*.h) is a
+// One model, two directions: every symbol model of stream versions 2 to 5 (decoder/model_*.h) is a
 // function template over a *symbol coder* C, written once and called by the decoder with the
 // DecodingCoder below and by the encoder with its EncodingCoder (encoder/encoding_coder.h).
 //

@@ -28,6 +28,12 @@
 using namespace tetspray;
 using namespace tetspray::test;
 
+namespace tetspray {
+struct DecoderTestAccess {
+  static const MarkHistory& history(const Decoder& d) { return d.lodModels_.history; }
+};
+}  // namespace tetspray
+
 namespace {
 
 // A 150-point Delaunay mesh with a scalar and a vector field: small, since the hostile tests
@@ -443,6 +449,38 @@ TEST(DecoderStream, LevelsDoNotDependOnTheCostMeter) {
   }
 }
 
+// Version 5's boundary degrees (decoder/model_marks.h), kept through the splits from each split's
+// link and walk, equal the number of boundary triangles through each vertex counted afresh at
+// every level, in both walk orders and on a mesh of 1,500 points.
+TEST(DecoderStream, BoundaryDegreesFollowTheSplits) {
+  TempDir dir;
+  const TestStream larger = makeStream(
+      readMeshOrFail(tetgenRandomPoints(dir.file("pts"), 1500, 9) + ".node"), false, true);
+  for (const TestStream* t : {&defaultStream(), &walkFirstStream(), &larger}) {
+    ASSERT_EQ(getU32(t->bytes, 4) & 0xFFFFu, 5u);
+    Decoder d;
+    const Framing& f = t->framing;
+    size_t at = 0, checked = 0;
+    for (const ChunkInfo& c : f.chunks) {
+      d.append(bytesOf(t->bytes) + at, c.end() - at);
+      at = c.end();
+      if (d.levelCount() < 2) continue;  // the degrees start with the first refinement
+      const MarkHistory& h = DecoderTestAccess::history(d);
+      ASSERT_TRUE(h.borderReady);
+      std::vector<unsigned> fresh(d.vertexCount(), 0);
+      for (const Tri& tri : boundaryTriangles(d.tets(), d.vertexCount()))
+        for (uint32_t x : tri) ++fresh[x];
+      ASSERT_GE(h.borderDegree.size(), fresh.size());
+      for (uint32_t x = 0; x < d.vertexCount(); ++x)
+        ASSERT_EQ(h.borderDegree[x], fresh[x])
+            << streamName(*t) << ", level " << d.levelCount() - 1 << ", vertex " << x;
+      ++checked;
+    }
+    EXPECT_EQ(d.status(), DecodeStatus::Complete) << d.errorMessage();
+    EXPECT_GT(checked, 10u) << streamName(*t);
+  }
+}
+
 TEST(DecoderStream, PiecesOfAnySizeGiveTheSameLevels) {
   std::mt19937_64 rng(2024);
   for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
@@ -649,7 +687,8 @@ TEST(DecoderHostile, WrongMagic) {
 
 TEST(DecoderHostile, UnsupportedVersions) {
   const TestStream& t = defaultStream();
-  for (uint16_t v : {uint16_t(0), uint16_t(1), uint16_t(5), uint16_t(0x0100), uint16_t(0xFFFF)}) {
+  for (uint16_t v : {uint16_t(0), uint16_t(1), uint16_t(format::kVersion + 1), uint16_t(0x0100),
+                     uint16_t(0xFFFF)}) {
     std::string bad = t.bytes;
     putU16At(bad, 4, v);
     Decoder d;
@@ -999,11 +1038,13 @@ TEST(DecoderCApi, BadStreams) {
   }
   {
     std::string bad = t.bytes;
-    putU16At(bad, 4, 5);
+    putU16At(bad, 4, format::kVersion + 1);
     tetspray_decoder* d = tetspray_decoder_create(UINT32_MAX);
     EXPECT_EQ(tetspray_decoder_append(d, bytesOf(bad), bad.size()), TETSPRAY_ERROR);
     EXPECT_EQ(tetspray_decoder_error(d), TETSPRAY_E_UNSUPPORTED_VERSION);
-    EXPECT_NE(std::string(tetspray_decoder_error_message(d)).find("version 5"), std::string::npos);
+    EXPECT_NE(std::string(tetspray_decoder_error_message(d))
+                  .find("version " + std::to_string(format::kVersion + 1)),
+              std::string::npos);
     tetspray_decoder_destroy(d);
   }
   {

@@ -89,16 +89,16 @@ TEST(StarInterpolation, ExtrapolatesOutsideAndClamps) {
   EXPECT_EQ(interpolate(nullptr, 123, f, 1, 0, 65535), 123);
 }
 
-// Encodes positions with codeSplitPosition (version 4 frame) and decodes them again with fresh
-// models.
-void roundTrip(const Star& s, bool open, const std::vector<GridPoint>& truths) {
+// Encodes positions with codeSplitPosition (version 4 frame; `fine`: version 5's magnitude
+// classes) and decodes them again with fresh models.
+void roundTrip(const Star& s, bool open, bool fine, const std::vector<GridPoint>& truths) {
   const uint32_t gridMax[3] = {65535, 65535, 65535};
   ValueModel m;
   SplitPositionModel sm;
   EncodingCoder enc;
   for (const GridPoint& t : truths) {
     GridPoint out;
-    ASSERT_TRUE(codeSplitPosition(enc, m, sm, s.q, 0, s.link, true, open, t, gridMax, out));
+    ASSERT_TRUE(codeSplitPosition(enc, m, sm, s.q, 0, s.link, true, fine, open, t, gridMax, out));
     EXPECT_EQ(out, t);
   }
   const std::vector<uint8_t> bytes = enc.finish();
@@ -107,8 +107,8 @@ void roundTrip(const Star& s, bool open, const std::vector<GridPoint>& truths) {
   DecodingCoder dec(bytes.data(), bytes.size());
   for (const GridPoint& t : truths) {
     GridPoint out;
-    ASSERT_TRUE(
-        codeSplitPosition(dec, dm, dsm, s.q, 0, s.link, true, open, GridPoint{}, gridMax, out));
+    ASSERT_TRUE(codeSplitPosition(dec, dm, dsm, s.q, 0, s.link, true, fine, open, GridPoint{},
+                                  gridMax, out));
     EXPECT_EQ(out, t);
   }
   EXPECT_TRUE(dec.ok());
@@ -124,9 +124,11 @@ TEST(BoundaryFrame, PositionsRoundTrip) {
   const Star inside(c, h, false), boundary(c, h, true);
   EXPECT_FALSE(inside.link.open);
   EXPECT_TRUE(boundary.link.open);
-  roundTrip(inside, false, truths);
-  roundTrip(boundary, true, truths);
-  roundTrip(boundary, false, truths);
+  for (bool fine : {false, true}) {
+    roundTrip(inside, false, fine, truths);
+    roundTrip(boundary, true, fine, truths);
+    roundTrip(boundary, false, fine, truths);
+  }
 }
 
 // A new vertex in the boundary's plane costs less than one off it: the plane predicts the
@@ -144,7 +146,8 @@ TEST(BoundaryFrame, ThePlanePredictsTheNormalAxis) {
       const GridPoint t{uint32_t(c + rng() % 4096 - 2048), uint32_t(c + rng() % 4096 - 2048),
                         uint32_t(int64_t(c) + int64_t(rng() % (2 * zSpread + 1)) - zSpread)};
       GridPoint out;
-      EXPECT_TRUE(codeSplitPosition(enc, m, sm, s.q, 0, s.link, true, true, t, gridMax, out));
+      EXPECT_TRUE(
+          codeSplitPosition(enc, m, sm, s.q, 0, s.link, true, false, true, t, gridMax, out));
     }
     return enc.finish().size();
   };

@@ -96,6 +96,7 @@ ChunkParts modelledLod(const EncodeState& s, const std::vector<Collapse>& batch,
   t.gridBits = s.header.coordBits;
   t.geometryFirst = geometryFirst;
   t.starPredictors = s.header.version >= 4;
+  t.version5 = s.header.version >= 5;
   t.step = step;
   const uint32_t v0 = r.mesh.vertexCount();
   const size_t tetsBefore = r.mesh.tets.size();
