@@ -43,7 +43,11 @@ if(EMSCRIPTEN)
   # of libc++'s one-line wrappers (more code, not less); the -finline-functions after it undoes
   # that. The inner loop's files come first in the link: where a hot and a cold file compile the
   # same inline function or template (a coder's bit, a vector's growth), the linker keeps the
-  # first copy, and the inner loop is to run its own, compiled for speed.
+  # first copy, and the inner loop is to run its own, compiled for speed. Loop unrolling stays only
+  # in the splits and walks (refine.cpp, model_walk.cpp): in the LOD chunk's loop, the level checks
+  # and the boundary it made the module 660 bytes larger gzipped (39,230 against 39,888 bytes with
+  # stream version 5), for no speed bench/run-wasm could tell (73 - 78 % of native either way, in
+  # back-to-back runs).
   set(TETSPRAY_WASM_HOT_SOURCES "")
   foreach(hot refine.cpp model_walk.cpp decode_v2.cpp level_check.cpp mesh.cpp)
     list(APPEND TETSPRAY_WASM_HOT_SOURCES ${PROJECT_SOURCE_DIR}/decoder/${hot})
@@ -56,6 +60,10 @@ if(EMSCRIPTEN)
   target_compile_definitions(tetspray_wasm PRIVATE TETSPRAY_NO_COST_METER)
   set_source_files_properties(${TETSPRAY_WASM_COLD_SOURCES} PROPERTIES
                               COMPILE_OPTIONS "-Oz;-finline-functions")
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/decoder/decode_v2.cpp
+                              ${PROJECT_SOURCE_DIR}/decoder/level_check.cpp
+                              ${PROJECT_SOURCE_DIR}/decoder/mesh.cpp
+                              PROPERTIES COMPILE_OPTIONS "-fno-unroll-loops")
   set(TETSPRAY_WASM_EXPORTS
       _malloc _free _tetspray_decoder_create _tetspray_decoder_destroy _tetspray_decoder_append
       _tetspray_decoder_status _tetspray_decoder_error _tetspray_decoder_error_message

@@ -1,4 +1,5 @@
-// Predictions of stream version 4 for the vertex a split creates (docs/FORMAT.md §7.3, §7.4): its
+// Predictions of stream versions 4 and 5 for the vertex a split creates (docs/FORMAT.md §7.3 -
+// §7.5): its
 // position in geometry-first streams, from v's boundary frame, and its field values, interpolated
 // in v's star as it was before the split. Versions 2 and 3 predict the position by v and the
 // values by the new vertex's neighbours' mean (decoder/lod_stage.h). Integers only.
@@ -31,6 +32,12 @@
 // helped the monkey and the elbow by 0.3 and cost the structured meshes 0.2 - 0.6: it loses
 // their exact zero residuals; with a "same as v" bit first, 0.2 - 0.5 on the three large
 // meshes, and still 0.2 - 0.5 more on the octahedron and the Cylinder.)
+//
+// Version 5 gives the magnitudes along the lean half-bit classes of the neighbours' mean distance
+// (fineClassOf): it predicts the length of the edge the split restores more finely than to a
+// factor of 2. Geometry bits per vertex, 16-bit: monkey 33.30 -> 33.19, elbow 39.86 -> 39.80,
+// kiefer 28.95 -> 28.80; the small octahedron and Cylinder lose 0.15 and 0.07 (more models to
+// learn).
 //
 // Fields. Where w lies in the tet of v's old star, the field that the level before showed there
 // is the linear interpolation of that tet's corner values, a far better guess for a smooth field
