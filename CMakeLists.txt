@@ -44,10 +44,11 @@ if(EMSCRIPTEN)
   # that. The inner loop's files come first in the link: where a hot and a cold file compile the
   # same inline function or template (a coder's bit, a vector's growth), the linker keeps the
   # first copy, and the inner loop is to run its own, compiled for speed. Loop unrolling stays only
-  # in the splits and walks (refine.cpp, model_walk.cpp): in the LOD chunk's loop, the level checks
-  # and the boundary it made the module 660 bytes larger gzipped (39,230 against 39,888 bytes with
-  # stream version 5), for no speed bench/run-wasm could tell (73 - 78 % of native either way, in
-  # back-to-back runs).
+  # in the walks (model_walk.cpp): in the LOD chunk's loop, the level checks and the boundary it
+  # made the module 660 bytes larger gzipped for no speed bench/run-wasm could tell; in the splits
+  # (refine.cpp) 530 bytes, for 3 - 4 % of the WebAssembly decoder's speed (73 - 76 % of native
+  # against 77 - 79 %, back-to-back runs of 22 December 2026), which stream version 5's boundary
+  # fan and compact header needed to stay under 40 KB (39,659 bytes; 40,190 with it).
   set(TETSPRAY_WASM_HOT_SOURCES "")
   foreach(hot refine.cpp model_walk.cpp decode_v2.cpp level_check.cpp mesh.cpp)
     list(APPEND TETSPRAY_WASM_HOT_SOURCES ${PROJECT_SOURCE_DIR}/decoder/${hot})
@@ -61,6 +62,7 @@ if(EMSCRIPTEN)
   set_source_files_properties(${TETSPRAY_WASM_COLD_SOURCES} PROPERTIES
                               COMPILE_OPTIONS "-Oz;-finline-functions")
   set_source_files_properties(${PROJECT_SOURCE_DIR}/decoder/decode_v2.cpp
+                              ${PROJECT_SOURCE_DIR}/decoder/refine.cpp
                               ${PROJECT_SOURCE_DIR}/decoder/level_check.cpp
                               ${PROJECT_SOURCE_DIR}/decoder/mesh.cpp
                               PROPERTIES COMPILE_OPTIONS "-fno-unroll-loops")

@@ -120,6 +120,30 @@ DecodeStatus Decoder::append(const uint8_t* data, size_t size) {
   }
 }
 
+// Version 5's counts (docs/FORMAT.md §3): varints from byte 14 (stream length, vertices, tets,
+// LODs), then the coordinate bits, the field count and the f32 bounding box. `off` ends after
+// them, where the field descriptions begin.
+bool Decoder::parseCompactCounts(const uint8_t* p, uint32_t headerBytes, format::Header& h,
+                                 uint8_t& fieldCount, size_t& off) {
+  off = format::kCompactHeaderVarintsAt;
+  if (!readVarint64(p, headerBytes, off, h.streamBytes) ||
+      !readVarint(p, headerBytes, off, h.vertices) || !readVarint(p, headerBytes, off, h.tets) ||
+      !readVarint(p, headerBytes, off, h.lods))
+    return fail(DecodeError::BadHeader, "header counts cut short or malformed");
+  if (off + 26 > headerBytes) return fail(DecodeError::BadHeader, "header cut short");
+  h.coordBits = p[off];
+  fieldCount = p[off + 1];
+  for (int k = 0; k < 3; ++k) {
+    h.bboxMin[k] = double(leFloat(p + off + 2 + 4 * k));
+    h.bboxMax[k] = double(leFloat(p + off + 14 + 4 * k));
+  }
+  off += 26;
+  if (headerBytes > h.streamBytes)
+    return fail(DecodeError::BadHeader, "header length " + std::to_string(headerBytes) +
+                                            " exceeds the declared stream length");
+  return true;
+}
+
 bool Decoder::parseHeader() {
   const uint8_t* p = buffer_.data() + bufferStart_;
   const size_t avail = buffer_.size() - bufferStart_;
@@ -142,7 +166,13 @@ bool Decoder::parseHeader() {
   if (headerBytes < format::fixedHeaderBytes(version) || headerBytes > 65536)
     return fail(DecodeError::BadHeader,
                 "header length " + std::to_string(headerBytes) + " out of range");
-  if (avail >= 20 && headerBytes > le64(p + 12))
+  // The stream length is judged as soon as it arrives (version 5: a varint from byte 14).
+  uint64_t streamBytes = 0;
+  size_t at = format::kCompactHeaderVarintsAt;
+  const bool lengthKnown = version >= 5  ? readVarint64(p, avail, at, streamBytes)
+                           : avail >= 20 ? (streamBytes = le64(p + 12), true)
+                                         : false;
+  if (lengthKnown && headerBytes > streamBytes)
     return fail(DecodeError::BadHeader, "header length " + std::to_string(headerBytes) +
                                             " exceeds the declared stream length");
   if (avail < headerBytes) return false;
@@ -151,19 +181,25 @@ bool Decoder::parseHeader() {
   h.version = version;
   h.flags = le16(p + 6);
   h.headerBytes = headerBytes;
-  h.streamBytes = le64(p + 12);
-  h.vertices = le32(p + 20);
-  h.tets = le32(p + 24);
-  h.lods = le32(p + 28);
-  h.coordBits = p[32];
-  const uint8_t fieldCount = p[33];
-  for (int k = 0; k < 3; ++k) {
-    if (version >= 3) {
-      h.bboxMin[k] = double(leFloat(p + 36 + 4 * k));
-      h.bboxMax[k] = double(leFloat(p + 48 + 4 * k));
-    } else {
-      h.bboxMin[k] = leDouble(p + 36 + 8 * k);
-      h.bboxMax[k] = leDouble(p + 60 + 8 * k);
+  size_t off = format::fixedHeaderBytes(version);
+  uint8_t fieldCount = 0;
+  if (version >= 5) {
+    if (!parseCompactCounts(p, headerBytes, h, fieldCount, off)) return false;
+  } else {
+    h.streamBytes = le64(p + 12);
+    h.vertices = le32(p + 20);
+    h.tets = le32(p + 24);
+    h.lods = le32(p + 28);
+    h.coordBits = p[32];
+    fieldCount = p[33];
+    for (int k = 0; k < 3; ++k) {
+      if (version >= 3) {
+        h.bboxMin[k] = double(leFloat(p + 36 + 4 * k));
+        h.bboxMax[k] = double(leFloat(p + 48 + 4 * k));
+      } else {
+        h.bboxMin[k] = leDouble(p + 36 + 8 * k);
+        h.bboxMax[k] = leDouble(p + 60 + 8 * k);
+      }
     }
   }
   if (h.flags & ~(format::kFlagPaperCodes | format::kFlagPermutation | format::kFlagGeometryFirst |
@@ -195,7 +231,6 @@ bool Decoder::parseHeader() {
         !(h.bboxMin[k] <= h.bboxMax[k]) || !std::isfinite(h.bboxMax[k] - h.bboxMin[k]))
       return fail(DecodeError::BadHeader, "bad bounding box");
 
-  size_t off = format::fixedHeaderBytes(version);
   for (unsigned i = 0; i < fieldCount; ++i) {
     if (off + 1 > headerBytes) return fail(DecodeError::BadHeader, "field descriptions cut short");
     const size_t nameLen = p[off++];
@@ -225,10 +260,12 @@ bool Decoder::parseHeader() {
     return false;
   if (off != headerBytes)
     return fail(DecodeError::BadHeader, "header length does not match its contents");
-  if (le16(p + 34) != format::headerCheck(p, headerBytes))
-    return fail(DecodeError::BadHeader,
-                "the header check (bytes 34..35) does not match: the "
-                "header is damaged");
+  const size_t checkAt = format::headerCheckAt(version);
+  if (le16(p + checkAt) != format::headerCheck(p, headerBytes, checkAt))
+    return fail(DecodeError::BadHeader, version >= 5 ? "the header check (bytes 12..13) does not "
+                                                       "match: the header is damaged"
+                                                     : "the header check (bytes 34..35) does not "
+                                                       "match: the header is damaged");
 
   // Everything that allocates comes before haveHeader_ is set, so that running out of memory here
   // leaves no half-made header behind.

@@ -118,6 +118,8 @@ class Decoder {
   // a reference mode rather than a fast one: compilers optimise it for size and keep it out of
   // its callers, so that the inner loop's code stays small (a smaller WebAssembly module).
   [[gnu::cold]] bool parseHeader();
+  [[gnu::cold]] bool parseCompactCounts(const uint8_t* p, uint32_t headerBytes, format::Header& h,
+                                        uint8_t& fieldCount, size_t& off);
   bool decodeChunk(uint8_t type, const uint8_t* p, uint32_t size);
   bool decodeChunkBody(uint8_t type, const uint8_t* p, uint32_t size);
   [[gnu::cold]] bool decodeBasePaper(const uint8_t* p, uint32_t size);  // decoder/decode_paper.cpp

@@ -14,10 +14,12 @@
 // a base coordinate may be coded as 0 or gridMax in two bits (decoder/base_stage.h); in LOD
 // chunks (decoder/model_split.h) a geometry-first position comes after the open bit and is coded
 // with the lean of v's link and in v's boundary frame, and field values are interpolated in v's
-// old star. Version 5 keeps version 4's layouts and predictions and refines three contexts
-// (decoder/model_marks.h, model_walk.h, model_split.h): marking and open bits by the vertex's
-// boundary degree, no marking bits after a step's last split, and the magnitudes a geometry-first
-// lean codes by half-bit spread classes.
+// old star. Version 5 keeps version 4's chunk layouts, compacts the header (the stream length and
+// counts as varints: 16 bytes less, which is up to 1 % of a small mesh's stream) and refines three
+// contexts and a prediction (decoder/model_marks.h, model_walk.h, model_split.h): marking and open
+// bits by the vertex's boundary degree, no marking bits after a step's last split, the magnitudes
+// a geometry-first lean codes by half-bit spread classes, and a new boundary vertex's normal axis
+// predicted by v's boundary fan too.
 #pragma once
 
 #include <cstdint>
@@ -48,8 +50,20 @@ constexpr uint8_t kChunkPermutation = 3;
 // puts the grid's corners on float values), version 2 as f64.
 constexpr size_t kFixedHeaderBytes = 60;
 constexpr size_t kFixedHeaderBytesV2 = 84;
+// Version 5 keeps bytes 0 .. 11 (magic, version, flags, header length), moves the header check to
+// 12 .. 13 and gives the stream length and the three counts as varints after it, then the
+// coordinate bits, the field count and the f32 bounding box: 44 bytes with one-byte varints, 16
+// fewer than version 3's 60, which is up to 1 % of a small mesh's stream (docs/FORMAT.md §3).
+constexpr size_t kCompactHeaderVarintsAt = 14;
+constexpr size_t kCompactHeaderMinBytes = kCompactHeaderVarintsAt + 4 + 2 + 24;
 inline size_t fixedHeaderBytes(uint16_t version) {
-  return version >= 3 ? kFixedHeaderBytes : kFixedHeaderBytesV2;
+  return version >= 5   ? kCompactHeaderMinBytes
+         : version >= 3 ? kFixedHeaderBytes
+                        : kFixedHeaderBytesV2;
+}
+// Where the header check is: bytes 34..35 in versions 2 to 4, 12..13 in version 5.
+inline size_t headerCheckAt(uint16_t version) {
+  return version >= 5 ? 12 : 34;
 }
 constexpr size_t kChunkPrefixBytes = 5;  // u32 length + u8 type
 // Version 2 payloads and paper-mode payloads of either version:
@@ -96,15 +110,16 @@ struct Header {
   std::vector<FieldInfo> cellFields;
 };
 
-// The header check (bytes 34..35, docs/FORMAT.md §3): CRC-16/CCITT-FALSE (polynomial 0x1021,
-// initial value 0xFFFF, no reflection) of the header's bytes 0 .. headerBytes - 1 with bytes
-// 34..35 taken as zero. Header bits steer everything after them (the grid, the walk order, the
-// field layout), yet many of their corruptions would still decode to a valid mesh; a CRC-16
-// catches every flip of up to 3 bits and every burst of up to 16.
-inline uint16_t headerCheck(const uint8_t* header, size_t headerBytes) {
+// The header check (bytes `at` .. at + 1: headerCheckAt(version), docs/FORMAT.md §3):
+// CRC-16/CCITT-FALSE (polynomial 0x1021, initial value 0xFFFF, no reflection) of the header's
+// bytes 0 .. headerBytes - 1 with the check's two bytes taken as zero. Header bits steer
+// everything after them (the grid, the walk order, the field layout), yet many of their
+// corruptions would still decode to a valid mesh; a CRC-16 catches every flip of up to 3 bits and
+// every burst of up to 16.
+inline uint16_t headerCheck(const uint8_t* header, size_t headerBytes, size_t at = 34) {
   uint16_t crc = 0xFFFF;
   for (size_t i = 0; i < headerBytes; ++i) {
-    crc ^= uint16_t((i == 34 || i == 35 ? 0 : header[i]) << 8);
+    crc ^= uint16_t((i == at || i == at + 1 ? 0 : header[i]) << 8);
     for (int b = 0; b < 8; ++b) crc = uint16_t(crc & 0x8000 ? (crc << 1) ^ 0x1021 : crc << 1);
   }
   return crc;

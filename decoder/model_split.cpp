@@ -106,6 +106,65 @@ void boundaryFrame(const Link& link, const std::vector<GridPoint>& q, unsigned g
   if (out.axis >= 0 && n[out.axis] == 0) out.axis = -1;
 }
 
+// The offset and the triangles' corners relative to v, projected along k onto axes a and b, with
+// differences shifted below 2^18: the 2 x 2 determinants are below 2^37, their products with a
+// height below 2^56. The triangle (v, x, y) holds the offset p where its barycentric weights
+// det(p, y), det(x, p) (and what they leave of det(x, y)) are all >= 0.
+bool boundaryFanHeight(const Link& link, const std::vector<GridPoint>& q, uint32_t v, int a, int b,
+                       int k, const int64_t r[3], unsigned gridBits, int64_t& out) {
+  const unsigned shift = split_detail::gridShift(gridBits);
+  auto rel = [&](uint32_t x, int j) { return shiftDown(int64_t(q[x][j]) - q[v][j], shift); };
+  const int64_t pa = shiftDown(r[a], shift), pb = shiftDown(r[b], shift);
+  for (const auto& tri : link.tris)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t x = tri[e], y = tri[(e + 1) % 3];
+      if (link.triangleWith(y, x) != kNone) continue;  // not a border edge
+      const uint32_t gx = link.verts[x], gy = link.verts[y];
+      const int64_t xa = rel(gx, a), xb = rel(gx, b), ya = rel(gy, a), yb = rel(gy, b);
+      int64_t det = xa * yb - xb * ya, wx = pa * yb - pb * ya, wy = xa * pb - xb * pa;
+      if (det == 0) continue;
+      if (det < 0) det = -det, wx = -wx, wy = -wy;
+      if (wx < 0 || wy < 0 || wx + wy > det) continue;
+      out = q[v][k] +
+            split_detail::roundDiv(wx * rel(gx, k) + wy * rel(gy, k), det) * (int64_t(1) << shift);
+      return true;
+    }
+  return false;
+}
+
+NearPlane nearPlane(const SplitPositionModel& sm, const Link& link, const std::vector<GridPoint>& q,
+                    uint32_t v, const int64_t n[3], int a, int b, int k, const int64_t r[3],
+                    unsigned gridBits, bool version5) {
+  const int64_t keep = q[v][k];
+  const int64_t plane =
+      keep +
+      split_detail::roundDiv(-(n[a] * r[a] + n[b] * r[b]) * (n[k] < 0 ? -1 : 1), absValue(n[k]));
+  NearPlane np{{plane, plane, plane, keep}, plane};
+  if (!version5) {
+    np.prediction = sm.scorePlane <= sm.scoreKeep ? plane : keep;
+    return np;
+  }
+  int64_t fan = plane;
+  boundaryFanHeight(link, q, v, a, b, k, r, gridBits, fan);
+  np.candidates[1] = fan;
+  np.candidates[2] = split_detail::roundDiv(plane + fan, 2);
+  unsigned best = 0;
+  for (unsigned i = 1; i < 4; ++i)
+    if (sm.scores[i] < sm.scores[best]) best = i;
+  np.prediction = np.candidates[best];
+  return np;
+}
+
+void scoreNearPlane(SplitPositionModel& sm, const NearPlane& np, int64_t value, bool version5) {
+  auto length = [&](int i) { return bitLength(uint64_t(absValue(value - np.candidates[i]))); };
+  if (version5) {
+    for (int i = 0; i < 4; ++i) sm.scores[i] += 64 * length(i) - sm.scores[i] / 64;
+  } else {
+    sm.scorePlane += 16 * length(0) - sm.scorePlane / 16;
+    sm.scoreKeep += 16 * length(3) - sm.scoreKeep / 16;
+  }
+}
+
 bool starWeights(const Link& link, const std::vector<GridPoint>& q, uint32_t v, const GridPoint& p,
                  unsigned gridBits, StarWeights& out) {
   const unsigned shift = split_detail::gridShift(gridBits);

@@ -1,8 +1,7 @@
 // Predictions of stream versions 4 and 5 for the vertex a split creates (docs/FORMAT.md §7.3 -
-// §7.5): its
-// position in geometry-first streams, from v's boundary frame, and its field values, interpolated
-// in v's star as it was before the split. Versions 2 and 3 predict the position by v and the
-// values by the new vertex's neighbours' mean (decoder/lod_stage.h). Integers only.
+// §7.5): its position in geometry-first streams, from v's boundary frame, and its field values,
+// interpolated in v's star as it was before the split. Versions 2 and 3 predict the position by v
+// and the values by the new vertex's neighbours' mean (decoder/lod_stage.h). Integers only.
 //
 // Position (geometry first). The new vertex w was v's neighbour before the collapse, in a
 // direction the decoder does not know, so v predicts it. Two things hint at the direction:
@@ -33,11 +32,25 @@
 // their exact zero residuals; with a "same as v" bit first, 0.2 - 0.5 on the three large
 // meshes, and still 0.2 - 0.5 more on the octahedron and the Cylinder.)
 //
-// Version 5 gives the magnitudes along the lean half-bit classes of the neighbours' mean distance
-// (fineClassOf): it predicts the length of the edge the split restores more finely than to a
-// factor of 2. Geometry bits per vertex, 16-bit: monkey 33.30 -> 33.19, elbow 39.86 -> 39.80,
-// kiefer 28.95 -> 28.80; the small octahedron and Cylinder lose 0.15 and 0.07 (more models to
-// learn).
+// Version 5 adds two things:
+//  - the magnitudes along the lean get half-bit classes of the neighbours' mean distance
+//    (fineClassOf): it predicts the length of the edge the split restores more finely than to a
+//    factor of 2. Geometry bits per vertex, 16-bit: monkey 33.30 -> 33.19, elbow 39.86 -> 39.80,
+//    kiefer 28.95 -> 28.80; the small octahedron and Cylinder lose 0.15 and 0.07 (more models
+//    to learn);
+//  - the normal's axis of a new boundary vertex has two more candidates: v's boundary fan (the
+//    plane of the boundary triangle (v, x, y) whose projection holds the tangent offset, as the
+//    level before showed the boundary there) and the mean of the fan and the tangent plane. On a
+//    piecewise-flat boundary the fan is exact where the tangent plane, an average over v's
+//    faces, is not (at creases and corners); on a smooth one the surface passes between the two
+//    (the tangent plane at v lies on one side of it, the chord triangle on the other), so their
+//    mean is closest. The candidate is chosen by the same running scores, now over all four and
+//    decaying by 1/64 (the 1/16 of version 4 switched too often between close candidates).
+//    Geometry bits per vertex: octahedron 36.27 -> 31.71, kiefer 28.80 -> 27.79, monkey 33.19 ->
+//    32.97, Cylinder 39.66 -> 39.64, elbow 39.80 -> 39.82. (The fan alone: octahedron and kiefer
+//    as well, the monkey and the elbow 0.03 and 0.25 worse; the mean alone: the monkey 32.95,
+//    the octahedron 35.85. A quadratic blend by the offset's barycentric distance from v, and
+//    the fan as the reference of a new inside vertex's normal axis, gained nothing.)
 //
 // Fields. Where w lies in the tet of v's old star, the field that the level before showed there
 // is the linear interpolation of that tet's corner values, a far better guess for a smooth field
@@ -64,8 +77,10 @@ struct SplitPositionModel {
   static constexpr unsigned kFineClasses = 52;  // half-bit classes of values below 2^25, + none
   ValueModel normalOpen, normalClosed;
   uint32_t scorePlane = 0, scoreKeep = 0;  // running residual bit lengths, in 1/16 bits
-  BitModel leanSign[4];                    // the other axes' sign, by lean class
-  IntModel leanMagnitude[kFineClasses];    // version 5: the other axes' magnitude, by fine class
+  // Version 5: the same for the tangent plane, the fan, their mean and v, in 1/64 bits.
+  uint32_t scores[4] = {0, 0, 0, 0};
+  BitModel leanSign[4];                  // the other axes' sign, by lean class
+  IntModel leanMagnitude[kFineClasses];  // version 5: the other axes' magnitude, by fine class
 };
 
 namespace split_detail {
@@ -154,6 +169,26 @@ struct BoundaryFrame {
 void boundaryFrame(const Link& link, const std::vector<GridPoint>& q, unsigned gridBits,
                    BoundaryFrame& out);
 
+// Version 5: the height along axis k of v's boundary fan at the tangent offset (r_a, r_b) from v:
+// of the plane of the first boundary triangle (v, x, y) (x -> y a border edge of v's link, in link
+// order) whose projection along k holds the offset. False if none does.
+bool boundaryFanHeight(const Link& link, const std::vector<GridPoint>& q, uint32_t v, int a, int b,
+                       int k, const int64_t r[3], unsigned gridBits, int64_t& out);
+
+// The predictions of a new boundary vertex's normal axis k (the tangent axes a and b coded, their
+// residuals r_a, r_b): the tangent plane, the fan (the plane where there is none), their mean and
+// v (version 4: the plane three times, and v), and the one the scores choose.
+struct NearPlane {
+  int64_t candidates[4];
+  int64_t prediction;
+};
+NearPlane nearPlane(const SplitPositionModel& sm, const Link& link, const std::vector<GridPoint>& q,
+                    uint32_t v, const int64_t n[3], int a, int b, int k, const int64_t r[3],
+                    unsigned gridBits, bool version5);
+// Both sides score the predictions by the bit length of the residual each would have left (the
+// scores decay by 1/16 a split; version 5's by 1/64, steadier).
+void scoreNearPlane(SplitPositionModel& sm, const NearPlane& np, int64_t value, bool version5);
+
 namespace split_detail {
 
 // One coordinate under the lean: the magnitude as in versions 2 and 3 (the class of the
@@ -185,39 +220,33 @@ inline bool bendsInward(const Link& link, const std::vector<GridPoint>& q, uint3
 }
 
 // The normal's axis k of a new boundary vertex: predicted by the tangent plane, given the other
-// two axes' residuals r_a and r_b, or by v, whichever has lately done better; the residual is
-// negated where the boundary bends against the axis, so that its sign bit learns the bend.
+// two axes' residuals r_a and r_b, or by v, whichever has lately done better (version 5: by the
+// tangent plane, v's boundary fan, their mean or v); the residual is negated where the boundary
+// bends against the axis, so that its sign bit learns the bend. The predictions and their scores
+// are model_split.cpp's (nearPlane, scoreNearPlane).
 template <class C>
-int64_t codeNearPlane(C& c, SplitPositionModel& sm, const int64_t n[3], int a, int b, int k,
-                      const int64_t r[3], int64_t keep, int64_t truth, bool inward) {
-  const int64_t plane =
-      keep + roundDiv(-(n[a] * r[a] + n[b] * r[b]) * (n[k] < 0 ? -1 : 1), absValue(n[k]));
-  const Prediction p{sm.scorePlane <= sm.scoreKeep ? plane : keep,
-                     spreadClassOf(uint64_t(absValue(r[a]) + absValue(r[b])) >> 3)};
-  const bool flip = inward != (n[k] >= 0);
+int64_t codeNearPlane(C& c, SplitPositionModel& sm, const NearPlane& np, const int64_t r[3], int a,
+                      int b, bool normalNegative, int64_t truth, bool inward) {
+  const Prediction p{np.prediction, spreadClassOf(uint64_t(absValue(r[a]) + absValue(r[b])) >> 3)};
+  const bool flip = inward != !normalNegative;
   const int64_t coded = codeValue(c, sm.normalOpen, p, flip ? 2 * p.value - truth : truth);
-  const int64_t value = flip ? 2 * p.value - coded : coded;
-  // Both sides score both predictions by the bit length of the residual each would have left
-  // (the scores decay by 1/16 a split).
-  sm.scorePlane += 16 * bitLength(uint64_t(absValue(value - plane))) - sm.scorePlane / 16;
-  sm.scoreKeep += 16 * bitLength(uint64_t(absValue(value - keep))) - sm.scoreKeep / 16;
-  return value;
+  return flip ? 2 * p.value - coded : coded;
 }
 
 }  // namespace split_detail
 
 // Geometry first: codes the new vertex's position (see the top of this file). `frame`: version
 // 4's lean and boundary frame (else every coordinate is predicted by v's under m, as in versions
-// 2 and 3); `fine`: version 5's half-bit classes for the lean's magnitudes; `open` is the walk's
-// open bit, already coded (false when v is inside the mesh).
+// 2 and 3); `version5`: its half-bit classes for the lean's magnitudes and its boundary fan; `open`
+// is the walk's open bit, already coded (false when v is inside the mesh).
 template <class C>
 bool codeSplitPosition(C& c, ValueModel& m, SplitPositionModel& sm, const std::vector<GridPoint>& q,
-                       uint32_t v, const Link& link, bool frame, bool fine, bool open,
+                       uint32_t v, const Link& link, bool frame, bool version5, bool open,
                        const GridPoint& truth, const uint32_t gridMax[3], GridPoint& out) {
   using namespace split_detail;
   BoundaryFrame f;
-  if (frame && link.open)
-    boundaryFrame(link, q, bitLength(gridMax[0] | gridMax[1] | gridMax[2]), f);
+  const unsigned gridBits = bitLength(gridMax[0] | gridMax[1] | gridMax[2]);
+  if (frame && link.open) boundaryFrame(link, q, gridBits, f);
   static constexpr int kOrder[4][3] = {{1, 2, 0}, {0, 2, 1}, {0, 1, 2}, {0, 1, 2}};
   const int* order = kOrder[f.axis < 0 ? 3 : f.axis];
   int64_t r[3] = {0, 0, 0};
@@ -226,11 +255,14 @@ bool codeSplitPosition(C& c, ValueModel& m, SplitPositionModel& sm, const std::v
     const int64_t keep = q[v][k];
     int64_t value;
     if (frame && k != f.axis) {
-      value =
-          codeLeaning(c, m, sm, leanAlong(link, q, v, k, link.open && open), fine, keep, truth[k]);
+      value = codeLeaning(c, m, sm, leanAlong(link, q, v, k, link.open && open), version5, keep,
+                          truth[k]);
     } else if (frame && open) {
-      value = codeNearPlane(c, sm, f.normal, order[0], order[1], k, r, keep, truth[k],
+      const NearPlane np =
+          nearPlane(sm, link, q, v, f.normal, order[0], order[1], k, r, gridBits, version5);
+      value = codeNearPlane(c, sm, np, r, order[0], order[1], f.normal[k] < 0, truth[k],
                             bendsInward(link, q, v, f.normal));
+      scoreNearPlane(sm, np, value, version5);
     } else {
       // Versions 2 and 3, or the normal's axis of a new inside vertex: then inward (the
       // normal's direction) is coded as a positive residual, under its own model.

@@ -47,6 +47,24 @@ inline bool readVarint(const uint8_t* p, size_t size, size_t& pos, uint32_t& out
   return false;
 }
 
+// The same for a value < 2^64 (version 5's header: the stream length), at most 10 bytes.
+inline bool readVarint64(const uint8_t* p, size_t size, size_t& pos, uint64_t& out) {
+  uint64_t v = 0;
+  for (size_t i = 0; i < 10; ++i) {
+    if (pos + i >= size) return false;
+    const uint8_t b = p[pos + i];
+    if (i == 9 && b > 1) return false;  // beyond 2^64 - 1
+    v |= uint64_t(b & 0x7F) << (7 * i);
+    if (!(b & 0x80)) {
+      if (b == 0 && i > 0) return false;
+      pos += i + 1;
+      out = v;
+      return true;
+    }
+  }
+  return false;
+}
+
 inline uint64_t bytesForBits(uint64_t bits) {
   return (bits + 7) / 8;
 }

@@ -61,6 +61,15 @@ inline void putVarint(std::string& s, uint32_t v) {
   for (; v >= 0x80; v >>= 7) s.push_back(char(0x80 | (v & 0x7F)));
   s.push_back(char(v));
 }
+inline void putVarint64(std::string& s, uint64_t v) {
+  for (; v >= 0x80; v >>= 7) s.push_back(char(0x80 | (v & 0x7F)));
+  s.push_back(char(v));
+}
+inline size_t varint64Bytes(uint64_t v) {
+  size_t n = 1;
+  for (; v >= 0x80; v >>= 7) ++n;
+  return n;
+}
 inline size_t varintBytes(uint32_t v) {
   size_t n = 1;
   for (; v >= 0x80; v >>= 7) ++n;

@@ -19,6 +19,7 @@
 
 #include "decoder/decoder.h"
 #include "decoder/format.h"
+#include "decoder/stream_bytes.h"
 #include "decoder/mesh.h"
 #include "encoder/io/mesh_io.h"
 #include "encoder/quantize.h"
@@ -59,14 +60,92 @@ inline void putU64At(std::string& s, size_t off, uint64_t v) {
   for (int i = 0; i < 8; ++i) s[off + i] = char((v >> (8 * i)) & 0xFF);
 }
 
-// Recomputes the header check (bytes 34..35) after a test changed other header bytes on purpose,
-// so that the change reaches the check it is aimed at.
+// Recomputes the header check (bytes 34..35, version 5: 12..13) after a test changed other header
+// bytes on purpose, so that the change reaches the check it is aimed at.
 inline void resealHeader(std::string& s) {
   const uint32_t h = uint32_t(uint8_t(s[8])) | uint32_t(uint8_t(s[9])) << 8 |
                      uint32_t(uint8_t(s[10])) << 16 | uint32_t(uint8_t(s[11])) << 24;
-  const uint16_t c = format::headerCheck(reinterpret_cast<const uint8_t*>(s.data()), h);
-  s[34] = char(c & 0xFF);
-  s[35] = char(c >> 8);
+  const uint16_t version = uint16_t(uint8_t(s[4]) | uint8_t(s[5]) << 8);
+  const size_t at = format::headerCheckAt(version);
+  const uint16_t c = format::headerCheck(reinterpret_cast<const uint8_t*>(s.data()), h, at);
+  s[at] = char(c & 0xFF);
+  s[at + 1] = char(c >> 8);
+}
+
+// The header's counts, in any version's layout: versions 2 to 4 at fixed offsets (stream length
+// u64 at 12, vertices, tets, LODs u32 at 20, 24, 28), version 5 as varints from byte 14.
+enum class HeaderField { StreamBytes, Vertices, Tets, Lods };
+
+struct CompactHeader {  // version 5: the varints and what surrounds them
+  uint64_t values[4] = {0, 0, 0, 0};
+  size_t end = 0;  // where the coordinate bits follow the varints
+};
+inline CompactHeader readCompactHeader(const std::string& s) {
+  CompactHeader c;
+  const auto* p = reinterpret_cast<const uint8_t*>(s.data());
+  size_t pos = format::kCompactHeaderVarintsAt;
+  readVarint64(p, s.size(), pos, c.values[0]);
+  for (int i = 1; i < 4; ++i) {
+    uint32_t v = 0;
+    readVarint(p, s.size(), pos, v);
+    c.values[i] = v;
+  }
+  c.end = pos;
+  return c;
+}
+inline bool compactHeader(const std::string& s) {
+  return (uint8_t(s[4]) | uint8_t(s[5]) << 8) >= 5;
+}
+
+// Sets one header count to v exactly, moving everything after it when a version-5 varint changes
+// length (the header length follows; the stream length too, unless it is the field set). The
+// header check is left as it was: resealHeader() when a test wants the change to pass it.
+inline void setHeaderField(std::string& s, HeaderField f, uint64_t v) {
+  if (!compactHeader(s)) {
+    static const size_t at[4] = {12, 20, 24, 28};
+    if (f == HeaderField::StreamBytes)
+      putU64At(s, 12, v);
+    else
+      putU32At(s, at[int(f)], uint32_t(v));
+    return;
+  }
+  const CompactHeader c = readCompactHeader(s);
+  const uint32_t oldHeader = getU32(s, 8);
+  uint64_t values[4] = {c.values[0], c.values[1], c.values[2], c.values[3]};
+  values[int(f)] = v;
+  for (int round = 0; round < 3; ++round) {
+    std::string varints;
+    for (uint64_t x = values[0]; ; x >>= 7) {
+      if (x < 0x80) { varints.push_back(char(x)); break; }
+      varints.push_back(char(0x80 | (x & 0x7F)));
+    }
+    for (int i = 1; i < 4; ++i)
+      for (uint64_t x = values[i]; ; x >>= 7) {
+        if (x < 0x80) { varints.push_back(char(x)); break; }
+        varints.push_back(char(0x80 | (x & 0x7F)));
+      }
+    std::string out = s.substr(0, format::kCompactHeaderVarintsAt) + varints + s.substr(c.end);
+    const int64_t delta = int64_t(out.size()) - int64_t(s.size());
+    putU32At(out, 8, uint32_t(int64_t(oldHeader) + delta));
+    if (f != HeaderField::StreamBytes && values[0] != uint64_t(int64_t(c.values[0]) + delta)) {
+      values[0] = uint64_t(int64_t(c.values[0]) + delta);
+      continue;  // the stream length's own varint may have changed length: again
+    }
+    s = out;
+    return;
+  }
+}
+
+// Sets the header's stream length to the stream's size (after a test changed it).
+inline void matchStreamLength(std::string& s) {
+  for (int round = 0; round < 3; ++round) setHeaderField(s, HeaderField::StreamBytes, s.size());
+}
+
+// Where the fixed part of the header ends (the field descriptions begin).
+inline size_t fixedHeaderEnd(const std::string& s) {
+  if (!compactHeader(s))
+    return format::fixedHeaderBytes(uint16_t(uint8_t(s[4]) | uint8_t(s[5]) << 8));
+  return readCompactHeader(s).end + 26;
 }
 
 // The framing of a well-formed stream: the header's length, then each chunk's offset, type and

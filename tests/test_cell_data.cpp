@@ -175,7 +175,7 @@ std::string splice(const std::string& s, const ChunkInfo& c, size_t at, size_t n
   std::string out = s;
   out.replace(at, n, with);
   putU32At(out, c.offset, uint32_t(c.payload - n + with.size()));
-  putU64At(out, 12, out.size());
+  matchStreamLength(out);
   resealHeader(out);
   return out;
 }
@@ -347,7 +347,7 @@ TEST(CellData, HostileCellSections) {
   // A header that claims per-tet data of 9 region sets.
   std::string many = s;
   const size_t hdr = getU32(s, 8);
-  size_t off = format::kFixedHeaderBytes;  // no vertex fields: the cell descriptions start here
+  size_t off = fixedHeaderEnd(s);  // no vertex fields: the cell descriptions start here
   ASSERT_LT(off, hdr);
   many[off] = 9;
   resealHeader(many);

@@ -175,9 +175,11 @@ const char* regionName(Region r) {
 std::vector<Region> regions(const TestStream& t) {
   const std::string& s = t.bytes;
   std::vector<Region> r(s.size(), Region::HeaderFixed);
-  r[34] = r[35] = Region::Reserved;
-  for (size_t i = 36; i < 84; ++i) r[i] = Region::HeaderBBox;
-  size_t off = format::kFixedHeaderBytes;
+  const uint16_t version = uint16_t(uint8_t(s[4]) | uint8_t(s[5]) << 8);
+  const size_t check = format::headerCheckAt(version);
+  r[check] = r[check + 1] = Region::Reserved;
+  size_t off = fixedHeaderEnd(s);
+  for (size_t i = off - 24; i < off; ++i) r[i] = Region::HeaderBBox;
   while (off < t.framing.headerBytes) {
     const size_t n = uint8_t(s[off]);
     r[off] = Region::FieldLayout;  // the name length
@@ -709,7 +711,7 @@ TEST(DecoderHostile, HugeDeclaredCounts) {
   const TestStream& t = defaultStream();
   {
     std::string bad = t.bytes;
-    putU32At(bad, 24, 0xFFFFFFF0u);  // tets
+    setHeaderField(bad, HeaderField::Tets, 0xFFFFFFF0u);
     Decoder d;
     EXPECT_EQ(appendAll(d, bad), DecodeStatus::Error);
     EXPECT_EQ(d.error(), DecodeError::LimitExceeded) << d.errorMessage();
@@ -717,7 +719,7 @@ TEST(DecoderHostile, HugeDeclaredCounts) {
   }
   {
     std::string bad = t.bytes;
-    putU32At(bad, 20, 0xFFFFFFF0u);  // vertices
+    setHeaderField(bad, HeaderField::Vertices, 0xFFFFFFF0u);
     Decoder d;
     EXPECT_EQ(appendAll(d, bad), DecodeStatus::Error);
     EXPECT_FALSE(d.errorMessage().empty());
@@ -725,14 +727,14 @@ TEST(DecoderHostile, HugeDeclaredCounts) {
   }
   {
     std::string bad = t.bytes;
-    putU32At(bad, 28, 0xFFFFFFF0u);  // lods
+    setHeaderField(bad, HeaderField::Lods, 0xFFFFFFF0u);
     Decoder d;
     EXPECT_EQ(appendAll(d, bad), DecodeStatus::Error);
     EXPECT_FALSE(d.errorMessage().empty());
   }
   {
     std::string bad = t.bytes;
-    putU64At(bad, 12, ~uint64_t(0));  // stream length
+    setHeaderField(bad, HeaderField::StreamBytes, ~uint64_t(0));
     Decoder d;
     EXPECT_EQ(appendAll(d, bad), DecodeStatus::Error);
     EXPECT_FALSE(d.errorMessage().empty());
@@ -782,7 +784,7 @@ TEST(DecoderHostile, ChunkEndPastFourGigabytes) {
       const std::string what = "chunk " + std::to_string(i) + " length " + std::to_string(length);
       std::string bad = t.bytes;
       putU32At(bad, c.offset, length);
-      putU64At(bad, 12, uint64_t(1) << 40);
+      setHeaderField(bad, HeaderField::StreamBytes, uint64_t(1) << 40);
       resealHeader(bad);
       Decoder d;
       EXPECT_EQ(appendAll(d, bad), DecodeStatus::NeedMoreData) << what << ": " << d.errorMessage();
@@ -790,7 +792,7 @@ TEST(DecoderHostile, ChunkEndPastFourGigabytes) {
       const std::string more(1 << 16, '\0');
       EXPECT_EQ(appendAll(d, more), DecodeStatus::NeedMoreData) << what << ": " << d.errorMessage();
 
-      putU64At(bad, 12, (uint64_t(1) << 32) + 100);
+      setHeaderField(bad, HeaderField::StreamBytes, (uint64_t(1) << 32) + 100);
       resealHeader(bad);
       Decoder e;
       EXPECT_EQ(appendAll(e, bad), DecodeStatus::Error) << what;
@@ -875,7 +877,7 @@ TEST(DecoderHostile, DeclaredLengthOffByOne) {
   const TestStream& t = defaultStream();
   for (int delta : {-1, +1}) {
     std::string bad = t.bytes;
-    putU64At(bad, 12, t.bytes.size() + delta);
+    setHeaderField(bad, HeaderField::StreamBytes, t.bytes.size() + delta);
     const Outcome o = decodeDamaged(bad, t, 12, "stream length " + std::to_string(delta));
     EXPECT_EQ(o.status, DecodeStatus::Error);
   }

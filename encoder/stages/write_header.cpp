@@ -1,5 +1,7 @@
 // Stage 8: the header (docs/FORMAT.md §3), written last now that the stream length is known, the
 // PERMUTATION chunk, and the chunk framing the other writers share.
+#include <stdexcept>
+
 #include "encoder/bit_writer.h"
 #include "encoder/stages/stages.h"
 
@@ -81,27 +83,38 @@ std::string writeStream(const EncodeState& s, const std::string& lods,
   const format::Header& h = s.header;
   const std::string fields = fieldDescriptions(h);
   const std::string perm = keepOrder ? permutationChunk(toInput) : std::string();
-  const uint32_t headerBytes = uint32_t(format::kFixedHeaderBytes + fields.size());
+  // Version 5's header (docs/FORMAT.md §3): the stream length, a varint, counts the header, whose
+  // length depends on that varint's: two rounds settle it.
+  const uint64_t body = uint64_t(s.baseChunk.size()) + lods.size() + perm.size();
+  std::string counts;
+  putVarint(counts, h.vertices);
+  putVarint(counts, h.tets);
+  putVarint(counts, h.lods);
+  const size_t rest = counts.size() + 2 + 24 + fields.size();
+  uint64_t streamBytes = format::kCompactHeaderVarintsAt + 1 + rest + body;
+  for (int round = 0; round < 2; ++round)
+    streamBytes = format::kCompactHeaderVarintsAt + varint64Bytes(streamBytes) + rest + body;
+  const uint32_t headerBytes = uint32_t(streamBytes - body);
   std::string out;
   out.append(reinterpret_cast<const char*>(format::kMagic), 4);
   putU16(out, format::kVersion);
   putU16(out, h.flags);
   putU32(out, headerBytes);
-  putU64(out, uint64_t(headerBytes) + s.baseChunk.size() + lods.size() + perm.size());
-  putU32(out, h.vertices);
-  putU32(out, h.tets);
-  putU32(out, h.lods);
+  putU16(out, 0);  // the header check, below
+  putVarint64(out, streamBytes);
+  out += counts;
   putU8(out, h.coordBits);
   putU8(out, uint8_t(h.fields.size()));
-  putU16(out, 0);
   // f32 (version 3): quantizePositions put the grid's corners on float values.
   for (int k = 0; k < 3; ++k) putF32(out, float(h.bboxMin[k]));
   for (int k = 0; k < 3; ++k) putF32(out, float(h.bboxMax[k]));
   out += fields;
+  if (out.size() != headerBytes) throw std::logic_error("tetspray encoder: header length");
+  const size_t at = format::headerCheckAt(format::kVersion);
   const uint16_t check =
-      format::headerCheck(reinterpret_cast<const uint8_t*>(out.data()), out.size());
-  out[34] = char(check & 0xFF);
-  out[35] = char(check >> 8);
+      format::headerCheck(reinterpret_cast<const uint8_t*>(out.data()), out.size(), at);
+  out[at] = char(check & 0xFF);
+  out[at + 1] = char(check >> 8);
   out += s.baseChunk;
   out += lods;
   out += perm;

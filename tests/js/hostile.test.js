@@ -32,17 +32,65 @@ function feed(d, bytes, seed) {
   return ok;
 }
 
-// Bytes 34..35 of a header (docs/FORMAT.md §3, the header check: CRC-16/CCITT-FALSE with those
-// two bytes taken as 0), after a test changed other header bytes on purpose.
+// The header check (docs/FORMAT.md §3: CRC-16/CCITT-FALSE of the header with its two bytes
+// taken as 0; bytes 34..35, version 5: 12..13), after a test changed other header bytes on
+// purpose.
 function resealHeader(bytes) {
   const length = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength).getUint32(8, true);
+  const at = (bytes[4] | (bytes[5] << 8)) >= 5 ? 12 : 34;
   let crc = 0xffff;
   for (let i = 0; i < length; ++i) {
-    crc ^= (i === 34 || i === 35 ? 0 : bytes[i]) << 8;
+    crc ^= (i === at || i === at + 1 ? 0 : bytes[i]) << 8;
     for (let k = 0; k < 8; ++k) crc = crc & 0x8000 ? ((crc << 1) ^ 0x1021) & 0xffff : (crc << 1) & 0xffff;
   }
-  bytes[34] = crc & 0xff;
-  bytes[35] = crc >> 8;
+  bytes[at] = crc & 0xff;
+  bytes[at + 1] = crc >> 8;
+}
+
+// A copy of the stream with its declared stream length (a BigInt) and, if given, tet count set, in
+// either header layout: a u64 at 12 and a u32 at 24 (versions 2 to 4), or varints from byte 14
+// (version 5: stream length, vertices, tets, LODs), the rest of the stream moved and the header
+// length set to match. The header check is resealed.
+function withHeaderCounts(bytes, streamBytes, tets) {
+  if ((bytes[4] | (bytes[5] << 8)) < 5) {
+    const out = bytes.slice();
+    const view = new DataView(out.buffer, out.byteOffset, out.byteLength);
+    view.setBigUint64(12, streamBytes, true);
+    if (tets !== undefined) view.setUint32(24, tets, true);
+    resealHeader(out);
+    return out;
+  }
+  const values = [];
+  let at = 14;
+  for (let i = 0; i < 4; ++i) {
+    let v = 0n;
+    let shift = 0n;
+    for (;;) {
+      const b = bytes[at++];
+      v |= BigInt(b & 0x7f) << shift;
+      shift += 7n;
+      if (!(b & 0x80)) break;
+    }
+    values.push(v);
+  }
+  values[0] = streamBytes;
+  if (tets !== undefined) values[2] = BigInt(tets);
+  const varints = [];
+  for (let v of values) {
+    while (v >= 0x80n) {
+      varints.push(Number(v & 0x7fn) | 0x80);
+      v >>= 7n;
+    }
+    varints.push(Number(v));
+  }
+  const out = new Uint8Array(bytes.length - (at - 14) + varints.length);
+  out.set(bytes.subarray(0, 14), 0);
+  out.set(varints, 14);
+  out.set(bytes.subarray(at), 14 + varints.length);
+  const view = new DataView(out.buffer, out.byteOffset, out.byteLength);
+  view.setUint32(8, view.getUint32(8, true) + out.length - bytes.length, true);
+  resealHeader(out);
+  return out;
 }
 
 describe('broken streams', { skip }, () => {
@@ -176,31 +224,24 @@ describe('broken streams', { skip }, () => {
     // A stream length of 2^40 bytes and 2^31-1 tets (the most a stream may declare): nothing is
     // allocated for the claim; the decoder decodes what is there and then finds that the last
     // level is not what was declared.
-    const big = f.bytes.slice();
-    view(big).setBigUint64(12, 1n << 40n, true);
-    view(big).setUint32(24, 0x7fffffff, true);
-    resealHeader(big);
+    const big = withHeaderCounts(f.bytes, 1n << 40n, 0x7fffffff);
     const d = await tetspray.createDecoder();
     assert.equal(d.append(big), false);
     assert.equal(d.streamBytes, 2 ** 40, 'the declared length, above 2^32, is read exactly');
     assert.equal(d.finalTetCount, 0x7fffffff);
     assert.equal(
       d.error,
-      `stream byte ${f.bytes.length}: the last level has ${last.vertexCount} vertices and ${last.tetCount} tets, ` +
+      `stream byte ${big.length}: the last level has ${last.vertexCount} vertices and ${last.tetCount} tets, ` +
         `but the header declares ${last.vertexCount} and 2147483647`,
     );
     assert.equal(d.lodCount, f.native.totalLods);
     d.dispose();
-    const long = f.bytes.slice();
-    view(long).setBigUint64(12, 1n << 40n, true);
-    resealHeader(long);
+    const long = withHeaderCounts(f.bytes, 1n << 40n);
     const e = await tetspray.createDecoder();
     assert.equal(e.append(long), false);
-    assert.equal(e.error, `stream byte ${f.bytes.length}: the stream ends before its declared length ${2 ** 40}`);
+    assert.equal(e.error, `stream byte ${long.length}: the stream ends before its declared length ${2 ** 40}`);
     e.dispose();
-    const small = f.bytes.slice();
-    view(small).setBigUint64(12, 90n, true);
-    resealHeader(small);
+    const small = withHeaderCounts(f.bytes, 90n);
     const g = await tetspray.createDecoder();
     assert.equal(g.append(small), false);
     assert.match(g.error, /tets cannot fit in a stream of 90 bytes|runs past the declared stream length/);
@@ -221,10 +262,8 @@ describe('broken streams', { skip }, () => {
       for (const length of [0xfffffffb, 0xfffffffc, 0xfffffffe, 0xffffffff])
         for (const declared of [1n << 40n, (1n << 32n) + 100n]) {
           const what = `chunk at byte ${at} of length ${length} in a stream declared ${declared} bytes long`;
-          const bad = f.bytes.slice();
-          view(bad).setBigUint64(12, declared, true);
-          resealHeader(bad);
-          view(bad).setUint32(at, length, true);
+          const bad = withHeaderCounts(f.bytes, declared);
+          view(bad).setUint32(at + bad.length - f.bytes.length, length, true);
           const native = nativeHashes(bad, { dir });
           const d = await tetspray.createDecoder();
           d.append(bad);

@@ -10,7 +10,9 @@ const STATUS_ERROR = 2;
 const E_OUT_OF_MEMORY = 9;
 // Header layout (docs/FORMAT.md section 3): header length at byte 8, u64 stream length at 12.
 const HEADER_LENGTH_OFFSET = 8;
-const STREAM_LENGTH_OFFSET = 12;
+const STREAM_LENGTH_OFFSET = 12; // versions 2 to 4: a u64; version 5: a varint at 14
+const COMPACT_STREAM_LENGTH_OFFSET = 14;
+const KEPT_HEADER_BYTES = 24; // enough for either
 const CHUNK_PREFIX_BYTES = 5;
 
 // One module per page, worker or process: every decoder lives in its memory. A failed
@@ -76,7 +78,7 @@ export class Framing {
     this.end = -1; // where the current header or chunk ends, -1 while its length is unknown
     this.prefix = new Uint8Array(HEADER_LENGTH_OFFSET + 4); // the bytes that give a piece's length
     this.prefixLength = 0;
-    this.headerBytes = new Uint8Array(20); // bytes 0..19 of the stream (for the u64 length)
+    this.headerBytes = new Uint8Array(KEPT_HEADER_BYTES); // the first bytes (for the stream length)
   }
 
   /** Splits `chunk` (the next stream bytes) into pieces that end where headers or chunks end. */
@@ -90,7 +92,9 @@ export class Framing {
         const need = this.offset === 0 ? HEADER_LENGTH_OFFSET + 4 : CHUNK_PREFIX_BYTES;
         while (i < chunk.length && this.prefixLength < need) {
           const b = chunk[i++];
-          if (this.offset + this.prefixLength < 20) this.headerBytes[this.offset + this.prefixLength] = b;
+          if (this.offset + this.prefixLength < KEPT_HEADER_BYTES) {
+            this.headerBytes[this.offset + this.prefixLength] = b;
+          }
           this.prefix[this.prefixLength++] = b;
         }
         if (this.prefixLength < need) break;
@@ -106,7 +110,9 @@ export class Framing {
       }
       // Inside a header or chunk whose end is known.
       const take = Math.min(chunk.length - i, this.end - this.offset);
-      for (let k = 0; k < take && this.offset + k < 20; ++k) this.headerBytes[this.offset + k] = chunk[i + k];
+      for (let k = 0; k < take && this.offset + k < KEPT_HEADER_BYTES; ++k) {
+        this.headerBytes[this.offset + k] = chunk[i + k];
+      }
       i += take;
       this.offset += take;
       if (this.offset === this.end) {
@@ -119,8 +125,22 @@ export class Framing {
     return pieces;
   }
 
-  /** The declared stream length (exact, also above 2^32), or 0 before the first 20 bytes. */
+  /** The declared stream length (exact, also above 2^32), or 0 before it has arrived. */
   streamBytes() {
+    const version = this.headerBytes[4] | (this.headerBytes[5] << 8);
+    if (version >= 5) {
+      // An unsigned LEB128 varint (docs/FORMAT.md §3), at most 10 bytes.
+      let value = 0;
+      let scale = 1;
+      for (let i = COMPACT_STREAM_LENGTH_OFFSET; i < KEPT_HEADER_BYTES; ++i) {
+        if (this.seen() <= i) return 0;
+        const b = this.headerBytes[i];
+        value += (b & 0x7f) * scale;
+        if (!(b & 0x80)) return value;
+        scale *= 128;
+      }
+      return 0;
+    }
     if (this.seen() < 20) return 0;
     const lo = readU32(this.headerBytes, STREAM_LENGTH_OFFSET);
     const hi = readU32(this.headerBytes, STREAM_LENGTH_OFFSET + 4);
