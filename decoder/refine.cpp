@@ -95,33 +95,33 @@ bool buildLink(const RefineMesh& mesh, uint32_t v, Link& link) {
     link.tris.push_back({f[0], f[1], f[2]});
     link.triTet.push_back(t);
   }
-  // Distinct vertices through a small open-addressing table (global -> slot), then sorted: the
-  // canonical local order.
-  size_t cap = 16;
-  while (cap < n * 6) cap <<= 1;
-  link.hashKey.assign(cap, kNone);
-  link.hashVal.resize(cap);
+  // Distinct vertices through a table indexed by global vertex (first come, first numbered),
+  // then sorted: the canonical local order. Only the link's vertices are touched, and the
+  // tets' neighbours are near in memory as they are in space often enough that this beats an
+  // open-addressing table that has to be cleared for every link.
   const uint32_t nv = mesh.vertexCount();
-  auto slotOf = [&](uint32_t g) {
-    size_t h = (g * 2654435761u) & (cap - 1);
-    while (link.hashKey[h] != kNone && link.hashKey[h] != g) h = (h + 1) & (cap - 1);
-    return h;
-  };
+  if (link.seenIn.size() < nv) {
+    link.seenIn.resize(nv, 0);
+    link.localOf.resize(nv);
+  }
+  if (++link.build == 0) {  // wrapped: every entry may look current
+    std::fill(link.seenIn.begin(), link.seenIn.end(), 0);
+    link.build = 1;
+  }
+  const uint32_t build = link.build;
   for (auto& f : link.tris)
-    for (uint32_t& g : f) {
+    for (uint32_t g : f) {
       if (g >= nv) return false;
-      const size_t h = slotOf(g);
-      if (link.hashKey[h] == kNone) {
-        link.hashKey[h] = g;
+      if (link.seenIn[g] != build) {
+        link.seenIn[g] = build;
         link.verts.push_back(g);
       }
-      g = uint32_t(h);  // the slot for now; the local index below
     }
   sortAscending(link.verts.begin(), link.verts.end());
   const uint32_t d = link.size();
-  for (uint32_t i = 0; i < d; ++i) link.hashVal[slotOf(link.verts[i])] = i;
+  for (uint32_t i = 0; i < d; ++i) link.localOf[link.verts[i]] = i;
   for (auto& tri : link.tris)
-    for (uint32_t& x : tri) x = link.hashVal[x];
+    for (uint32_t& x : tri) x = link.localOf[x];
 
   if (d <= Link::kMatrixMax && link.tris.size() < 0xFFFF) return buildSmallLink(link);
 

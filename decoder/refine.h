@@ -83,7 +83,11 @@ struct Link {
   }
 
   // Scratch space reused from split to split (splits are the decoder's inner loop).
-  std::vector<uint32_t> hashKey, hashVal;  // global vertex -> local index while building
+  // Global vertex -> local index while building: localOf[g] is valid while seenIn[g] == build,
+  // the number of this build (one entry per mesh vertex, so a lookup is one load and no link
+  // needs clearing; both are reset when the count wraps).
+  std::vector<uint32_t> localOf, seenIn;
+  uint32_t build = 0;
   std::vector<uint64_t> borderIn;          // border edges b -> a as (b << 32) | a
   std::vector<std::array<uint32_t, 3>> edgeScratch;
   mutable std::vector<uint32_t> walkPos, stack, choices;
