@@ -88,7 +88,7 @@ struct Link {
   // needs clearing; both are reset when the count wraps).
   std::vector<uint32_t> localOf, seenIn;
   uint32_t build = 0;
-  std::vector<uint64_t> borderIn;          // border edges b -> a as (b << 32) | a
+  std::vector<uint64_t> borderIn;  // border edges b -> a as (b << 32) | a
   std::vector<std::array<uint32_t, 3>> edgeScratch;
   mutable std::vector<uint32_t> walkPos, stack, choices;
   mutable std::vector<uint64_t> scores;   // candidate ranking (decoder/model_walk.cpp)
