@@ -23,18 +23,8 @@ bool RefineMesh::rebuildIncidence(uint32_t vertices) {
 
 namespace {
 
-uint32_t lowestBit(uint64_t m) {
-#if defined(__GNUC__)
-  return uint32_t(__builtin_ctzll(m));
-#else
-  uint32_t i = 0;
-  while (!(m & 1)) m >>= 1, ++i;
-  return i;
-#endif
-}
-
 // The common case, a link of at most Link::kMatrixMax vertices: a d x d table of directed edges
-// gives every lookup in one step, and neighbour lists come out of its rows already sorted.
+// gives every lookup in one step, and its bit rows are the neighbours (Link::nbrRow).
 bool buildSmallLink(Link& link) {
   const uint32_t d = link.size();
   link.matrix.assign(size_t(d) * d, 0);
@@ -55,19 +45,11 @@ bool buildSmallLink(Link& link) {
   }
   link.onBorder.assign(d, 0);
   link.open = false;
-  // Each triangle gives at most 3 undirected edges, each listed from both ends.
-  link.nbrs.resize(link.tris.size() * 6);
-  link.nbrStart.resize(d + 1);
-  link.nbrStart[0] = 0;
-  uint32_t* const nbrs = link.nbrs.data();
-  uint32_t count = 0;
   for (uint32_t a = 0; a < d; ++a) {
     // An edge seen in one direction only lies on the border.
     if (out[a] != in[a]) link.onBorder[a] = 1, link.open = true;
-    for (uint64_t m = out[a] | in[a]; m; m &= m - 1) nbrs[count++] = lowestBit(m);
-    link.nbrStart[a + 1] = count;
+    link.nbrRow[a] = out[a] | in[a];
   }
-  link.nbrs.resize(count);
   return true;
 }
 
@@ -198,19 +180,7 @@ void startChoices(const Link& link, bool open, const WalkCoding& coding,
 void walkChoices(const Link& link, const Walk& walk, const WalkCoding& coding,
                  std::vector<uint32_t>& out) {
   out.clear();
-  const uint32_t cur = walk.verts.back();
-  const uint32_t prev = walk.verts.size() >= 2 ? walk.verts[walk.verts.size() - 2] : kNone;
-  for (uint32_t i = link.nbrStart[cur]; i < link.nbrStart[cur + 1]; ++i) {
-    const uint32_t n = link.nbrs[i];
-    if (n == prev) continue;
-    if (coding.pruneVisited) {
-      // A simple walk never revisits a vertex; a closed one may return to its start once it has
-      // at least two edges.
-      const bool visited = walk.contains(n);
-      if (visited && !(!walk.open && n == walk.verts[0] && walk.verts.size() >= 3)) continue;
-    }
-    out.push_back(n);
-  }
+  forEachWalkChoice(link, walk, coding, [&](uint32_t n) { out.push_back(n); });
 }
 
 namespace {

@@ -14,6 +14,17 @@
 
 namespace tetspray {
 
+// The index of the lowest set bit of m != 0.
+inline unsigned lowestSetBit(uint64_t m) {
+#if defined(__GNUC__)
+  return unsigned(__builtin_ctzll(m));
+#else
+  unsigned i = 0;
+  while (!(m & 1)) m >>= 1, ++i;
+  return i;
+#endif
+}
+
 // Connectivity under refinement: tets keep their index when a split relabels them; new tets and
 // new vertices are appended. vertexTets[v] lists the tets incident to v (unordered).
 struct RefineMesh {
@@ -42,6 +53,7 @@ struct Link {
   std::vector<uint32_t> triTet;               // the tet each triangle comes from
   std::vector<uint32_t> nbrStart, nbrs;       // neighbours of local vertex i, ascending:
                                               // nbrs[nbrStart[i] .. nbrStart[i+1])
+                                              // (links of more than kMatrixMax vertices)
   std::vector<uint8_t> onBorder;              // local vertex on the border of an open surface
   // Directed edges of the triangles by their first vertex: the edges a -> outTo[k] of triangle
   // outTri[k] for k in [outStart[a], outStart[a+1]), ascending in outTo, so that a lookup costs
@@ -53,6 +65,9 @@ struct Link {
   // instead: matrix[a * d + b] = 1 + the triangle with edge a -> b, 0 for none.
   static constexpr uint32_t kMatrixMax = 64;
   std::vector<uint16_t> matrix;
+  // And their neighbours as bit rows: bit b of nbrRow[a] is set when a and b share an edge. A
+  // walk reads the rows of the few vertices it visits, so no list is built for the others.
+  uint64_t nbrRow[kMatrixMax];
 
   uint32_t size() const { return static_cast<uint32_t>(verts.size()); }
   // The triangle that has the directed edge from -> to, or kNone.
@@ -65,7 +80,7 @@ struct Link {
     return k < outStart[from + 1] && outTo[k] == to ? outTri[k] : kNone;
   }
   bool adjacent(uint32_t a, uint32_t b) const {
-    if (!matrix.empty()) return matrix[size_t(a) * size() + b] || matrix[size_t(b) * size() + a];
+    if (!matrix.empty()) return (nbrRow[a] >> b) & 1;
     const uint32_t k = lowerBound(nbrs, nbrStart[a], nbrStart[a + 1], b);
     return k < nbrStart[a + 1] && nbrs[k] == b;
   }
@@ -138,7 +153,30 @@ struct Walk {
   bool contains(uint32_t x) const { return onWalk[x] != 0; }
 };
 
-// The candidates for the step after `cur` (ascending local order), given the walk so far.
+// Calls f(n) for each candidate n for the step after the walk's last vertex, in ascending local
+// order, given the walk so far.
+template <class F>
+void forEachWalkChoice(const Link& link, const Walk& walk, const WalkCoding& coding, F f) {
+  const uint32_t cur = walk.verts.back();
+  const uint32_t prev = walk.verts.size() >= 2 ? walk.verts[walk.verts.size() - 2] : kNone;
+  auto offer = [&](uint32_t n) {
+    if (n == prev) return;
+    if (coding.pruneVisited) {
+      // A simple walk never revisits a vertex; a closed one may return to its start once it has
+      // at least two edges.
+      const bool visited = walk.contains(n);
+      if (visited && !(!walk.open && n == walk.verts[0] && walk.verts.size() >= 3)) return;
+    }
+    f(n);
+  };
+  if (!link.matrix.empty()) {  // a small link: its neighbour rows, ascending
+    for (uint64_t m = link.nbrRow[cur]; m; m &= m - 1) offer(uint32_t(lowestSetBit(m)));
+    return;
+  }
+  for (uint32_t i = link.nbrStart[cur]; i < link.nbrStart[cur + 1]; ++i) offer(link.nbrs[i]);
+}
+
+// The candidates for the step after the walk's last vertex (ascending local order).
 void walkChoices(const Link& link, const Walk& walk, const WalkCoding& coding,
                  std::vector<uint32_t>& out);
 // The candidates for the start vertex.
