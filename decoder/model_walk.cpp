@@ -176,6 +176,7 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
                std::vector<uint32_t>& out) {
   WalkCoding coding;
   coding.pruneVisited = true;
+  walkChoices(link, walk, coding, out);
   const uint32_t x = walk.verts.back();
   if (g) {
     // Each step x -> y makes the tet (new, y, x, v): it must be positive.
@@ -206,10 +207,7 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
       const uint32_t t = link.triangleWith(x, y);
       return t != kNone && !relabels(t);
     };
-    out.clear();
-    forEachWalkChoice(link, walk, coding, [&](uint32_t y) {
-      if (!impossible(y)) out.push_back(y);
-    });
+    out.erase(std::remove_if(out.begin(), out.end(), impossible), out.end());
     // The fan test only when it could still choose between candidates (it never drops the true
     // one, so a list of one stays as it is).
     if (out.size() >= 2 && walk.verts.size() >= 2) {
@@ -237,7 +235,6 @@ void rankSteps(const Link& link, const Walk& walk, const WalkGeometry* g,
     rankByRing(link, *g, out);
     return;
   }
-  walkChoices(link, walk, coding, out);
   if (walk.verts.size() >= 2) rankByTurn(link, walk.verts[walk.verts.size() - 2], x, out);
   scoreInOrder(out, link.scores, link.size());
 }

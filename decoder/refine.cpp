@@ -99,8 +99,29 @@ bool buildLink(const RefineMesh& mesh, uint32_t v, Link& link) {
         link.verts.push_back(g);
       }
     }
-  sortAscending(link.verts.begin(), link.verts.end());
   const uint32_t d = link.size();
+#if defined(__wasm__)
+  // WebAssembly (without SIMD) runs the count below as d^2 scalar steps: 5 % slower there.
+  constexpr uint32_t kRankSortMax = 0;
+#else
+  constexpr uint32_t kRankSortMax = 32;
+#endif
+  if (d <= kRankSortMax) {
+    // Nearly every link: the vertices are distinct, so each one's place is the count of those
+    // below it. No branch to mispredict, and the inner loop vectorizes, where an insertion sort
+    // of a link's ~20 vertices mispredicted about once per vertex (4 % of native decoding time).
+    // Either way the order is the same.
+    uint32_t sorted[kRankSortMax > 0 ? kRankSortMax : 1];
+    const uint32_t* g = link.verts.data();
+    for (uint32_t i = 0; i < d; ++i) {
+      uint32_t below = 0;
+      for (uint32_t j = 0; j < d; ++j) below += g[j] < g[i];
+      sorted[below] = g[i];
+    }
+    std::copy(sorted, sorted + d, link.verts.begin());
+  } else {
+    sortAscending(link.verts.begin(), link.verts.end());
+  }
   for (uint32_t i = 0; i < d; ++i) link.localOf[link.verts[i]] = i;
   for (auto& tri : link.tris)
     for (uint32_t& x : tri) x = link.localOf[x];
@@ -180,7 +201,23 @@ void startChoices(const Link& link, bool open, const WalkCoding& coding,
 void walkChoices(const Link& link, const Walk& walk, const WalkCoding& coding,
                  std::vector<uint32_t>& out) {
   out.clear();
-  forEachWalkChoice(link, walk, coding, [&](uint32_t n) { out.push_back(n); });
+  const uint32_t cur = walk.verts.back();
+  const uint32_t prev = walk.verts.size() >= 2 ? walk.verts[walk.verts.size() - 2] : kNone;
+  auto offer = [&](uint32_t n) {
+    if (n == prev) return;
+    if (coding.pruneVisited) {
+      // A simple walk never revisits a vertex; a closed one may return to its start once it has
+      // at least two edges.
+      const bool visited = walk.contains(n);
+      if (visited && !(!walk.open && n == walk.verts[0] && walk.verts.size() >= 3)) return;
+    }
+    out.push_back(n);
+  };
+  if (!link.matrix.empty()) {  // a small link: its neighbour rows, ascending
+    for (uint64_t m = link.nbrRow[cur]; m; m &= m - 1) offer(lowestSetBit(m));
+    return;
+  }
+  for (uint32_t i = link.nbrStart[cur]; i < link.nbrStart[cur + 1]; ++i) offer(link.nbrs[i]);
 }
 
 namespace {

@@ -153,29 +153,6 @@ struct Walk {
   bool contains(uint32_t x) const { return onWalk[x] != 0; }
 };
 
-// Calls f(n) for each candidate n for the step after the walk's last vertex, in ascending local
-// order, given the walk so far.
-template <class F>
-void forEachWalkChoice(const Link& link, const Walk& walk, const WalkCoding& coding, F f) {
-  const uint32_t cur = walk.verts.back();
-  const uint32_t prev = walk.verts.size() >= 2 ? walk.verts[walk.verts.size() - 2] : kNone;
-  auto offer = [&](uint32_t n) {
-    if (n == prev) return;
-    if (coding.pruneVisited) {
-      // A simple walk never revisits a vertex; a closed one may return to its start once it has
-      // at least two edges.
-      const bool visited = walk.contains(n);
-      if (visited && !(!walk.open && n == walk.verts[0] && walk.verts.size() >= 3)) return;
-    }
-    f(n);
-  };
-  if (!link.matrix.empty()) {  // a small link: its neighbour rows, ascending
-    for (uint64_t m = link.nbrRow[cur]; m; m &= m - 1) offer(uint32_t(lowestSetBit(m)));
-    return;
-  }
-  for (uint32_t i = link.nbrStart[cur]; i < link.nbrStart[cur + 1]; ++i) offer(link.nbrs[i]);
-}
-
 // The candidates for the step after the walk's last vertex (ascending local order).
 void walkChoices(const Link& link, const Walk& walk, const WalkCoding& coding,
                  std::vector<uint32_t>& out);
