@@ -614,10 +614,6 @@ struct CompressionRow {
   Encoded cells;                     // with the per-tet data too (when the mesh has any)
   bool hasCells = false;
   std::string plain12Error;  // why the encoder refused 12 bits (then no plain12)
-  // Shared meshes: 16 bits on a uniform grid (encode --uniform-grid), no fields. Reported beside
-  // the targets, which are of the default per-axis grid.
-  Encoded uniform16;
-  bool hasUniform = false;
   uint64_t vtuBytes = 0, binaryBytes = 0, xzBytes = 0, zstdBytes = 0;
   std::string v1Source;  // "measured", "recorded", or empty: no v1 figures
   uint64_t v1TotalBytes = 0;
@@ -626,9 +622,6 @@ struct CompressionRow {
   bool atTargetVertices() const { return vertices >= kMinTargetVertices; }
   double streamBitsPerVertex() const {
     return vertices ? 8.0 * double(plain16.figures.totalBytes) / vertices : 0;
-  }
-  double uniformStreamBitsPerVertex() const {
-    return vertices ? 8.0 * double(uniform16.figures.totalBytes) / vertices : 0;
   }
   double sprayOver(uint64_t other) const {
     return other ? double(plain16.figures.totalBytes) / double(other) : 0;
@@ -705,13 +698,6 @@ CompressionRow compressionRow(const TempDir& dir, const std::string& name, const
   } catch (const std::runtime_error& e) {
     r.plain12Error = e.what();
     std::fprintf(stderr, "bench: %s at 12 bits: not encoded: %s\n", name.c_str(), e.what());
-  }
-  if (shared) {
-    o.coordBits = 16;
-    o.uniformGrid = true;
-    r.uniform16 = encodeWith(*plain, o);
-    r.uniform16.stream.clear();
-    r.hasUniform = true;
   }
 
   r.vtuBytes = tetspray::io::writeVtu(*plain).size();
@@ -1190,9 +1176,6 @@ void printCompression(const std::vector<CompressionRow>& rows) {
     return r.plain12Error.empty() ? fixed(r.plain12.figures.geometryBitsPerVertex, 2)
                                   : std::string("refused");
   });
-  line("geometry bits/vertex, 16-bit uniform grid", [](R r) {
-    return r.hasUniform ? fixed(r.uniform16.figures.geometryBitsPerVertex, 2) : std::string("-");
-  });
   std::vector<std::string> fieldNames;
   for (const CompressionRow& r : rows)
     for (const std::string& n : r.asRead.figures.fields)
@@ -1210,9 +1193,6 @@ void printCompression(const std::vector<CompressionRow>& rows) {
   line("whole stream bytes, no fields", [](R r) { return grouped(r.plain16.figures.totalBytes); });
   line("whole stream bits/vertex, no fields",
        [](R r) { return fixed(r.streamBitsPerVertex(), 2); });
-  line("  on a uniform grid", [](R r) {
-    return r.hasUniform ? fixed(r.uniformStreamBitsPerVertex(), 2) : std::string("-");
-  });
   line("VTU+zlib bytes (encoder/io/write_vtu)", [](R r) { return grouped(r.vtuBytes); });
   line("16-bit binary mesh bytes", [](R r) { return grouped(r.binaryBytes); });
   line("  xz -9e bytes", [](R r) { return grouped(r.xzBytes); });
@@ -1442,10 +1422,6 @@ void compressionJson(Json& j, const std::vector<CompressionRow>& rows) {
         .num("geometry_bits_per_vertex_12",
              r.plain12Error.empty() ? r.plain12.figures.geometryBitsPerVertex : std::nan(""))
         .str("geometry_12bit_error", r.plain12Error)
-        .num("geometry_bits_per_vertex_16_uniform_grid",
-             r.hasUniform ? r.uniform16.figures.geometryBitsPerVertex : std::nan(""))
-        .num("stream_bits_per_vertex_uniform_grid",
-             r.hasUniform ? r.uniformStreamBitsPerVertex() : std::nan(""))
         .str("walk_order", a.walkOrder)
         .num("geometry_first_lod_bytes", r.asRead.report.geometryFirstLodBytes)
         .num("walk_first_lod_bytes", r.asRead.report.walkFirstLodBytes);
@@ -1621,10 +1597,8 @@ const char* kHelp =
     "smaller meshes report their figures with no verdict. Misses are reported, not fatal.\n"
     "\n"
     "Then issue 8's figures: for every mesh in the shared data folder and both random meshes,\n"
-    "connectivity (with the bits of each symbol kind), refinement, geometry at 16 and 12 bits\n"
-    "(and for the shared meshes at 16 bits on a uniform grid, encode --uniform-grid: figures\n"
-    "only, the targets are of the default per-axis grid), each field, both walk orders' LOD\n"
-    "bytes, the whole stream without fields (also on the uniform grid) beside VTU+zlib\n"
+    "connectivity (with the bits of each symbol kind), refinement, geometry at 16 and 12 bits,\n"
+    "each field, both walk orders' LOD bytes, the whole stream without fields beside VTU+zlib\n"
     "(encoder/io/write_vtu), xz -9e and zstd -19 of a plain 16-bit binary mesh, and v1 -> v2\n"
     "ratios of size and of refinement decoding speed (bench/decode_time); then issue 8's targets\n"
     "as PASS/MISS lines.\n"
