@@ -46,7 +46,7 @@ double since(Clock::time_point t) {
 // Stage 2: positions onto the grid; the decoder's coordinates are these.
 void quantize(const TetMesh& mesh, const EncodeOptions& opt, stages::EncodeState& s,
               EncodeReport& rep) {
-  const Quantization quant = quantizePositions(mesh, opt.coordBits, opt.uniformGrid);
+  const Quantization quant = quantizePositions(mesh, opt.coordBits);
   for (int k = 0; k < 3; ++k) {
     s.header.bboxMin[k] = quant.lo[k];
     s.header.bboxMax[k] = quant.hi[k];

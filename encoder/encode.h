@@ -17,9 +17,6 @@ enum class WalkOrder { Auto, GeometryFirst, WalkFirst };
 struct EncodeOptions {
   bool paper = false;       // --mode paper: the paper's constraints and fixed-length codes
   unsigned coordBits = 16;  // 8..24
-  // --uniform-grid: one grid step on all three axes, the longest extent's, instead of 2^bits - 1
-  // steps across each axis's own extent (encoder/quantize.h).
-  bool uniformGrid = false;
   unsigned fieldBits = 16;  // 1..16, per field component
   WalkOrder walkOrder = WalkOrder::Auto;
   uint32_t baseVertices = 0;  // 0: defaultBaseVertices() (encoder/simplify.h)

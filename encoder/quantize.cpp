@@ -92,8 +92,7 @@ void floatCorners(double& lo, double& hi) {
 
 // One try on a grid whose corners lie `margin` steps outside the bounding box (0: on it). False,
 // with `failed` set to a bad tet, if some tet stays flat or inverted.
-bool attempt(const TetMesh& mesh, unsigned bits, bool uniform, int margin, Quantization& out,
-             uint32_t& failed) {
+bool attempt(const TetMesh& mesh, unsigned bits, int margin, Quantization& out, uint32_t& failed) {
   out = Quantization();
   for (int k = 0; k < 3; ++k) {
     out.lo[k] = INFINITY;
@@ -104,11 +103,6 @@ bool attempt(const TetMesh& mesh, unsigned bits, bool uniform, int margin, Quant
       out.lo[k] = std::min(out.lo[k], p[k]);
       out.hi[k] = std::max(out.hi[k], p[k]);
     }
-  if (uniform) {
-    double longest = 0;
-    for (int k = 0; k < 3; ++k) longest = std::max(longest, out.hi[k] - out.lo[k]);
-    for (int k = 0; k < 3; ++k) out.hi[k] = out.lo[k] + longest;
-  }
   const double steps = double((uint64_t(1) << bits) - 1);
   for (int k = 0; k < 3; ++k) {
     const double pad = (out.hi[k] - out.lo[k]) * margin / (steps - 2 * margin);
@@ -179,12 +173,11 @@ bool attempt(const TetMesh& mesh, unsigned bits, bool uniform, int margin, Quant
 
 }  // namespace
 
-Quantization quantizePositions(const TetMesh& mesh, unsigned bits, bool uniform) {
+Quantization quantizePositions(const TetMesh& mesh, unsigned bits) {
   Quantization out;
   uint32_t bad = 0;
   // Slivers on the bounding box may need to move outwards: a margin of a few steps lets them.
-  if (attempt(mesh, bits, uniform, 0, out, bad) ||
-      attempt(mesh, bits, uniform, kMaxQuantizationMove, out, bad))
+  if (attempt(mesh, bits, 0, out, bad) || attempt(mesh, bits, kMaxQuantizationMove, out, bad))
     return out;
   const Tet& t = mesh.tets[bad];
   throw std::runtime_error(

@@ -30,14 +30,9 @@ struct Quantization {
 // Grid steps a vertex may move from its nearest grid point, per axis.
 constexpr int kMaxQuantizationMove = 2;
 
-// Quantizes mesh.positions to `bits` per coordinate in their bounding box: 2^bits - 1 steps
-// across each axis's extent, or, with `uniform`, across the longest extent on every axis (the
-// grid's corners are then the box's lower corner and that corner plus the longest extent on each
-// axis). A uniform grid rounds every axis by the same largest error, and codes fewer bits on a
-// flat mesh (a plate or a shell: each coordinate costs about log2 of the edge length in steps, and
-// a per-axis grid's steps are finer on a short axis). Throws std::runtime_error, naming the tet,
-// if some tet cannot be made positive by moving its vertices up to kMaxQuantizationMove steps (a
-// finer grid, more --bits, would be needed).
-Quantization quantizePositions(const TetMesh& mesh, unsigned bits, bool uniform = false);
+// Quantizes mesh.positions to `bits` per coordinate in their bounding box. Throws
+// std::runtime_error, naming the tet, if some tet cannot be made positive by moving its vertices
+// up to kMaxQuantizationMove steps (a finer grid, more --bits, would be needed).
+Quantization quantizePositions(const TetMesh& mesh, unsigned bits);
 
 }  // namespace tetspray

@@ -19,8 +19,8 @@
 
 #include "decoder/decoder.h"
 #include "decoder/format.h"
-#include "decoder/mesh.h"
 #include "decoder/stream_bytes.h"
+#include "decoder/mesh.h"
 #include "encoder/io/mesh_io.h"
 #include "encoder/quantize.h"
 
@@ -115,19 +115,13 @@ inline void setHeaderField(std::string& s, HeaderField f, uint64_t v) {
   values[int(f)] = v;
   for (int round = 0; round < 3; ++round) {
     std::string varints;
-    for (uint64_t x = values[0];; x >>= 7) {
-      if (x < 0x80) {
-        varints.push_back(char(x));
-        break;
-      }
+    for (uint64_t x = values[0]; ; x >>= 7) {
+      if (x < 0x80) { varints.push_back(char(x)); break; }
       varints.push_back(char(0x80 | (x & 0x7F)));
     }
     for (int i = 1; i < 4; ++i)
-      for (uint64_t x = values[i];; x >>= 7) {
-        if (x < 0x80) {
-          varints.push_back(char(x));
-          break;
-        }
+      for (uint64_t x = values[i]; ; x >>= 7) {
+        if (x < 0x80) { varints.push_back(char(x)); break; }
         varints.push_back(char(0x80 | (x & 0x7F)));
       }
     std::string out = s.substr(0, format::kCompactHeaderVarintsAt) + varints + s.substr(c.end);
@@ -349,9 +343,8 @@ inline std::vector<std::array<uint32_t, 3>> roundToGrid(const TetMesh& m, unsign
 // The grid positions the encoder gives the input: the nearest grid point, except for the vertices
 // of slivers that rounding would flatten (encoder/quantize.h; tests/test_quantize.cpp checks it
 // against roundToGrid).
-inline std::vector<std::array<uint32_t, 3>> quantize(const TetMesh& m, unsigned bits,
-                                                     bool uniform = false) {
-  const Quantization qz = quantizePositions(m, bits, uniform);
+inline std::vector<std::array<uint32_t, 3>> quantize(const TetMesh& m, unsigned bits) {
+  const Quantization qz = quantizePositions(m, bits);
   std::vector<std::array<uint32_t, 3>> q(qz.q.size());
   for (size_t v = 0; v < q.size(); ++v)
     for (int k = 0; k < 3; ++k) q[v][k] = uint32_t(qz.q[v][k]);

@@ -3,7 +3,6 @@
 // level that does not exist, unreadable meshes and streams, bad option values, --help.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -262,45 +261,6 @@ TEST(CliCodec, KeepOrderRestoresNumbering) {
     }
 }
 
-// --uniform-grid on a flat mesh (600 random points with z squeezed to [0, 1/8]): fewer geometry
-// bytes than the per-axis grid, and the decoded positions within half a step of the grid whose
-// step is the longest extent's on every axis (or the encoder's sliver moves, 2 steps more).
-TEST(CliCodec, UniformGrid) {
-  TempDir dir;
-  TetMesh flat = readMeshOrFail(tetgenMesh(dir));
-  for (Vec3& p : flat.positions) p[2] /= 8;
-  const std::string in = dir.file("flat.node");
-  io::writeMesh(in, flat);
-  const std::string axes = dir.file("axes.spray"), uniform = dir.file("uniform.spray");
-  const CliRun a = cli("encode " + q(in) + " " + q(axes) + " --quiet --json");
-  const CliRun b = cli("encode " + q(in) + " " + q(uniform) + " --quiet --json --uniform-grid");
-  ASSERT_EQ(a.code, 0) << a.all;
-  ASSERT_EQ(b.code, 0) << b.all;
-  EXPECT_LT(u(json(b, "encode --uniform-grid --json"), "geometry_bytes"),
-            u(json(a, "encode --json"), "geometry_bytes"));
-  const std::string out = dir.file("out.node");
-  const CliRun d = cli("decode " + q(uniform) + " " + q(out) + " --quiet");
-  ASSERT_EQ(d.code, 0) << d.all;
-  const TetMesh decoded = readMeshOrFail(out);
-  ASSERT_EQ(decoded.vertexCount(), flat.vertexCount());
-  double lo[3], hi[3];
-  boundingBox(flat, lo, hi);
-  const double longest = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-  const double tol = (0.5 + kMaxQuantizationMove) * longest / 65535 * (1 + 1e-6);
-  // Decoding without --keep-order numbers the vertices in split order: compare the sorted
-  // coordinates of each axis, which half a step per vertex bounds as well.
-  for (int k = 0; k < 3; ++k) {
-    std::vector<double> x, y;
-    for (const Vec3& p : flat.positions) x.push_back(p[k]);
-    for (const Vec3& p : decoded.positions) y.push_back(p[k]);
-    std::sort(x.begin(), x.end());
-    std::sort(y.begin(), y.end());
-    double worst = 0;
-    for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::fabs(x[i] - y[i]));
-    EXPECT_LE(worst, tol) << "axis " << k;
-  }
-}
-
 TEST(CliCodec, UnreadableInputs) {
   TempDir dir;
   // Outputs from an earlier run: a failed command must leave them as they were, and no temporary
@@ -370,8 +330,8 @@ TEST(CliCodec, Help) {
     EXPECT_EQ(r.out.rfind(std::string("usage: tetspray ") + cmd, 0), 0u) << cmd << ": " << r.out;
   }
   const CliRun e = cli("encode --help");
-  for (const char* opt : {"--mode", "--bits", "--uniform-grid", "--base-vertices", "--keep-order",
-                          "--json", "--quiet"})
+  for (const char* opt :
+       {"--mode", "--bits", "--base-vertices", "--keep-order", "--json", "--quiet"})
     EXPECT_NE(e.out.find(opt), std::string::npos) << "encode --help does not mention " << opt;
   EXPECT_NE(cli("decode --help").out.find("--lod"), std::string::npos);
 }

@@ -100,7 +100,7 @@ size_t nonPositiveOnGrid(Decoder& d) {
 
 std::string label(const EncodeOptions& o) {
   return std::string(o.paper ? "paper" : "default") + (o.keepOrder ? "+keep-order" : "") + " " +
-         std::to_string(o.coordBits) + " bits" + (o.uniformGrid ? ", uniform grid" : "");
+         std::to_string(o.coordBits) + " bits";
 }
 
 // Every level: valid, positive on the grid, growing, with analyzeStream()'s counts, a manifold
@@ -199,14 +199,10 @@ void checkFinal(const std::string& stream, const TetMesh& input, const EncodeOpt
   EXPECT_EQ(h.tets, input.tetCount());
   EXPECT_EQ(h.coordBits, opt.coordBits);
   // The grid spans the bounding box, or a margin around it when slivers on the box had to move
-  // outwards (encoder/quantize.h); a uniform grid spans the longest extent on every axis.
+  // outwards (encoder/quantize.h).
   double lo[3], hi[3];
   boundingBox(input, lo, hi);
-  if (opt.uniformGrid) {
-    const double longest = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-    for (int k = 0; k < 3; ++k) hi[k] = lo[k] + longest;
-  }
-  const Quantization qz = quantizePositions(input, opt.coordBits, opt.uniformGrid);
+  const Quantization qz = quantizePositions(input, opt.coordBits);
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(h.bboxMin[k], qz.lo[k]);
     EXPECT_EQ(h.bboxMax[k], qz.hi[k]);
@@ -230,7 +226,7 @@ void checkFinal(const std::string& stream, const TetMesh& input, const EncodeOpt
     }
   }
 
-  const std::vector<std::array<uint32_t, 3>> qin = quantize(input, opt.coordBits, opt.uniformGrid);
+  const std::vector<std::array<uint32_t, 3>> qin = quantize(input, opt.coordBits);
   const std::vector<std::array<uint32_t, 3>>& qout = d.quantizedPositions();
   const uint32_t qmax = uint32_t((uint64_t(1) << opt.coordBits) - 1);
   for (const auto& p : qout)
@@ -340,7 +336,7 @@ StreamFigures roundTrip(const TetMesh& input, EncodeOptions opt, bool withoutKee
   // quantization step): the encoder counts them and moves their vertices to keep them positive.
   std::set<Tet> flat;
   {
-    const Quantization qz = quantizePositions(input, opt.coordBits, opt.uniformGrid);
+    const Quantization qz = quantizePositions(input, opt.coordBits);
     const std::vector<std::array<uint32_t, 3>> q = roundToGrid(input, opt.coordBits, qz.lo, qz.hi);
     auto qi = [&](uint32_t v) {
       return std::array<int32_t, 3>{int32_t(q[v][0]), int32_t(q[v][1]), int32_t(q[v][2])};
@@ -489,47 +485,6 @@ TEST(CodecOptions, CoordinateBits) {
       roundTrip(m, o, false);
     }
   }
-}
-
-// A plate 4 x 1 x 0.125 (tetgen, seeded by its facets): flat, as FEM plates and shells are.
-TetMesh flatPlate(const TempDir& dir) {
-  const char* poly =
-      "8 3 0 0\n"
-      "1 0 0 0\n2 4 0 0\n3 4 1 0\n4 0 1 0\n"
-      "5 0 0 0.125\n6 4 0 0.125\n7 4 1 0.125\n8 0 1 0.125\n"
-      "6 0\n"
-      "1\n4 1 2 3 4\n1\n4 5 6 7 8\n1\n4 1 2 6 5\n1\n4 2 3 7 6\n1\n4 3 4 8 7\n1\n4 4 1 5 8\n"
-      "0\n"
-      "0\n";
-  writeText(dir.file("plate.poly"), poly);
-  EXPECT_TRUE(runTetgen(dir.file("plate.poly"), "pq1.3a0.0005")) << "tetgen failed on plate.poly";
-  return readMeshOrFail(dir.file("plate.1.node"));
-}
-
-// --uniform-grid: one step on all axes, the longest extent's (encoder/quantize.h). Every level
-// and the final positions hold as on the per-axis grid (roundTrip checks them against the
-// header's corners), the corners span the longest extent on every axis, and the plate's
-// positions cost fewer bits: its short axes have 4 and 32 times coarser steps (26.3 -> 23.5 bits
-// a vertex when written; less than the 7 bits of the steps, as the few layers across the plate's
-// thickness were cheap to predict on either grid).
-TEST(CodecOptions, UniformGrid) {
-  TempDir dir;
-  const TetMesh m = flatPlate(dir);
-  ASSERT_GT(m.vertexCount(), 500u);
-  EncodeOptions perAxis, uniform;
-  uniform.uniformGrid = true;
-  const StreamFigures a = roundTrip(m, perAxis, false), b = roundTrip(m, uniform, false);
-  const std::string stream = encodeMesh(m, uniform);
-  Decoder d;
-  ASSERT_EQ(appendAll(d, stream), DecodeStatus::Complete) << d.errorMessage();
-  const format::Header& h = d.header();
-  const double extent = h.bboxMax[0] - h.bboxMin[0];
-  for (int k = 1; k < 3; ++k)  // equal, but for the corners' rounding to floats
-    EXPECT_NEAR(h.bboxMax[k] - h.bboxMin[k], extent, 1e-6 * extent) << "axis " << k;
-  EXPECT_NEAR(extent, 4.0, 1e-6);
-  std::cout << "plate: geometry " << a.geometryBitsPerVertex << " bits/vertex per axis, "
-            << b.geometryBitsPerVertex << " on a uniform grid\n";
-  EXPECT_LT(b.geometryBitsPerVertex, a.geometryBitsPerVertex - 2);
 }
 
 TEST(CodecOptions, CoordinateBitsOutOfRangeThrow) {

@@ -10,9 +10,9 @@ namespace tetspray::cli {
 
 namespace {
 const char* kEncodeHelp =
-    "usage: tetspray encode IN OUT.spray [--mode paper|default] [--bits N] [--uniform-grid]\n"
-    "                       [--field-bits N] [--walk-order auto|geometry|walk]\n"
-    "                       [--base-vertices N] [--keep-order] [--json] [--quiet]\n"
+    "usage: tetspray encode IN OUT.spray [--mode paper|default] [--bits N] [--field-bits N]\n"
+    "                       [--walk-order auto|geometry|walk] [--base-vertices N]\n"
+    "                       [--keep-order] [--json] [--quiet]\n"
     "\n"
     "Simplifies IN (any readable mesh format) by batches of edge collapses and writes a "
     "progressive\n"
@@ -23,10 +23,6 @@ const char* kEncodeHelp =
     "                     Table 1); default: link condition, context-modelled arithmetic coding\n"
     "  --bits N           bits per coordinate, 8..24 (default 16); decoded positions are "
     "quantized\n"
-    "                     on a grid of 2^N - 1 steps across each axis's extent\n"
-    "  --uniform-grid     one grid step on every axis, the longest extent's: the same largest\n"
-    "                     rounding error on each axis, and fewer bits for a flat mesh (a plate,\n"
-    "                     a shell), whose short axes then get fewer grid steps\n"
     "  --field-bits N     bits per field component, 1..16 (default 16)\n"
     "  --walk-order O     default mode: send each new vertex's position before its skirt walk\n"
     "                     (geometry), after it (walk), or try both and keep the smaller (auto,\n"
@@ -64,7 +60,6 @@ int runEncode(Args& args) {
     opt.paper = v == "paper";
   }
   if (args.option("bits", v)) opt.coordBits = parseCount("bits", v, 8, 24);
-  opt.uniformGrid = args.flag("uniform-grid");
   if (args.option("field-bits", v)) opt.fieldBits = parseCount("field-bits", v, 1, 16);
   if (args.option("walk-order", v)) {
     if (v != "auto" && v != "geometry" && v != "walk")
