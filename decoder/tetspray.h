@@ -78,7 +78,10 @@ tetspray_decoder* tetspray_decoder_create(uint32_t max_lod);
 void tetspray_decoder_destroy(tetspray_decoder* d);
 
 /* Feeds `size` more bytes of the stream. Returns the status. data == NULL is read as no bytes,
- * whatever `size` says. After TETSPRAY_ERROR further calls change nothing. */
+ * whatever `size` says. After TETSPRAY_ERROR further calls change nothing. After
+ * TETSPRAY_COMPLETE more bytes are an error (TETSPRAY_E_TRAILING_DATA, the levels kept), as they
+ * are when they arrive with the rest, unless max_lod ended the decoding early (then they are
+ * ignored). */
 int tetspray_decoder_append(tetspray_decoder* d, const uint8_t* data, size_t size);
 int tetspray_decoder_status(const tetspray_decoder* d);
 /* The error code (TETSPRAY_OK if none) and a message naming the stream offset and the problem;

@@ -227,7 +227,13 @@ Seen decodeInPieces(const uint8_t* data, size_t size, uint32_t maxLod, Rng& rng)
     }
     const Seen now = look(d, status);
     FUZZ_CHECK(now.lods >= last.lods, "level count went back from %u to %u", last.lods, now.lods);
-    FUZZ_CHECK(last.status == TETSPRAY_NEED_MORE_DATA,
+    // Bytes after a complete stream (all of it asked for) are trailing data, an error that leaves
+    // the levels as they were, as when the whole input arrives at once; nothing else may follow
+    // a final status.
+    const bool trailing = last.status == TETSPRAY_COMPLETE && maxLod == UINT32_MAX &&
+                          now.status == TETSPRAY_ERROR && now.error == TETSPRAY_E_TRAILING_DATA &&
+                          now.lods == last.lods;
+    FUZZ_CHECK(last.status == TETSPRAY_NEED_MORE_DATA || trailing,
                "an append after status %d changed the decoder", last.status);
     last = now;
   }
