@@ -615,6 +615,14 @@ struct CompressionRow {
   bool hasCells = false;
   std::string plain12Error;  // why the encoder refused 12 bits (then no plain12)
   uint64_t vtuBytes = 0, binaryBytes = 0, xzBytes = 0, zstdBytes = 0;
+  // The per-axis grid's extra resolution on a flat mesh: sum over the axes of log2(longest
+  // extent / the axis's extent), the bits a vertex's coordinates hold beyond those of a grid with
+  // the longest axis's step on every axis. An estimate of what the grid adds to the geometry
+  // (a new vertex's coordinate costs about log2 of its edge length in grid steps), not a bound:
+  // measured on 22 December 2026 by encoding on such a grid, the elbow saved 3.5 of its 3.1, the
+  // Cylinder 2.2 of 4.6, the 48-tet beam none of 6 (its few coordinates across are predicted
+  // exactly on either grid).
+  double gridAnisotropyBits = 0;
   std::string v1Source;  // "measured", "recorded", or empty: no v1 figures
   uint64_t v1TotalBytes = 0;
   double v1ConnBitsPerTet = 0;
@@ -644,6 +652,20 @@ struct CompressionRow {
   }
 };
 
+// CompressionRow::gridAnisotropyBits of `mesh` (0 when an axis is flat: a volume mesh has none).
+double anisotropyBitsOf(const tetspray::TetMesh& mesh) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (const tetspray::Vec3& p : mesh.positions)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  const double longest = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  double bits = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (!(hi[k] > lo[k])) return 0;
+    bits += std::log2(longest / (hi[k] - lo[k]));
+  }
+  return bits;
+}
+
 // The column heading of a shared mesh: its file name without the source prefix and extension.
 std::string shortLabel(const std::string& file) {
   std::string s = file.substr(0, file.rfind('.'));
@@ -662,6 +684,7 @@ CompressionRow compressionRow(const TempDir& dir, const std::string& name, const
   r.label = label;
   r.shared = shared;
   r.vertices = uint32_t(mesh.vertexCount());
+  r.gridAnisotropyBits = anisotropyBitsOf(mesh);
   r.tets = mesh.tetCount();
   for (const tetspray::Field& f : mesh.fields) r.fields.push_back(f.name);
   note("== %s: %u vertices, %llu tets, %zu field(s)", name.c_str(), r.vertices,
@@ -1168,6 +1191,8 @@ void printCompression(const std::vector<CompressionRow>& rows) {
   line("LOD bytes, walk first", [](R r) { return grouped(r.asRead.report.walkFirstLodBytes); });
   line("geometry bits/vertex, 16-bit",
        [](R r) { return fixed(r.asRead.figures.geometryBitsPerVertex, 2); });
+  line("  per-axis grid's extra resolution, bits",
+       [](R r) { return fixed(r.gridAnisotropyBits, 2); });
   line("  base geometry bits/vertex",
        [&](R r) { return perVertex(r, r.asRead.figures.baseGeometryBits); });
   line("  refinement geometry bits/vertex",
@@ -1412,6 +1437,7 @@ void compressionJson(Json& j, const std::vector<CompressionRow>& rows) {
         .num("stop_bits_per_tet", perTet(a.stopBits))
         .num("base_connectivity_bits_per_tet", perTet(a.baseConnectivityBits))
         .num("geometry_bits_per_vertex_16", a.geometryBitsPerVertex)
+        .num("grid_anisotropy_bits_per_vertex", r.gridAnisotropyBits)
         .num("base_geometry_bits_per_vertex", perVertex(a.baseGeometryBits))
         .num("refinement_geometry_bits_per_vertex", perVertex(a.refinementGeometryBits))
         .num("base_geometry_bits_per_base_vertex",
@@ -1597,11 +1623,12 @@ const char* kHelp =
     "smaller meshes report their figures with no verdict. Misses are reported, not fatal.\n"
     "\n"
     "Then issue 8's figures: for every mesh in the shared data folder and both random meshes,\n"
-    "connectivity (with the bits of each symbol kind), refinement, geometry at 16 and 12 bits,\n"
-    "each field, both walk orders' LOD bytes, the whole stream without fields beside VTU+zlib\n"
-    "(encoder/io/write_vtu), xz -9e and zstd -19 of a plain 16-bit binary mesh, and v1 -> v2\n"
-    "ratios of size and of refinement decoding speed (bench/decode_time); then issue 8's targets\n"
-    "as PASS/MISS lines.\n"
+    "connectivity (with the bits of each symbol kind), refinement, geometry at 16 and 12 bits\n"
+    "(and the extra resolution a flat mesh's per-axis grid gives its coordinates, the sum of\n"
+    "log2(longest extent / extent) over the axes), each field, both walk orders' LOD bytes, the\n"
+    "whole stream without fields beside VTU+zlib (encoder/io/write_vtu), xz -9e and zstd -19 of\n"
+    "a plain 16-bit binary mesh, and v1 -> v2 ratios of size and of refinement decoding speed\n"
+    "(bench/decode_time); then issue 8's targets as PASS/MISS lines.\n"
     "Needs tetgen, xz and zstd on PATH (scripts/setup installs them).\n"
     "\n"
     "  --json      one JSON object with all figures on stdout instead of the tables\n"
