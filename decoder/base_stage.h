@@ -1,4 +1,4 @@
-// The base mesh of stream versions 2 to 5 (docs/FORMAT.md §4.1), written once for both directions
+// The base mesh of stream versions 2 to 6 (docs/FORMAT.md §4.1), written once for both directions
 // like decoder/lod_stage.h: the connectivity section holds the canonical tets
 // (decoder/model_base.h), the geometry section the positions and the field section the field
 // values, each vertex predicted from its lower-numbered neighbours. Once the positions are known

@@ -1,4 +1,4 @@
-// The cell section of stream versions 2 to 5 (docs/FORMAT.md §13), written once for both
+// The cell section of stream versions 2 to 6 (docs/FORMAT.md §13), written once for both
 // directions like decoder/lod_stage.h: the per-tet data of the tets a chunk adds (the base tets, or
 // a step's new tets), coded after the chunk's splits on the mesh of the level it completes.
 //

@@ -1,9 +1,10 @@
-// Per-tet data of stream versions 2 to 5 (docs/FORMAT.md §13, header flag kFlagCellData): the
+// Per-tet data of stream versions 2 to 6 (docs/FORMAT.md §13, header flag kFlagCellData): the
 // header's cell descriptions, the cell sections of the BASE and LOD chunks (decoder/cell_stage.h),
 // and the arrays handed out per level.
 #include <cmath>
 
 #include "decoder/decoder.h"
+#include "decoder/payload.h"
 #include "decoder/stream_bytes.h"
 #include "decoder/symbol_coder.h"
 
@@ -98,8 +99,19 @@ void Decoder::prepareCells() {
 
 // The cell section of a chunk: in the BASE chunk the label tables, then the data of the tets
 // from `from` to the end of the level. The tets are known valid (checked before this is called).
+// Version 6: the LOD chunks' cell sections continue one coder (§12.8).
 bool Decoder::decodeCells(const uint8_t* s, uint32_t bytes, uint32_t from, bool base) {
-  DecodingCoder c(s, bytes, symbolCosts_);
+  const bool carried = !base && format::carriedCoders(header_.version);
+  DecodingCoder c =
+      carried ? carriedCoder(cellCoder_, s, bytes) : DecodingCoder(s, bytes, symbolCosts_);
+  if (!decodeCellsWith(c, from, base)) return false;
+  if (carried) keepCoder(cellCoder_, c);
+  stats_.cellBytes += bytes;
+  return true;
+}
+
+// The same from coder c (version 6's base: its one section's coder, after the other symbols).
+bool Decoder::decodeCellsWith(DecodingCoder& c, uint32_t from, bool base) {
   if (base && !codeLabelTables(c, cellModels_, stats_.cellCosts, regionTables_, header_.tets))
     return fail(DecodeError::BadChunk, "a region set's label table is invalid or cut short");
   CellTarget t;
@@ -113,8 +125,11 @@ bool Decoder::decodeCells(const uint8_t* s, uint32_t bytes, uint32_t from, bool 
   if (!codeCells(c, cellModels_, stats_.cellCosts, t, from, to, src) || !c.ok())
     return fail(DecodeError::BadChunk,
                 "the cell section is cut short or codes a label or value out of range");
-  stats_.cellBytes += bytes;
   return true;
+}
+
+uint64_t Decoder::cellCostTotal() const {
+  return costSum(stats_.cellCosts.regions) + costSum(stats_.cellCosts.fields);
 }
 
 void Decoder::truncateCells(size_t tets) {

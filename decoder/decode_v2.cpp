@@ -1,4 +1,4 @@
-// Default-mode LOD chunks of stream versions 2 to 5 (docs/FORMAT.md §4.2, §5 – §7): the checks
+// Default-mode LOD chunks of stream versions 2 to 6 (docs/FORMAT.md §4.2, §5 – §7): the checks
 // around the stage that decoder/lod_stage.h shares with the encoder. The payload layouts and the
 // base chunk, which run once per chunk or once per stream, are in decoder/decode_v2_base.cpp.
 #include <string>
@@ -61,6 +61,8 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
     return fail(DecodeError::BadChunk, "LOD chunk too short for its marking bits");
   reserveBoundaryFaces(size_t(tAfter));
   SectionCoders coders(pl, symbolCosts_);
+  const bool carried = format::carriedCoders(header_.version);
+  if (carried) coders.own[0] = carriedCoder(sharedCoder_, pl.section[0], pl.sectionBytes[0]);
   DecodingCoder &conn = coders.conn, &geom = coders.geom, &fld = coders.fld;
   const LodCosts before = stats_.lodCosts;
   LodTarget t;
@@ -92,6 +94,7 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
     rollback(v0, t0);
     return false;
   }
+  if (carried) keepCoder(sharedCoder_, conn);
   undo_.clear();
   const LodCosts& c = stats_.lodCosts;
   stats_.markBits = c.marks >> kCostShift;
@@ -101,7 +104,7 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
   countSections(pl,
                 (c.marks + c.open + c.start + c.step + c.stop) -
                     (before.marks + before.open + before.start + before.step + before.stop),
-                c.geometry - before.geometry, costSum(c.fields) - costSum(before.fields));
+                c.geometry - before.geometry, costSum(c.fields) - costSum(before.fields), 0);
   ++levels_;
   invalidateCaches();
   return true;

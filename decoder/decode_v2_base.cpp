@@ -1,4 +1,4 @@
-// Default-mode chunks of stream versions 2 to 5 (docs/FORMAT.md §4): the payload layouts, the
+// Default-mode chunks of stream versions 2 to 6 (docs/FORMAT.md §4): the payload layouts, the
 // models and the base chunk, the parts that run once per chunk or once per stream. The two
 // versions code the same symbols with the same models; version 3 packs a payload's counts as
 // varints and its connectivity, geometry and fields into one range-coded section, where version 2
@@ -52,16 +52,20 @@ const char* parseCompact(const uint8_t* p, uint32_t size, unsigned n, bool cells
   return nullptr;
 }
 
-// Version 3 attributes the shared section's bytes to connectivity, geometry and fields in
-// proportion to the bits each coded there (statistics only: no decision reads them).
-void attributeShared(uint32_t bytes, uint64_t conn, uint64_t geom, uint64_t fld, DecodeStats& st) {
-  const double total = double(conn) + double(geom) + double(fld);
+// Version 3 attributes the shared section's bytes to connectivity, geometry and fields (and in
+// version 6's base to the per-tet data) in proportion to the bits each coded there (statistics
+// only: no decision reads them).
+void attributeShared(uint32_t bytes, uint64_t conn, uint64_t geom, uint64_t fld, uint64_t cells,
+                     DecodeStats& st) {
+  const double total = double(conn) + double(geom) + double(fld) + double(cells);
   auto share = [&](uint64_t part) {
     return total > 0 ? uint64_t(double(bytes) * (double(part) / total) + 0.5) : 0;
   };
-  const uint64_t f = std::min<uint64_t>(bytes, share(fld));
-  const uint64_t g = std::min<uint64_t>(bytes - f, share(geom));
-  st.connectivityBytes += bytes - f - g;  // the rest: marks and walks are never absent
+  const uint64_t c = std::min<uint64_t>(bytes, share(cells));
+  const uint64_t f = std::min<uint64_t>(bytes - c, share(fld));
+  const uint64_t g = std::min<uint64_t>(bytes - c - f, share(geom));
+  st.cellBytes += c;
+  st.connectivityBytes += bytes - c - f - g;  // the rest: marks and walks are never absent
   st.geometryBytes += g;
   st.fieldBytes += f;
 }
@@ -70,7 +74,9 @@ void attributeShared(uint32_t bytes, uint64_t conn, uint64_t geom, uint64_t fld,
 
 bool Decoder::parsePayload(const uint8_t* p, uint32_t size, unsigned counts, bool base,
                            Payload& out) {
-  const bool cells = header_.flags & format::kFlagCellData;
+  // Version 6's base has no cell section of its own (§13.2).
+  const bool cells = (header_.flags & format::kFlagCellData) &&
+                     !(base && format::mergedBaseCells(header_.version));
   const char* e = header_.version >= 3 ? parseCompact(p, size, counts, cells, out)
                                        : parseFixed(p, size, counts, cells, out);
   if (!e) return true;
@@ -124,7 +130,11 @@ bool Decoder::decodeBaseV2(const uint8_t* p, uint32_t size) {
                                              : "base chunk section cut short");
   }
   if (!checkBase()) return false;
-  if (cells && !decodeCells(pl.cells, pl.cellBytes, 0, true)) {
+  // Version 6: the cell symbols follow in the same section (§13.2).
+  const uint64_t cellCostsBefore = cellCostTotal();
+  const bool merged = cells && format::mergedBaseCells(header_.version);
+  if (cells &&
+      !(merged ? decodeCellsWith(conn, 0, true) : decodeCells(pl.cells, pl.cellBytes, 0, true))) {
     mesh_.tets.clear();
     mesh_.vertexTets.clear();
     qpos_.clear();
@@ -136,16 +146,17 @@ bool Decoder::decodeBaseV2(const uint8_t* p, uint32_t size) {
   stats_.baseVertices = nv;
   stats_.baseTets = nt;
   countSections(pl, stats_.baseCosts.connectivity, stats_.baseCosts.geometry,
-                costSum(stats_.baseCosts.fields));
+                costSum(stats_.baseCosts.fields), merged ? cellCostTotal() - cellCostsBefore : 0);
   levels_ = 1;
   invalidateCaches();
   return true;
 }
 
 // The payload's bytes in the statistics; conn, geom and fld are the costs the chunk coded.
-void Decoder::countSections(const Payload& pl, uint64_t conn, uint64_t geom, uint64_t fld) {
+void Decoder::countSections(const Payload& pl, uint64_t conn, uint64_t geom, uint64_t fld,
+                            uint64_t cells) {
   if (pl.shared) {
-    attributeShared(pl.sectionBytes[0], conn, geom, fld, stats_);
+    attributeShared(pl.sectionBytes[0], conn, geom, fld, cells, stats_);
   } else {
     stats_.connectivityBytes += pl.sectionBytes[0];
     stats_.geometryBytes += pl.sectionBytes[1];

@@ -71,24 +71,27 @@ DecodeStatus Decoder::append(const uint8_t* data, size_t size) {
     // The declared length leaves no room for another chunk, yet the stream is not finished. This
     // is judged before any byte of that chunk is looked at, so that the error does not depend on
     // how the bytes arrive.
-    if (header_.streamBytes - consumed_ < format::kChunkPrefixBytes)
+    if (header_.streamBytes - consumed_ < format::minChunkPrefixBytes(header_.version))
       return failed(DecodeError::BadChunk, "the stream's declared " +
                                                std::to_string(header_.streamBytes) +
                                                " bytes end before its last level");
-    if (avail < format::kChunkPrefixBytes) return status_;
-    const uint32_t len = le32(p);
-    const uint8_t type = p[4];
+    uint32_t len = 0;
+    uint8_t type = 0;
+    size_t prefix = 0;
+    const int read = readChunkPrefix(p, avail, len, type, prefix);
+    if (read < 0) return status_;
+    if (read == 0) return status_;  // need more data
     // In 64 bits: consumed_ < streamBytes <= 2^64 - 1 and the rest is below 2^33, so no sum here
     // can wrap; the test against avail subtracts instead, since size_t may have 32 bits (WASM).
-    if (uint64_t(format::kChunkPrefixBytes) + len > header_.streamBytes - consumed_)
+    if (uint64_t(prefix) + len > header_.streamBytes - consumed_)
       return failed(DecodeError::BadChunk, "chunk of " + std::to_string(len) +
                                                " bytes runs past the declared stream length " +
                                                std::to_string(header_.streamBytes));
-    if (avail - format::kChunkPrefixBytes < len) return status_;  // need more data
-    if (!decodeChunk(type, p + format::kChunkPrefixBytes, len)) return status_;
-    stats_.framingBytes += format::kChunkPrefixBytes;
-    bufferStart_ += format::kChunkPrefixBytes + len;
-    consumed_ += format::kChunkPrefixBytes + len;
+    if (avail - prefix < len) return status_;  // need more data
+    if (!decodeChunk(type, p + prefix, len)) return status_;
+    stats_.framingBytes += prefix;
+    bufferStart_ += prefix + len;
+    consumed_ += prefix + len;
 
     const bool lastLevel = levels_ == header_.lods + 1u;
     const bool wantPermutation = (header_.flags & format::kFlagPermutation) && permutation_.empty();
@@ -279,6 +282,46 @@ bool Decoder::parseHeader() {
   consumed_ += headerBytes;
   stats_.framingBytes += headerBytes;
   return true;
+}
+
+// Versions 2 to 5: [u32 payload length][u8 type]. Version 6: the payload length as a minimal
+// varint of at most 5 bytes (below 2^32), and the type the chunk's place: the base first, then the
+// LODs, then the permutation (§4). A varint is judged byte by byte as it arrives, and one that
+// would run past the declared stream length is refused at that length, so that the outcome does
+// not depend on how the bytes arrive. The caller has checked that at least the shortest prefix
+// fits in the declared length.
+int Decoder::readChunkPrefix(const uint8_t* p, size_t avail, uint32_t& len, uint8_t& type,
+                             size_t& prefix) {
+  if (header_.version < 6) {
+    if (avail < format::kChunkPrefixBytes) return 0;
+    len = le32(p);
+    type = p[4];
+    prefix = format::kChunkPrefixBytes;
+    return 1;
+  }
+  const uint64_t left = header_.streamBytes - consumed_;
+  uint64_t v = 0;
+  for (size_t i = 0; i < format::kMaxVarintBytes; ++i) {
+    if (i >= left) {
+      failed(DecodeError::BadChunk, "a chunk's length runs past the declared stream length " +
+                                        std::to_string(header_.streamBytes));
+      return -1;
+    }
+    if (i >= avail) return 0;
+    const uint8_t b = p[i];
+    v |= uint64_t(b & 0x7F) << (7 * i);
+    if (b & 0x80) continue;
+    if ((b == 0 && i > 0) || v > 0xFFFFFFFFu) break;
+    len = uint32_t(v);
+    prefix = i + 1;
+    type = levels_ == 0                ? format::kChunkBase
+           : levels_ <= header_.lods ? format::kChunkLod
+                                     : format::kChunkPermutation;
+    return 1;
+  }
+  failed(DecodeError::BadChunk,
+         "a chunk's length is not a minimal varint of at most 5 bytes below 2^32");
+  return -1;
 }
 
 bool Decoder::decodeChunk(uint8_t type, const uint8_t* p, uint32_t size) {

@@ -13,6 +13,7 @@
 #include "decoder/format.h"
 #include "decoder/lod_stage.h"
 #include "decoder/refine.h"
+#include "decoder/symbol_coder.h"
 
 namespace tetspray {
 
@@ -120,6 +121,9 @@ class Decoder {
   [[gnu::cold]] bool parseHeader();
   [[gnu::cold]] bool parseCompactCounts(const uint8_t* p, uint32_t headerBytes, format::Header& h,
                                         uint8_t& fieldCount, size_t& off);
+  // The next chunk's prefix at p (avail bytes): its payload length, type and prefix bytes. 1: read;
+  // 0: more bytes needed; -1: refused (the error is set).
+  int readChunkPrefix(const uint8_t* p, size_t avail, uint32_t& len, uint8_t& type, size_t& prefix);
   bool decodeChunk(uint8_t type, const uint8_t* p, uint32_t size);
   bool decodeChunkBody(uint8_t type, const uint8_t* p, uint32_t size);
   [[gnu::cold]] bool decodeBasePaper(const uint8_t* p, uint32_t size);  // decoder/decode_paper.cpp
@@ -128,7 +132,7 @@ class Decoder {
   [[gnu::cold]] bool decodeBaseV2(const uint8_t* p, uint32_t size);
   bool decodeLodV2(const uint8_t* p, uint32_t size);
   bool parsePayload(const uint8_t* p, uint32_t size, unsigned counts, bool base, Payload& out);
-  void countSections(const Payload& pl, uint64_t conn, uint64_t geom, uint64_t fld);
+  void countSections(const Payload& pl, uint64_t conn, uint64_t geom, uint64_t fld, uint64_t cells);
   void prepareModels();
   bool decodePermutation(const uint8_t* p, uint32_t size);
   // decoder/decode_cells.cpp
@@ -136,6 +140,8 @@ class Decoder {
                              format::Header& h);
   void prepareCells();
   bool decodeCells(const uint8_t* s, uint32_t bytes, uint32_t from, bool base);
+  bool decodeCellsWith(DecodingCoder& c, uint32_t from, bool base);
+  uint64_t cellCostTotal() const;
   void truncateCells(size_t tets);  // shrinks only, so it never allocates
   [[gnu::cold]] bool checkBase();
   uint32_t gridMax(int axis) const;
@@ -168,6 +174,25 @@ class Decoder {
   uint32_t chunkVertices_ = 0;                  // the counts before the chunk being decoded
   size_t chunkTets_ = 0;
   bool inChunk_ = false;
+
+  // Version 6: a range coder that runs on from one LOD chunk's section to the next, once a
+  // section with bytes has started it (docs/FORMAT.md §12.8): the shared sections' and the cell
+  // sections'.
+  struct CarriedCoder {
+    RangeDecoder state;
+    bool started = false;
+  };
+  CarriedCoder sharedCoder_, cellCoder_;
+  // The coder of a LOD chunk's section [data, data + size): the carried one run on, or a new one.
+  DecodingCoder carriedCoder(const CarriedCoder& c, const uint8_t* data, uint32_t size) const {
+    return c.started ? DecodingCoder(c.state, data, size, symbolCosts_)
+                     : DecodingCoder(data, size, symbolCosts_);
+  }
+  static void keepCoder(CarriedCoder& c, const DecodingCoder& d) {
+    if (!d.started()) return;
+    c.state = d.rangeState();
+    c.started = true;
+  }
 
   Link link_;
   Walk walk_;

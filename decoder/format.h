@@ -1,9 +1,10 @@
-// The .spray stream format, version 5, and the versions 4, 3 and 2 it grew from (docs/FORMAT.md
-// is the full description).
+// The .spray stream format, version 6, and the versions 5, 4, 3 and 2 it grew from
+// (docs/FORMAT.md is the full description).
 //
 // Little-endian throughout. A fixed header (magic, version, counts, bounding box, quantization,
-// field descriptions), then chunks, each [u32 payload bytes][u8 type][payload]: one BASE chunk
-// (LOD 0), one LOD chunk per level of detail, and an optional PERMUTATION chunk last.
+// field descriptions), then chunks, each [u32 payload bytes][u8 type][payload] (version 6:
+// [varint payload bytes][payload], the type given by the chunk's place): one BASE chunk (LOD 0),
+// one LOD chunk per level of detail, and an optional PERMUTATION chunk last.
 //
 // Versions 2 and 3 code the same symbols with the same models; they differ only in how a
 // default-mode BASE or LOD payload is laid out. Version 2 gives every payload fixed u32 counts and
@@ -19,7 +20,12 @@
 // contexts and a prediction (decoder/model_marks.h, model_walk.h, model_split.h): marking and open
 // bits by the vertex's boundary degree, no marking bits after a step's last split, the magnitudes
 // a geometry-first lean codes by half-bit spread classes, and a new boundary vertex's normal axis
-// predicted by v's boundary fan too.
+// predicted by v's boundary fan too. Version 6 keeps version 5's symbols and cuts the framing that
+// every level pays, 6 - 8 bytes of about 12 (3.8 % of a 1,800-vertex mesh's stream, 16 % of a
+// 300-vertex one's): a chunk's length is a varint and its type byte is gone (the order of chunks
+// is fixed), the LOD chunks' shared sections continue one range coder (as do their cell
+// sections), so that only the last one is flushed, and the base's cell symbols share its one
+// section (docs/FORMAT.md §4, §12.8, §13.2).
 #pragma once
 
 #include <cstdint>
@@ -29,7 +35,7 @@
 namespace tetspray::format {
 
 constexpr uint8_t kMagic[4] = {'T', 'S', 'P', 'R'};
-constexpr uint16_t kVersion = 5;        // what the encoder writes
+constexpr uint16_t kVersion = 6;        // what the encoder writes
 constexpr uint16_t kOldestVersion = 2;  // the oldest the decoder reads
 // Version 3's default-mode payload counts: LEB128 varints, at most 5 bytes, minimal (§4).
 constexpr size_t kMaxVarintBytes = 5;
@@ -65,7 +71,21 @@ inline size_t fixedHeaderBytes(uint16_t version) {
 inline size_t headerCheckAt(uint16_t version) {
   return version >= 5 ? 12 : 34;
 }
-constexpr size_t kChunkPrefixBytes = 5;  // u32 length + u8 type
+constexpr size_t kChunkPrefixBytes = 5;  // u32 length + u8 type (versions 2 to 5)
+// Version 6: a chunk's prefix is its payload length alone, a minimal varint of 1 to 5 bytes.
+inline size_t minChunkPrefixBytes(uint16_t version) {
+  return version >= 6 ? 1 : kChunkPrefixBytes;
+}
+// Version 6: the LOD chunks' shared sections continue one range coder from the first LOD chunk to
+// the last, flushed only there, and so do their cell sections (docs/FORMAT.md §12.8).
+inline bool carriedCoders(uint16_t version) {
+  return version >= 6;
+}
+// Version 6: with per-tet data, the BASE chunk's cell symbols follow its other symbols in its one
+// section (no cell section of its own), which spares the base a second coder's 4 bytes.
+inline bool mergedBaseCells(uint16_t version) {
+  return version >= 6;
+}
 // Version 2 payloads and paper-mode payloads of either version:
 constexpr size_t kLodFixedBytes = 24;   // six u32 counts at the start of a LOD payload
 constexpr size_t kBaseFixedBytes = 20;  // five u32 counts at the start of a BASE payload

@@ -1,4 +1,4 @@
-// One refinement step of stream versions 2 to 5 (docs/FORMAT.md §4.2, §5 – §7), written once for
+// One refinement step of stream versions 2 to 6 (docs/FORMAT.md §4.2, §5 – §7), written once for
 // both directions: the decoder runs it with DecodingCoders and a source that knows nothing, the
 // encoder (encoder/write_lods.cpp) with EncodingCoders and a source that knows the simplifier's
 // answers. Everything either side decides — which vertices are visited, which marking bits are

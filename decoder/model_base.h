@@ -1,4 +1,4 @@
-// The base mesh of stream versions 2 to 5 (docs/FORMAT.md §4.1): connectivity as a sorted list of
+// The base mesh of stream versions 2 to 6 (docs/FORMAT.md §4.1): connectivity as a sorted list of
 // sorted vertex quadruples, delta-coded; positions and fields predicted along the vertex order.
 //
 // Connectivity. Both sides bring the base tets to a canonical form: each tet's vertices in

@@ -1,4 +1,4 @@
-// Per-tet data of stream versions 2 to 5 (docs/FORMAT.md §13): region labels and cell field
+// Per-tet data of stream versions 2 to 6 (docs/FORMAT.md §13): region labels and cell field
 // values, coded per tet from the tets around it that both coder sides already know.
 //
 // Labels. A region set's distinct labels form a sorted table (codeLabelTable, in the BASE chunk);

@@ -1,4 +1,4 @@
-// Marking bits of stream versions 2 to 5 (docs/FORMAT.md §5): which vertices of a level are split
+// Marking bits of stream versions 2 to 6 (docs/FORMAT.md §5): which vertices of a level are split
 // in the next step (paper section 4.2, Algorithm 3).
 //
 // Exclusion. The encoder builds each batch under the paper's requirement 1 (section 4.2): the

@@ -1,4 +1,4 @@
-// Predicted values of stream versions 2 to 5 (docs/FORMAT.md §7): vertex positions, in the base
+// Predicted values of stream versions 2 to 6 (docs/FORMAT.md §7): vertex positions, in the base
 // mesh and at every split, and per-vertex field values are coded as residuals from a prediction
 // made of vertices both coder sides already know, under a context chosen by how well those vertices
 // agree.

@@ -1,4 +1,4 @@
-// Skirt walks of stream versions 2 to 5 (docs/FORMAT.md §6): the open/closed bit, the start
+// Skirt walks of stream versions 2 to 6 (docs/FORMAT.md §6): the open/closed bit, the start
 // vertex, every step and the stop bits of an open walk, each context-modelled.
 //
 // Candidate order. Every choice is coded as a rank in an ordered candidate list (RankModel in

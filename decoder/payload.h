@@ -1,4 +1,4 @@
-// A default-mode payload of stream versions 2 to 5 taken apart, and what decoding it needs: the
+// A default-mode payload of stream versions 2 to 6 taken apart, and what decoding it needs: the
 // parts of decoder/decode_v2.cpp (the LOD chunks, the inner loop) and decoder/decode_v2_base.cpp
 // (the payload layouts and the base chunk, once per stream) share.
 #pragma once

@@ -23,6 +23,14 @@ class RangeDecoder {
     for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | next();
   }
 
+  // Version 6 (docs/FORMAT.md §12.8): the next section of a coder that runs on across chunks. The
+  // range and code registers carry over; the bytes now come from [data, data + size).
+  void resume(const uint8_t* data, size_t size) {
+    data_ = data;
+    size_ = size;
+    pos_ = 0;
+  }
+
   bool ok() const { return !overrun_; }
   // Bytes read so far (the section is exactly used up once every symbol is decoded).
   size_t consumed() const { return pos_; }

@@ -65,6 +65,24 @@ inline bool readVarint64(const uint8_t* p, size_t size, size_t& pos, uint64_t& o
   return false;
 }
 
+// A chunk's prefix at p (docs/FORMAT.md §4): its payload length and the prefix's own bytes
+// (versions 2 to 5: [u32 length][u8 type]; version 6: a varint). False if `size` bytes do not hold
+// it or it is malformed. For tools that walk a stream written by the encoder; the decoder judges
+// hostile prefixes byte by byte (Decoder::readChunkPrefix).
+inline bool chunkPrefix(const uint8_t* p, size_t size, uint16_t version, uint32_t& length,
+                        size_t& prefix) {
+  if (version < 6) {
+    if (size < 5) return false;
+    length = le32(p);
+    prefix = 5;
+    return true;
+  }
+  size_t pos = 0;
+  if (!readVarint(p, size, pos, length)) return false;
+  prefix = pos;
+  return true;
+}
+
 inline uint64_t bytesForBits(uint64_t bits) {
   return (bits + 7) / 8;
 }

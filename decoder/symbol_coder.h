@@ -1,4 +1,4 @@
-// One model, two directions: every symbol model of stream versions 2 to 5 (decoder/model_*.h) is a
+// One model, two directions: every symbol model of stream versions 2 to 6 (decoder/model_*.h) is a
 // function template over a *symbol coder* C, written once and called by the decoder with the
 // DecodingCoder below and by the encoder with its EncodingCoder (encoder/encoding_coder.h).
 //
@@ -74,6 +74,12 @@ class DecodingCoder {
       : rd_(size ? RangeDecoder(data, size) : RangeDecoder()),
         empty_(size == 0),
         metered_(metered) {}
+  // Version 6: the coder `carried` runs on into the section [data, data + size), which may be
+  // empty (the symbols may need no byte beyond those already in the code register).
+  DecodingCoder(const RangeDecoder& carried, const uint8_t* data, size_t size, bool metered)
+      : rd_(carried), empty_(false), metered_(metered) {
+    rd_.resume(data, size);
+  }
 
   uint32_t bit(BitModel& m, uint32_t /*ignored*/ = 0) {
     if (empty_) return readEmpty();
@@ -89,6 +95,9 @@ class DecodingCoder {
   }
   bool ok() const { return !overrun_ && (empty_ || rd_.ok()); }
   size_t consumed() const { return rd_.consumed(); }
+  // The range decoder as it stands, for the next chunk of a coder that runs on (version 6).
+  const RangeDecoder& rangeState() const { return rd_; }
+  bool started() const { return !empty_; }
 
   CostMeter cost;
 

@@ -33,6 +33,11 @@ class RangeEncoder {
     }
   }
 
+  // The bytes a decoder has read once it has decoded every bit coded so far: the 4 that fill its
+  // code register, then one per normalisation shift (decoder/range_decoder.h). After finish(),
+  // exactly the bytes written.
+  uint64_t decoderBytes() const { return 4 + shifts_; }
+
   // Flushes the coder; the section is complete. Call once.
   const std::vector<uint8_t>& finish() {
     for (int i = 0; i < 5; ++i) shiftLow();
@@ -45,6 +50,7 @@ class RangeEncoder {
   void normalize() {
     while (range_ < kTop) {
       range_ <<= 8;
+      ++shifts_;
       shiftLow();
     }
   }
@@ -75,6 +81,7 @@ class RangeEncoder {
   uint32_t range_ = 0xFFFFFFFFu;
   uint8_t cache_ = 0;
   uint64_t pending_ = 1;
+  uint64_t shifts_ = 0;
   bool first_ = true;
   std::vector<uint8_t> bytes_;
 };

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "decoder/decoder.h"
+#include "decoder/stream_bytes.h"
 #include "decoder/symbol_coder.h"
 
 namespace tetspray {
@@ -53,12 +54,8 @@ StreamFigures analyzeStream(const std::string& bytes) {
   StreamFigures f;
   // Feed the header, then one chunk at a time, so the counts of every level are recorded.
   const uint8_t* p = reinterpret_cast<const uint8_t*>(bytes.data());
-  auto le32 = [&](size_t o) {
-    return uint32_t(p[o]) | uint32_t(p[o + 1]) << 8 | uint32_t(p[o + 2]) << 16 |
-           uint32_t(p[o + 3]) << 24;
-  };
   size_t off = 0;
-  size_t next = bytes.size() >= 12 ? std::min<size_t>(le32(8), bytes.size()) : bytes.size();
+  size_t next = bytes.size() >= 12 ? std::min<size_t>(le32(p + 8), bytes.size()) : bytes.size();
   while (off < bytes.size() && d.status() == DecodeStatus::NeedMoreData) {
     if (next <= off) next = bytes.size();
     const uint32_t before = d.levelCount();
@@ -68,7 +65,11 @@ StreamFigures analyzeStream(const std::string& bytes) {
       f.lodVertices.push_back(d.vertexCount());
       f.lodTets.push_back(d.tetCount());
     }
-    if (off + 5 <= bytes.size()) next = std::min<size_t>(bytes.size(), off + 5 + size_t(le32(off)));
+    uint32_t length = 0;
+    size_t prefix = 0;
+    const uint16_t version = bytes.size() >= 6 ? le16(p + 4) : 0;
+    if (chunkPrefix(p + off, bytes.size() - off, version, length, prefix))
+      next = size_t(std::min<uint64_t>(bytes.size(), uint64_t(off) + prefix + length));
   }
   if (d.status() == DecodeStatus::Error) throw std::runtime_error(d.errorMessage());
   if (d.status() != DecodeStatus::Complete)

@@ -151,11 +151,12 @@ inline size_t fixedHeaderEnd(const std::string& s) {
 // The framing of a well-formed stream: the header's length, then each chunk's offset, type and
 // payload length ([u32 length][u8 type][payload]).
 struct ChunkInfo {
-  size_t offset = 0;  // of the chunk's length prefix
-  uint8_t type = 0;
+  size_t offset = 0;                          // of the chunk's length prefix
+  size_t prefix = format::kChunkPrefixBytes;  // its bytes: version 6's varint is 1 to 5
+  uint8_t type = 0;                           // version 6: from the chunk's place
   uint32_t payload = 0;
-  size_t end() const { return offset + format::kChunkPrefixBytes + payload; }
-  size_t payloadOffset() const { return offset + format::kChunkPrefixBytes; }
+  size_t end() const { return offset + prefix + payload; }
+  size_t payloadOffset() const { return offset + prefix; }
 };
 struct Framing {
   size_t headerBytes = 0;
@@ -169,19 +170,26 @@ inline Framing parseFraming(const std::string& s) {
     throw std::runtime_error("stream shorter than a header");
   Framing f;
   f.headerBytes = getU32(s, 8);
+  const uint16_t version = uint16_t(uint8_t(s[4]) | uint8_t(s[5]) << 8);
+  const bool permutation = uint8_t(s[6]) & format::kFlagPermutation;
   size_t off = f.headerBytes;
   while (off < s.size()) {
-    if (off + format::kChunkPrefixBytes > s.size())
-      throw std::runtime_error("chunk prefix cut short at " + std::to_string(off));
     ChunkInfo c;
     c.offset = off;
-    c.payload = getU32(s, off);
-    c.type = uint8_t(s[off + 4]);
+    if (!chunkPrefix(reinterpret_cast<const uint8_t*>(s.data()) + off, s.size() - off, version,
+                     c.payload, c.prefix))
+      throw std::runtime_error("chunk prefix cut short at " + std::to_string(off));
+    // Version 6: the type by place (the permutation, if any, comes last).
+    c.type = version < 6         ? uint8_t(s[off + 4])
+             : f.chunks.empty() ? format::kChunkBase
+                                : format::kChunkLod;
     if (c.end() > s.size())
       throw std::runtime_error("chunk at " + std::to_string(off) + " cut short");
     f.chunks.push_back(c);
     off = c.end();
   }
+  if (version >= 6 && permutation && f.chunks.size() > 1)
+    f.chunks.back().type = format::kChunkPermutation;
   return f;
 }
 

@@ -379,7 +379,8 @@ StreamFigures roundTrip(const TetMesh& input, EncodeOptions opt, bool withoutKee
   const StreamFigures f2 = analyzeStream(stream2);
   EXPECT_FALSE(f2.permutation);
   EXPECT_EQ(f2.permutationBytes, 0u);
-  EXPECT_EQ(fig.totalBytes - fig.permutationBytes - format::kChunkPrefixBytes, f2.totalBytes);
+  EXPECT_EQ(fig.totalBytes - fig.permutationBytes - parseFraming(stream).chunks.back().prefix,
+            f2.totalBytes);
   return fig;
 }
 

@@ -94,6 +94,38 @@ const TestStream& walkFirstStream() {  // default mode, walks before positions, 
   return s;
 }
 
+// The version 5 golden stream (tests/golden/v5_small.spray), for what only versions 2 to 5 have:
+// the u32 chunk length and the chunk type byte.
+const TestStream& version5Stream() {
+  static const TestStream s = [] {
+    TestStream t;
+    t.bytes = readText(std::string(TETSPRAY_SOURCE_DIR) + "/tests/golden/v5_small.spray");
+    t.geometryFirst = (uint8_t(t.bytes[6]) & format::kFlagGeometryFirst) != 0;
+    t.framing = parseFraming(t.bytes);
+    DecodeStatus st;
+    t.levels = levelSnapshots(t.bytes, &st, &t.permutation);
+    EXPECT_EQ(st, DecodeStatus::Complete);
+    return t;
+  }();
+  return s;
+}
+
+// The stream with chunk c's payload length replaced (the prefix rewritten; in version 6 a varint,
+// so the bytes after it may move).
+std::string withChunkLength(const std::string& s, const ChunkInfo& c, uint32_t length) {
+  if ((getU32(s, 4) & 0xFFFFu) < 6) {
+    std::string out = s;
+    putU32At(out, c.offset, length);
+    return out;
+  }
+  std::string prefix;
+  for (uint32_t v = length;; v >>= 7) {
+    prefix += char((v & 0x7F) | (v >= 0x80 ? 0x80 : 0));
+    if (v < 0x80) break;
+  }
+  return s.substr(0, c.offset) + prefix + s.substr(c.payloadOffset());
+}
+
 const char* streamName(const TestStream& t) {
   return &t == &paperStream()       ? "paper stream"
          : &t == &walkFirstStream() ? "walk-first stream"
@@ -453,13 +485,13 @@ TEST(DecoderStream, LevelsDoNotDependOnTheCostMeter) {
 
 // Version 5's boundary degrees (decoder/model_marks.h), kept through the splits from each split's
 // link and walk, equal the number of boundary triangles through each vertex counted afresh at
-// every level, in both walk orders and on a mesh of 1,500 points.
+// every level, in both walk orders and on a mesh of 1,500 points (streams of version 5 or later).
 TEST(DecoderStream, BoundaryDegreesFollowTheSplits) {
   TempDir dir;
   const TestStream larger = makeStream(
       readMeshOrFail(tetgenRandomPoints(dir.file("pts"), 1500, 9) + ".node"), false, true);
-  for (const TestStream* t : {&defaultStream(), &walkFirstStream(), &larger}) {
-    ASSERT_EQ(getU32(t->bytes, 4) & 0xFFFFu, 5u);
+  for (const TestStream* t : {&defaultStream(), &walkFirstStream(), &larger, &version5Stream()}) {
+    ASSERT_GE(getU32(t->bytes, 4) & 0xFFFFu, 5u);
     Decoder d;
     const Framing& f = t->framing;
     size_t at = 0, checked = 0;
@@ -782,8 +814,7 @@ TEST(DecoderHostile, ChunkEndPastFourGigabytes) {
     for (uint32_t length : {0xFFFFFFFBu, 0xFFFFFFFCu, 0xFFFFFFFEu, 0xFFFFFFFFu}) {
       const ChunkInfo& c = t.framing.chunks[i];
       const std::string what = "chunk " + std::to_string(i) + " length " + std::to_string(length);
-      std::string bad = t.bytes;
-      putU32At(bad, c.offset, length);
+      std::string bad = withChunkLength(t.bytes, c, length);
       setHeaderField(bad, HeaderField::StreamBytes, uint64_t(1) << 40);
       resealHeader(bad);
       Decoder d;
@@ -803,8 +834,9 @@ TEST(DecoderHostile, ChunkEndPastFourGigabytes) {
     }
 }
 
+// Versions 2 to 5 (version 6 has no type byte: a chunk's type is its place).
 TEST(DecoderHostile, UnknownChunkType) {
-  const TestStream& t = defaultStream();
+  const TestStream& t = version5Stream();
   for (uint8_t type :
        {uint8_t(0), uint8_t(4), uint8_t(0xFF), format::kChunkBase, format::kChunkPermutation}) {
     std::string bad = t.bytes;

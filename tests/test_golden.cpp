@@ -1,10 +1,10 @@
-// The golden streams of format versions 2 to 5: tests/golden/vN_small.spray (default mode),
+// The golden streams of format versions 2 to 6: tests/golden/vN_small.spray (default mode),
 // vN_small_paper.spray (paper mode) and vN_cells.spray (default mode with per-tet data), checked
 // in and never regenerated (tests/golden/README.md says how they were made). Every later decoder
 // that reads version N must decode them to exactly the figures and hashes of the .json beside
 // each, so a change that breaks existing streams fails here, not in the field. The version 1
 // golden stream stays too: this decoder must refuse it with a message that says why, and a copy
-// claiming version 6 must be refused as well.
+// claiming version 7 must be refused as well.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -216,28 +216,29 @@ TEST_P(GoldenStream, DecodesByteByByte) {
   EXPECT_EQ(whole.permutation(), bytes.permutation());
 }
 
-// A stream of the next version, 6 (here: the golden file with its version field changed), is
+// A stream of the next version, 7 (here: the golden file with its version field changed), is
 // refused with a message naming the version, before anything else is read.
-TEST_P(GoldenStream, Version6IsRefused) {
+TEST_P(GoldenStream, Version7IsRefused) {
   const Golden g = load();
   ASSERT_FALSE(g.stream.empty());
-  std::string v3 = g.stream;
-  putU16At(v3, 4, 6);
+  std::string next = g.stream;
+  putU16At(next, 4, 7);
   Decoder d;
-  EXPECT_EQ(appendAll(d, v3), DecodeStatus::Error);
+  EXPECT_EQ(appendAll(d, next), DecodeStatus::Error);
   EXPECT_EQ(d.error(), DecodeError::UnsupportedVersion);
-  EXPECT_NE(d.errorMessage().find("version 6"), std::string::npos) << d.errorMessage();
+  EXPECT_NE(d.errorMessage().find("version 7"), std::string::npos) << d.errorMessage();
   EXPECT_NE(d.errorMessage().find("not supported"), std::string::npos) << d.errorMessage();
   EXPECT_EQ(d.levelCount(), 0u);
   EXPECT_FALSE(d.hasHeader());
-  EXPECT_THROW(analyzeStream(v3), std::runtime_error);
+  EXPECT_THROW(analyzeStream(next), std::runtime_error);
 }
 
 INSTANTIATE_TEST_SUITE_P(Streams, GoldenStream,
                          ::testing::Values("v2_small", "v2_small_paper", "v2_cells", "v3_small",
                                            "v3_small_paper", "v3_cells", "v4_small",
                                            "v4_small_paper", "v4_cells", "v5_small",
-                                           "v5_small_paper", "v5_cells"));
+                                           "v5_small_paper", "v5_cells", "v6_small",
+                                           "v6_small_paper", "v6_cells"));
 
 // The version 1 golden stream is refused as soon as its version arrives, with a message that says
 // which version this decoder reads and what to do.
@@ -250,7 +251,7 @@ TEST(GoldenV1, IsRefusedWithAClearMessage) {
   EXPECT_EQ(d.error(), DecodeError::UnsupportedVersion);
   EXPECT_NE(
       d.errorMessage().find("stream format version 1 is not supported by this decoder (it "
-                            "reads versions 2 to 5; encode the mesh again with this tetspray)"),
+                            "reads versions 2 to 6; encode the mesh again with this tetspray)"),
       std::string::npos)
       << d.errorMessage();
   EXPECT_EQ(d.levelCount(), 0u);

@@ -1,7 +1,8 @@
 // The adaptive binary range coder (decoder/range_decoder.h, encoder/range_encoder.h,
 // decoder/bit_model.h): round trips of random bits at every probability, close to the entropy,
 // with direct bits mixed in; a section is used up exactly; a truncated or overrun section is an
-// error, never a read outside it.
+// error, never a read outside it; version 6's coder that runs on from section to section
+// (encoder/encoding_coder.h's CarriedSections) cuts each section where the decoder stops reading.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,8 @@
 #include <vector>
 
 #include "decoder/range_decoder.h"
+#include "decoder/symbol_coder.h"
+#include "encoder/encoding_coder.h"
 #include "encoder/range_encoder.h"
 
 namespace tetspray {
@@ -117,6 +120,55 @@ TEST(RangeCoder, ReadingPastTheEndIsAnError) {
   for (int i = 0; i < 64 && dec.ok(); ++i) dec.direct(8);
   EXPECT_FALSE(dec.ok());
   EXPECT_EQ(dec.consumed(), section.size());
+}
+
+// Segments of random bits (some empty, the first ones too) coded by one coder through
+// CarriedSections, then decoded section by section, as the decoder does a version 6 stream: a
+// coder starts at the first section that has bytes and runs on; each segment decodes from its own
+// section alone, which it uses up exactly, and one byte less is an error.
+TEST(RangeCoder, CarriedSectionsAreReadExactly) {
+  std::mt19937 rng(11);
+  for (int round = 0; round < 20; ++round) {
+    std::vector<std::vector<uint8_t>> segments(1 + rng() % 40);
+    for (size_t k = 0; k < segments.size(); ++k) {
+      const bool empty = k < size_t(round % 3) || rng() % 5 == 0;
+      segments[k] = randomBits(empty ? 0 : rng() % 300, uint32_t(rng() % 4097), uint32_t(rng()));
+    }
+    CarriedSections carried;
+    BitModel em;
+    for (const auto& seg : segments) {
+      for (uint8_t b : seg) carried.coder().bit(em, b);
+      carried.cut();
+    }
+    const std::vector<std::vector<uint8_t>> sections = carried.finish();
+    ASSERT_EQ(sections.size(), segments.size());
+    RangeDecoder state;
+    bool started = false;
+    BitModel dm;
+    for (size_t k = 0; k < segments.size(); ++k) {
+      const std::vector<uint8_t>& sec = sections[k];
+      SCOPED_TRACE("round " + std::to_string(round) + ", section " + std::to_string(k));
+      auto coderFor = [&](const uint8_t* data, size_t size) {
+        return started ? DecodingCoder(state, data, size, false) : DecodingCoder(data, size, false);
+      };
+      if (!sec.empty()) {  // one byte short: an error (a copy, so ASan sees any read beyond)
+        const std::vector<uint8_t> shorter(sec.begin(), sec.end() - 1);
+        DecodingCoder c = coderFor(shorter.data(), shorter.size());
+        BitModel m = dm;
+        for (size_t i = 0; i < segments[k].size(); ++i) c.bit(m);
+        EXPECT_FALSE(c.ok()) << "a section one byte short decoded";
+      }
+      DecodingCoder c = coderFor(sec.data(), sec.size());
+      for (size_t i = 0; i < segments[k].size(); ++i) ASSERT_EQ(c.bit(dm), segments[k][i]);
+      EXPECT_TRUE(c.ok());
+      EXPECT_EQ(c.consumed(), sec.size());
+      EXPECT_EQ(sec.empty() && !started, segments[k].empty() && !c.started());
+      if (c.started()) {
+        state = c.rangeState();
+        started = true;
+      }
+    }
+  }
 }
 
 TEST(RangeCoder, AnEmptyMessageIsFourBytes) {

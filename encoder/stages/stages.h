@@ -22,6 +22,7 @@
 #include "decoder/model_walk.h"  // GridPoint
 #include "decoder/refine.h"
 #include "encoder/encode.h"
+#include "encoder/encoding_coder.h"
 #include "encoder/simplify.h"
 
 namespace tetspray::stages {
@@ -33,6 +34,7 @@ struct ChunkParts {
   std::vector<uint32_t> counts;
   std::vector<std::vector<uint8_t>> sections;
   bool compact = false;
+  uint32_t verticesBefore = 0;  // a LOD chunk's: the level's vertices before it (its marks)
 };
 
 struct EncodeState {
@@ -67,6 +69,13 @@ void quantizeField(const Field& f, unsigned bits, format::FieldInfo& info,
 void quantizeCells(const TetMesh& mesh, const EncodeOptions& opt, EncodeState& s);
 void numberVertices(bool breadthFirst, EncodeState& s);
 void writeBase(bool paper, EncodeState& s);
+// Default mode: the base's symbols into `coder` (again, for version 6's base with per-tet data,
+// whose cell symbols follow them in the same section): `tets` canonical (canonicalBaseTets) on
+// entry, the decoder's (positive) after, as q and fields; and the section set into s.baseParts
+// (padded to the decoder's bound).
+void codeBaseSymbols(const EncodeState& s, EncodingCoder& coder, std::vector<Tet>& tets,
+                     std::vector<GridPoint>& q, std::vector<std::vector<uint16_t>>& fields);
+void setBaseSection(EncodeState& s, std::vector<uint8_t> bytes);
 
 struct LodsWritten {
   std::string chunks;

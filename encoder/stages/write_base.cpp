@@ -57,9 +57,19 @@ std::string paperBase(EncodeState& s) {
 }
 
 std::string modelledBase(EncodeState& s) {
-  const uint32_t bv = uint32_t(s.toInput.size());
   canonicalBaseTets(s.base.tets);
   EncodingCoder coder;  // connectivity, geometry and fields in one section (§4.1)
+  codeBaseSymbols(s, coder, s.base.tets, s.baseQ, s.baseFields);
+  s.baseParts = {{uint32_t(s.toInput.size()), uint32_t(s.base.tets.size())}, {{}}, true};
+  setBaseSection(s, coder.finish());
+  return partsPayload(s.baseParts);
+}
+
+}  // namespace
+
+void codeBaseSymbols(const EncodeState& s, EncodingCoder& coder, std::vector<Tet>& tets,
+                     std::vector<GridPoint>& q, std::vector<std::vector<uint16_t>>& fields) {
+  const uint32_t bv = uint32_t(s.toInput.size());
   BaseModels models;
   models.extremes = s.header.version >= 4;
   size_t components = 0;
@@ -72,22 +82,21 @@ std::string modelledBase(EncodeState& s) {
   for (int k = 0; k < 3; ++k)
     grid[k] = s.header.bboxMax[k] > s.header.bboxMin[k] ? (1u << s.header.coordBits) - 1 : 0;
   const BaseFailure f =
-      codeBase(coder, coder, coder, models, costs, bv, uint32_t(s.base.tets.size()), s.base.tets,
-               s.baseQ, s.baseFields, s.fieldComponents, s.fieldMax, grid, src);
+      codeBase(coder, coder, coder, models, costs, bv, uint32_t(tets.size()), tets, q, fields,
+               s.fieldComponents, s.fieldMax, grid, src);
   if (f != BaseFailure::None) throw std::logic_error("tetspray encoder: the base mesh is invalid");
-  // A base of very regular tets may code in less than a byte per kMaxNewTetsPerChunkByte tets,
-  // the decoder's bound: pad the section with zero bytes, which the decoder never reads.
-  std::vector<uint8_t> bytes = coder.finish();
-  const uint32_t tets = uint32_t(s.base.tets.size());
+}
+
+// A base of very regular tets may code in less than a byte per kMaxNewTetsPerChunkByte tets, the
+// decoder's bound: the section is padded with zero bytes, which the decoder never reads.
+void setBaseSection(EncodeState& s, std::vector<uint8_t> bytes) {
+  const uint32_t bv = s.baseParts.counts[0], tets = s.baseParts.counts[1];
   const size_t payload =
       (tets + format::kMaxNewTetsPerChunkByte - 1) / format::kMaxNewTetsPerChunkByte;
   const size_t other = varintBytes(bv) + varintBytes(tets);
   if (payload > other + bytes.size()) bytes.resize(payload - other, 0);
-  s.baseParts = {{bv, tets}, {bytes}, true};
-  return partsPayload(s.baseParts);
+  s.baseParts.sections.assign(1, std::move(bytes));
 }
-
-}  // namespace
 
 void writeBase(bool paper, EncodeState& s) {
   s.base.tets = baseTetsInDecoderNumbers(s);

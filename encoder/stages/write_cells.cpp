@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "decoder/cell_stage.h"
+#include "decoder/model_base.h"
 #include "encoder/encoding_coder.h"
 #include "encoder/stages/stages.h"
 
@@ -77,25 +78,54 @@ void writeCells(EncodeState& s, LodsWritten& lods, const std::vector<uint32_t>& 
   target.components = s.cellComponents;
   target.fieldMax = s.cellMax;
   CellSource src{s, lods, origin};
-  auto section = [&](uint32_t from, uint32_t to, bool base) {
-    EncodingCoder c;
+  // The tets [from, to) into coder c (the base's: after the label tables).
+  auto code = [&](EncodingCoder& c, uint32_t from, uint32_t to, bool base) {
     std::vector<std::vector<int32_t>> tables = s.regionTables;
     if ((base && !codeLabelTables(c, models, costs, tables, uint32_t(s.qm.tets.size()))) ||
         !codeCells(c, models, costs, target, from, to, src))
       throw std::logic_error("tetspray encoder: the shared cell model refused the per-tet data");
-    return c.finish();
   };
+  // Version 6: the base's cell symbols follow its other symbols in its one section, and the LOD
+  // chunks' cell sections continue one coder (encoder/encoding_coder.h). Before: a cell section
+  // of its own in every chunk.
+  const bool carry = format::carriedCoders(s.header.version);
   const uint32_t baseTets = uint32_t(s.base.tets.size());
-  s.baseParts.sections.push_back(section(0, baseTets, true));
+  EncodingCoder base;
+  if (carry) {  // the base's symbols again, on copies of the state they leave
+    std::vector<Tet> tets = s.base.tets;
+    canonicalBaseTets(tets);
+    std::vector<GridPoint> q;
+    std::vector<std::vector<uint16_t>> fields;
+    codeBaseSymbols(s, base, tets, q, fields);
+  }
+  code(base, 0, baseTets, true);
+  if (carry)
+    setBaseSection(s, base.finish());
+  else
+    s.baseParts.sections.push_back(base.finish());
+  CarriedSections carried;
+  uint32_t from = baseTets;
+  for (size_t k = 0; k < lods.parts.size(); ++k) {
+    if (carry) {
+      code(carried.coder(), from, lods.tetsAfter[k], false);
+      carried.cut();
+    } else {
+      EncodingCoder own;
+      code(own, from, lods.tetsAfter[k], false);
+      lods.parts[k].sections.push_back(own.finish());
+    }
+    from = lods.tetsAfter[k];
+  }
+  if (carry) {
+    std::vector<std::vector<uint8_t>> sections = carried.finish();
+    for (size_t k = 0; k < lods.parts.size(); ++k)
+      lods.parts[k].sections.push_back(std::move(sections[k]));
+  }
   s.baseChunk.clear();
   putChunk(s.baseChunk, format::kChunkBase, partsPayload(s.baseParts));
   lods.chunks.clear();
-  uint32_t from = baseTets;
-  for (size_t k = 0; k < lods.parts.size(); ++k) {
-    lods.parts[k].sections.push_back(section(from, lods.tetsAfter[k], false));
-    putChunk(lods.chunks, format::kChunkLod, partsPayload(lods.parts[k]));
-    from = lods.tetsAfter[k];
-  }
+  for (const ChunkParts& parts : lods.parts)
+    putChunk(lods.chunks, format::kChunkLod, partsPayload(parts));
 }
 
 }  // namespace tetspray::stages

@@ -7,9 +7,14 @@
 
 namespace tetspray::stages {
 
+// Version 6 (docs/FORMAT.md §4): the payload length as a varint; the type is the chunk's place.
 void putChunk(std::string& out, uint8_t type, const std::string& payload) {
-  putU32(out, uint32_t(payload.size()));
-  putU8(out, type);
+  if (format::kVersion >= 6) {
+    putVarint(out, uint32_t(payload.size()));
+  } else {
+    putU32(out, uint32_t(payload.size()));
+    putU8(out, type);
+  }
   out += payload;
 }
 

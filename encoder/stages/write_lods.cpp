@@ -80,9 +80,18 @@ void padToLimits(std::vector<uint8_t>& conn, uint32_t visited, uint64_t newTets,
   if (conn.size() < minimum) conn.resize(minimum, 0);
 }
 
+// The chunk's section padded to the decoder's minimums (padToLimits).
+void padLod(ChunkParts& parts) {
+  padToLimits(parts.sections[0], parts.verticesBefore, parts.counts[1],
+              varintBytes(parts.counts[0]) + varintBytes(parts.counts[1]));
+}
+
+// `carried`: version 6's coder that runs through every LOD chunk (the section is cut from it at
+// the end, writeLods); null: the chunk's own, flushed here.
 ChunkParts modelledLod(const EncodeState& s, const std::vector<Collapse>& batch, Replay& r,
                        LodModels& models, uint32_t step, bool geometryFirst, LodCosts& costs,
-                       Link& link, Walk& walk, lod_detail::Scratch& scratch) {
+                       Link& link, Walk& walk, lod_detail::Scratch& scratch,
+                       CarriedSections* carried) {
   BatchSource src{s, batch, r, kNone, {}};
   r.markKeeps(batch);
   LodTarget t;
@@ -103,17 +112,23 @@ ChunkParts modelledLod(const EncodeState& s, const std::vector<Collapse>& batch,
   uint64_t tetsAfter = r.mesh.tets.size();
   for (const Collapse& c : batch) tetsAfter += c.cut.size();
   // One coder for connectivity, geometry and fields, in the order the step codes them (§4.2).
-  EncodingCoder coder;
+  EncodingCoder own;
+  EncodingCoder& coder = carried ? carried->coder() : own;
   const LodOutcome o = codeLod(coder, coder, coder, models, t, costs, link, walk, scratch, src,
                                uint32_t(batch.size()), tetsAfter);
   if (o.failure != LodFailure::None)
     throw std::logic_error("tetspray encoder: the shared LOD model refused a split of vertex " +
                            std::to_string((*r.toInput)[o.vertex]) + " (failure " +
                            std::to_string(int(o.failure)) + "; please report)");
-  std::vector<uint8_t> bytes = coder.finish();
   const uint32_t newTets = uint32_t(r.mesh.tets.size() - tetsBefore);
-  padToLimits(bytes, v0, newTets, varintBytes(uint32_t(batch.size())) + varintBytes(newTets));
-  return {{uint32_t(batch.size()), newTets}, {bytes}, true};
+  ChunkParts parts{{uint32_t(batch.size()), newTets}, {{}}, true};
+  if (carried)
+    carried->cut();
+  else
+    parts.sections[0] = coder.finish();
+  parts.verticesBefore = v0;
+  if (!carried) padLod(parts);
+  return parts;
 }
 
 // The known face neighbours of the step's new tets on the level it completes, which is where the
@@ -190,13 +205,14 @@ LodsWritten writeLods(bool paper, bool geometryFirst, const EncodeState& s,
   Walk walk;
   lod_detail::Scratch scratch;
   LodsWritten out;
+  const bool carry = !paper && format::carriedCoders(s.header.version);
+  CarriedSections carried;
   const auto& batches = s.simplified.batches;
   for (size_t b = batches.size(), step = 1; b-- > 0; ++step) {
     const size_t tetsBefore = r.mesh.tets.size();
     ChunkParts parts = paper ? paperLod(s, batches[b], r, link)
                              : modelledLod(s, batches[b], r, models, uint32_t(step), geometryFirst,
-                                           costs, link, walk, scratch);
-    putChunk(out.chunks, format::kChunkLod, partsPayload(parts));
+                                           costs, link, walk, scratch, carry ? &carried : nullptr);
     out.parts.push_back(std::move(parts));
     out.splits += batches[b].size();
     if (s.cells) recordNeighbours(r.mesh, tetsBefore, out);
@@ -204,6 +220,14 @@ LodsWritten writeLods(bool paper, bool geometryFirst, const EncodeState& s,
   }
   if (r.mesh.vertexCount() != s.qm.q.size() || r.mesh.tets.size() != s.qm.tets.size())
     throw std::logic_error("tetspray encoder: the replay does not end at the input mesh");
+  if (carry) {
+    std::vector<std::vector<uint8_t>> sections = carried.finish();
+    for (size_t k = 0; k < out.parts.size(); ++k) {
+      out.parts[k].sections[0] = std::move(sections[k]);
+      padLod(out.parts[k]);
+    }
+  }
+  for (const ChunkParts& parts : out.parts) putChunk(out.chunks, format::kChunkLod, partsPayload(parts));
   if (s.cells) out.finalTets = r.mesh.tets;
   return out;
 }

@@ -139,7 +139,7 @@ describe('broken streams', { skip }, () => {
     const cases = [
       { change: (b) => (b[0] = 0x41), code: 1, message: /bad magic/ },
       { change: (b) => (b[4] = 1), code: 2, message: /version 1 is not supported/ },
-      { change: (b) => (b[4] = 6), code: 2, message: /version 6 is not supported/ },
+      { change: (b) => (b[4] = 7), code: 2, message: /version 7 is not supported/ },
       { change: (b) => (b[5] = 1), code: 2, message: new RegExp(`version ${f.bytes[4] + 256} `) },
       { change: (b) => (b[8] = 3), code: 3, message: /header length/ },
     ];

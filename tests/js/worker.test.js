@@ -192,7 +192,7 @@ describe('worker protocol', { skip }, () => {
       w.post({ type: 'decodeBytes', bytes: bad.buffer });
       assert.deepEqual(await w.until((m) => m.type === 'error'), {
         type: 'error',
-        message: 'stream byte 0: stream format version 9 is not supported by this decoder (it reads versions 2 to 5)',
+        message: 'stream byte 0: stream format version 9 is not supported by this decoder (it reads versions 2 to 6)',
         lodCount: 0,
       });
       w.messages.length = 0;

@@ -66,10 +66,22 @@ function readU32(bytes, at) {
   return (bytes[at] | (bytes[at + 1] << 8) | (bytes[at + 2] << 16) | (bytes[at + 3] << 24)) >>> 0;
 }
 
+// The value of the LEB128 varint in bytes[0 .. n) (docs/FORMAT.md §4): up to 5 bytes, so up to
+// 2^35 - 1 here; the decoder refuses what is malformed, this only chooses piece sizes.
+function readVarint(bytes, n) {
+  let value = 0;
+  let scale = 1;
+  for (let k = 0; k < n; ++k) {
+    value += (bytes[k] & 0x7f) * scale;
+    scale *= 128;
+  }
+  return value;
+}
+
 /**
  * Follows the stream's framing (the header length, then [u32 payload length][u8 type] chunk
- * prefixes) to find where each header or chunk ends, so that callers can append exactly up to a
- * level's last byte and see every level. It only chooses piece sizes: the decoder judges the bytes,
+ * prefixes, or from version 6 a varint payload length) to find where each header or chunk ends,
+ * so that callers can append exactly up to a level's last byte and see every level. It only chooses piece sizes: the decoder judges the bytes,
  * so nonsense framing (a hostile stream) merely gives pieces that do not line up.
  */
 export class Framing {
@@ -88,21 +100,27 @@ export class Framing {
     let i = 0;
     while (i < chunk.length) {
       if (this.end < 0) {
-        // Collect the bytes that give this piece's length.
+        // Collect the bytes that give this piece's length: version 6's chunk prefix is a varint
+        // (its last byte below 0x80, at most 5 bytes), earlier versions' 5 bytes.
+        const varint = this.offset > 0 && this.version() >= 6;
         const need = this.offset === 0 ? HEADER_LENGTH_OFFSET + 4 : CHUNK_PREFIX_BYTES;
-        while (i < chunk.length && this.prefixLength < need) {
+        let ended = false;
+        while (i < chunk.length && this.prefixLength < need && !ended) {
           const b = chunk[i++];
           if (this.offset + this.prefixLength < KEPT_HEADER_BYTES) {
             this.headerBytes[this.offset + this.prefixLength] = b;
           }
           this.prefix[this.prefixLength++] = b;
+          ended = varint && b < 0x80;
         }
-        if (this.prefixLength < need) break;
+        if (this.prefixLength < need && !ended) break;
         const start0 = this.offset;
         const length =
           this.offset === 0
             ? readU32(this.prefix, HEADER_LENGTH_OFFSET)
-            : CHUNK_PREFIX_BYTES + readU32(this.prefix, 0);
+            : varint
+              ? this.prefixLength + readVarint(this.prefix, this.prefixLength)
+              : CHUNK_PREFIX_BYTES + readU32(this.prefix, 0);
         this.end = start0 + Math.max(length, this.prefixLength);
         this.offset += this.prefixLength;
         this.prefixLength = 0;
@@ -125,9 +143,14 @@ export class Framing {
     return pieces;
   }
 
+  /** The stream's format version, from its header. */
+  version() {
+    return this.headerBytes[4] | (this.headerBytes[5] << 8);
+  }
+
   /** The declared stream length (exact, also above 2^32), or 0 before it has arrived. */
   streamBytes() {
-    const version = this.headerBytes[4] | (this.headerBytes[5] << 8);
+    const version = this.version();
     if (version >= 5) {
       // An unsigned LEB128 varint (docs/FORMAT.md §3), at most 10 bytes.
       let value = 0;
