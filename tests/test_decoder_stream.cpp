@@ -834,6 +834,69 @@ TEST(DecoderHostile, ChunkEndPastFourGigabytes) {
     }
 }
 
+// Version 6's chunk length, a varint: one that is not minimal, runs to 6 bytes or exceeds 2^32 - 1
+// is refused where it stands, with the levels before it kept, whatever the pieces.
+TEST(DecoderHostile, ChunkLengthVarintMalformed) {
+  const TestStream& t = defaultStream();
+  ASSERT_GE(getU32(t.bytes, 4) & 0xFFFFu, 6u);
+  const std::vector<ChunkInfo>& ch = t.framing.chunks;
+  for (size_t i : {size_t(0), size_t(1), ch.size() / 2, ch.size() - 1}) {
+    const ChunkInfo& c = ch[i];
+    std::string minimal = t.bytes.substr(c.offset, c.prefix);
+    std::string longer = minimal;
+    longer.back() = char(uint8_t(longer.back()) | 0x80);
+    longer.push_back('\0');  // the same value, one byte longer
+    const std::pair<const char*, std::string> cases[] = {
+        {"not minimal", longer},
+        {"six bytes", std::string("\xFF\xFF\xFF\xFF\xFF\x01", 6)},
+        {"2^32", std::string("\x80\x80\x80\x80\x10", 5)}};
+    for (const auto& [name, prefix] : cases) {
+      const std::string what = "chunk " + std::to_string(i) + " length " + name;
+      const std::string bad =
+          t.bytes.substr(0, c.offset) + prefix + t.bytes.substr(c.payloadOffset());
+      const Outcome o = decodeDamaged(bad, t, c.offset, what);
+      EXPECT_EQ(o.status, DecodeStatus::Error) << what;
+      EXPECT_EQ(o.error, DecodeError::BadChunk) << what << ": " << o.message;
+      EXPECT_NE(o.message.find("not a minimal varint"), std::string::npos)
+          << what << ": " << o.message;
+      EXPECT_EQ(o.levels, levelsWithin(t.framing, c.offset)) << what;
+    }
+  }
+}
+
+// A declared stream length that ends inside a chunk's varint length: refused as running past it,
+// whether the bytes come at once or one at a time.
+TEST(DecoderHostile, DeclaredLengthEndsInsideAChunkLength) {
+  const TestStream& t = defaultStream();
+  const std::vector<ChunkInfo>& ch = t.framing.chunks;
+  const auto it =
+      std::find_if(ch.begin() + 1, ch.end(), [](const ChunkInfo& c) { return c.prefix >= 2; });
+  ASSERT_NE(it, ch.end()) << "no chunk of 128 bytes or more";
+  std::string bad = t.bytes;
+  int64_t delta = 0;
+  for (int round = 0; round < 3; ++round) {  // the header's own length may change with the value
+    bad = t.bytes;
+    setHeaderField(bad, HeaderField::StreamBytes, uint64_t(int64_t(it->offset) + delta + 1));
+    delta = int64_t(bad.size()) - int64_t(t.bytes.size());
+  }
+  resealHeader(bad);
+  ASSERT_EQ(readCompactHeader(bad).values[0], uint64_t(int64_t(it->offset) + delta + 1));
+  for (bool byByte : {false, true}) {
+    Decoder d;
+    DecodeStatus st = DecodeStatus::NeedMoreData;
+    if (byByte)
+      for (size_t k = 0; k < bad.size() && st == DecodeStatus::NeedMoreData; ++k)
+        st = d.append(bytesOf(bad) + k, 1);
+    else
+      st = appendAll(d, bad);
+    EXPECT_EQ(st, DecodeStatus::Error) << (byByte ? "byte by byte" : "at once");
+    EXPECT_EQ(d.error(), DecodeError::BadChunk) << d.errorMessage();
+    EXPECT_NE(d.errorMessage().find("runs past the declared stream length"), std::string::npos)
+        << d.errorMessage();
+    EXPECT_EQ(d.levelCount(), size_t(it - ch.begin()));
+  }
+}
+
 // Versions 2 to 5 (version 6 has no type byte: a chunk's type is its place).
 TEST(DecoderHostile, UnknownChunkType) {
   const TestStream& t = version5Stream();
