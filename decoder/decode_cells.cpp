@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "decoder/decoder.h"
-#include "decoder/payload.h"
 #include "decoder/stream_bytes.h"
 #include "decoder/symbol_coder.h"
 
@@ -99,19 +98,14 @@ void Decoder::prepareCells() {
 
 // The cell section of a chunk: in the BASE chunk the label tables, then the data of the tets
 // from `from` to the end of the level. The tets are known valid (checked before this is called).
-// Version 6: the LOD chunks' cell sections continue one coder (§12.8).
-bool Decoder::decodeCells(const uint8_t* s, uint32_t bytes, uint32_t from, bool base) {
+// Version 6: the LOD chunks' cell sections continue one coder (§12.8), and the base's cell
+// symbols follow its other symbols in coder `merged` (s and bytes unused).
+bool Decoder::decodeCells(const uint8_t* s, uint32_t bytes, uint32_t from, bool base,
+                          DecodingCoder* merged) {
   const bool carried = !base && format::carriedCoders(header_.version);
-  DecodingCoder c =
-      carried ? carriedCoder(cellCoder_, s, bytes) : DecodingCoder(s, bytes, symbolCosts_);
-  if (!decodeCellsWith(c, from, base)) return false;
-  if (carried) keepCoder(cellCoder_, c);
-  stats_.cellBytes += bytes;
-  return true;
-}
-
-// The same from coder c (version 6's base: its one section's coder, after the other symbols).
-bool Decoder::decodeCellsWith(DecodingCoder& c, uint32_t from, bool base) {
+  DecodingCoder own(s, bytes, symbolCosts_);
+  if (carried) cellCoder_.hand(own, s, bytes);
+  DecodingCoder& c = merged ? *merged : own;
   if (base && !codeLabelTables(c, cellModels_, stats_.cellCosts, regionTables_, header_.tets))
     return fail(DecodeError::BadChunk, "a region set's label table is invalid or cut short");
   CellTarget t;
@@ -125,11 +119,9 @@ bool Decoder::decodeCellsWith(DecodingCoder& c, uint32_t from, bool base) {
   if (!codeCells(c, cellModels_, stats_.cellCosts, t, from, to, src) || !c.ok())
     return fail(DecodeError::BadChunk,
                 "the cell section is cut short or codes a label or value out of range");
+  if (carried) cellCoder_.keep(c);
+  if (!merged) stats_.cellBytes += bytes;
   return true;
-}
-
-uint64_t Decoder::cellCostTotal() const {
-  return costSum(stats_.cellCosts.regions) + costSum(stats_.cellCosts.fields);
 }
 
 void Decoder::truncateCells(size_t tets) {

@@ -62,7 +62,7 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
   reserveBoundaryFaces(size_t(tAfter));
   SectionCoders coders(pl, symbolCosts_);
   const bool carried = format::carriedCoders(header_.version);
-  if (carried) coders.own[0] = carriedCoder(sharedCoder_, pl.section[0], pl.sectionBytes[0]);
+  if (carried) sharedCoder_.hand(coders.own[0], pl.section[0], pl.sectionBytes[0]);
   DecodingCoder &conn = coders.conn, &geom = coders.geom, &fld = coders.fld;
   const LodCosts before = stats_.lodCosts;
   LodTarget t;
@@ -94,7 +94,7 @@ bool Decoder::decodeLodV2(const uint8_t* p, uint32_t size) {
     rollback(v0, t0);
     return false;
   }
-  if (carried) keepCoder(sharedCoder_, conn);
+  if (carried) sharedCoder_.keep(conn);
   undo_.clear();
   const LodCosts& c = stats_.lodCosts;
   stats_.markBits = c.marks >> kCostShift;

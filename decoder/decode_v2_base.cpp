@@ -72,6 +72,20 @@ void attributeShared(uint32_t bytes, uint64_t conn, uint64_t geom, uint64_t fld,
 
 }  // namespace
 
+void Decoder::CarriedCoder::hand(DecodingCoder& d, const uint8_t* data, uint32_t size) const {
+  if (started) d.carryOn(range, code, data, size);
+}
+
+void Decoder::CarriedCoder::keep(const DecodingCoder& d) {
+  if (!d.started()) return;
+  d.registers(range, code);
+  started = true;
+}
+
+uint64_t Decoder::cellCostTotal() const {
+  return costSum(stats_.cellCosts.regions) + costSum(stats_.cellCosts.fields);
+}
+
 bool Decoder::parsePayload(const uint8_t* p, uint32_t size, unsigned counts, bool base,
                            Payload& out) {
   // Version 6's base has no cell section of its own (§13.2).
@@ -130,11 +144,11 @@ bool Decoder::decodeBaseV2(const uint8_t* p, uint32_t size) {
                                              : "base chunk section cut short");
   }
   if (!checkBase()) return false;
-  // Version 6: the cell symbols follow in the same section (§13.2).
-  const uint64_t cellCostsBefore = cellCostTotal();
+  // Version 6: the cell symbols follow in the same section (§13.2); their share of its bytes goes
+  // to the per-tet data's (statistics).
   const bool merged = cells && format::mergedBaseCells(header_.version);
-  if (cells &&
-      !(merged ? decodeCellsWith(conn, 0, true) : decodeCells(pl.cells, pl.cellBytes, 0, true))) {
+  const uint64_t cellCostBefore = kCountsCosts && merged ? cellCostTotal() : 0;
+  if (cells && !decodeCells(pl.cells, pl.cellBytes, 0, true, merged ? &conn : nullptr)) {
     mesh_.tets.clear();
     mesh_.vertexTets.clear();
     qpos_.clear();
@@ -146,7 +160,8 @@ bool Decoder::decodeBaseV2(const uint8_t* p, uint32_t size) {
   stats_.baseVertices = nv;
   stats_.baseTets = nt;
   countSections(pl, stats_.baseCosts.connectivity, stats_.baseCosts.geometry,
-                costSum(stats_.baseCosts.fields), merged ? cellCostTotal() - cellCostsBefore : 0);
+                costSum(stats_.baseCosts.fields),
+                kCountsCosts && merged ? cellCostTotal() - cellCostBefore : 0);
   levels_ = 1;
   invalidateCaches();
   return true;

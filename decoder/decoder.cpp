@@ -301,12 +301,8 @@ int Decoder::readChunkPrefix(const uint8_t* p, size_t avail, uint32_t& len, uint
   }
   const uint64_t left = header_.streamBytes - consumed_;
   uint64_t v = 0;
-  for (size_t i = 0; i < format::kMaxVarintBytes; ++i) {
-    if (i >= left) {
-      failed(DecodeError::BadChunk, "a chunk's length runs past the declared stream length " +
-                                        std::to_string(header_.streamBytes));
-      return -1;
-    }
+  size_t i = 0;
+  for (; i < format::kMaxVarintBytes && i < left; ++i) {
     if (i >= avail) return 0;
     const uint8_t b = p[i];
     v |= uint64_t(b & 0x7F) << (7 * i);
@@ -314,13 +310,13 @@ int Decoder::readChunkPrefix(const uint8_t* p, size_t avail, uint32_t& len, uint
     if ((b == 0 && i > 0) || v > 0xFFFFFFFFu) break;
     len = uint32_t(v);
     prefix = i + 1;
-    type = levels_ == 0                ? format::kChunkBase
+    type = levels_ == 0              ? format::kChunkBase
            : levels_ <= header_.lods ? format::kChunkLod
                                      : format::kChunkPermutation;
     return 1;
   }
-  failed(DecodeError::BadChunk,
-         "a chunk's length is not a minimal varint of at most 5 bytes below 2^32");
+  failed(DecodeError::BadChunk, i == left ? "a chunk's length runs past the declared stream length"
+                                          : "a chunk's length is not a minimal varint below 2^32");
   return -1;
 }
 

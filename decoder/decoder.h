@@ -133,15 +133,15 @@ class Decoder {
   bool decodeLodV2(const uint8_t* p, uint32_t size);
   bool parsePayload(const uint8_t* p, uint32_t size, unsigned counts, bool base, Payload& out);
   void countSections(const Payload& pl, uint64_t conn, uint64_t geom, uint64_t fld, uint64_t cells);
+  uint64_t cellCostTotal() const;
   void prepareModels();
   bool decodePermutation(const uint8_t* p, uint32_t size);
   // decoder/decode_cells.cpp
   bool parseCellDescriptions(const uint8_t* p, size_t& off, uint32_t headerBytes,
                              format::Header& h);
   void prepareCells();
-  bool decodeCells(const uint8_t* s, uint32_t bytes, uint32_t from, bool base);
-  bool decodeCellsWith(DecodingCoder& c, uint32_t from, bool base);
-  uint64_t cellCostTotal() const;
+  bool decodeCells(const uint8_t* s, uint32_t bytes, uint32_t from, bool base,
+                   DecodingCoder* merged = nullptr);
   void truncateCells(size_t tets);  // shrinks only, so it never allocates
   [[gnu::cold]] bool checkBase();
   uint32_t gridMax(int axis) const;
@@ -177,22 +177,15 @@ class Decoder {
 
   // Version 6: a range coder that runs on from one LOD chunk's section to the next, once a
   // section with bytes has started it (docs/FORMAT.md §12.8): the shared sections' and the cell
-  // sections'.
+  // sections'. hand() gives it to the coder of the next section, keep() takes it back.
   struct CarriedCoder {
-    RangeDecoder state;
+    uint32_t range = 0, code = 0;
     bool started = false;
+    // Out of line (decode_v2_base.cpp, compiled for size): once per chunk.
+    void hand(DecodingCoder& d, const uint8_t* data, uint32_t size) const;
+    void keep(const DecodingCoder& d);
   };
   CarriedCoder sharedCoder_, cellCoder_;
-  // The coder of a LOD chunk's section [data, data + size): the carried one run on, or a new one.
-  DecodingCoder carriedCoder(const CarriedCoder& c, const uint8_t* data, uint32_t size) const {
-    return c.started ? DecodingCoder(c.state, data, size, symbolCosts_)
-                     : DecodingCoder(data, size, symbolCosts_);
-  }
-  static void keepCoder(CarriedCoder& c, const DecodingCoder& d) {
-    if (!d.started()) return;
-    c.state = d.rangeState();
-    c.started = true;
-  }
 
   Link link_;
   Walk walk_;

@@ -39,13 +39,11 @@ struct StreamSource {
 struct SectionCoders {
   DecodingCoder own[3];
   DecodingCoder &conn, &geom, &fld;
+  // A loop, not three initializers: each coder's construction is inlined once (the module's size).
   SectionCoders(const Payload& pl, bool metered)
-      : own{{pl.section[0], pl.sectionBytes[0], metered},
-            {pl.section[1], pl.sectionBytes[1], metered},
-            {pl.section[2], pl.sectionBytes[2], metered}},
-        conn(own[0]),
-        geom(pl.shared ? own[0] : own[1]),
-        fld(pl.shared ? own[0] : own[2]) {}
+      : conn(own[0]), geom(pl.shared ? own[0] : own[1]), fld(pl.shared ? own[0] : own[2]) {
+    for (int k = 0; k < 3; ++k) own[k] = DecodingCoder(pl.section[k], pl.sectionBytes[k], metered);
+  }
 };
 
 // The sum of per-field costs.

@@ -23,12 +23,20 @@ class RangeDecoder {
     for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | next();
   }
 
-  // Version 6 (docs/FORMAT.md §12.8): the next section of a coder that runs on across chunks. The
-  // range and code registers carry over; the bytes now come from [data, data + size).
-  void resume(const uint8_t* data, size_t size) {
+  // Version 6 (docs/FORMAT.md §12.8): the next section of a coder that runs on across chunks,
+  // with the range and code registers it had at the end of the last; the bytes now come from
+  // [data, data + size).
+  void resume(uint32_t range, uint32_t code, const uint8_t* data, size_t size) {
+    range_ = range;
+    code_ = code;
     data_ = data;
     size_ = size;
     pos_ = 0;
+    overrun_ = false;
+  }
+  void registers(uint32_t& range, uint32_t& code) const {
+    range = range_;
+    code = code_;
   }
 
   bool ok() const { return !overrun_; }

@@ -46,12 +46,14 @@ inline uint32_t bitCost(uint32_t p) {
 
 // Where the coded bits' costs go; `sink` may be null (not counted).
 #ifdef TETSPRAY_NO_COST_METER
+constexpr bool kCountsCosts = false;  // what is computed only from costs can be left out too
 struct CostMeter {
   uint64_t* sink = nullptr;
   void add(const BitModel&, uint32_t) {}
   void addDirect(unsigned) {}
 };
 #else
+constexpr bool kCountsCosts = true;
 struct CostMeter {
   uint64_t* sink = nullptr;
   void add(const BitModel& m, uint32_t b) {
@@ -74,12 +76,6 @@ class DecodingCoder {
       : rd_(size ? RangeDecoder(data, size) : RangeDecoder()),
         empty_(size == 0),
         metered_(metered) {}
-  // Version 6: the coder `carried` runs on into the section [data, data + size), which may be
-  // empty (the symbols may need no byte beyond those already in the code register).
-  DecodingCoder(const RangeDecoder& carried, const uint8_t* data, size_t size, bool metered)
-      : rd_(carried), empty_(false), metered_(metered) {
-    rd_.resume(data, size);
-  }
 
   uint32_t bit(BitModel& m, uint32_t /*ignored*/ = 0) {
     if (empty_) return readEmpty();
@@ -95,8 +91,15 @@ class DecodingCoder {
   }
   bool ok() const { return !overrun_ && (empty_ || rd_.ok()); }
   size_t consumed() const { return rd_.consumed(); }
-  // The range decoder as it stands, for the next chunk of a coder that runs on (version 6).
-  const RangeDecoder& rangeState() const { return rd_; }
+  // Version 6: instead of this section's own coder, a coder that has started (its registers)
+  // runs on into [data, data + size), which may be empty (the symbols may need no byte beyond
+  // those already in the code register).
+  void carryOn(uint32_t range, uint32_t code, const uint8_t* data, size_t size) {
+    rd_.resume(range, code, data, size);
+    empty_ = false;
+  }
+  // The range and code registers as they stand, for the next chunk of a coder that runs on.
+  void registers(uint32_t& range, uint32_t& code) const { rd_.registers(range, code); }
   bool started() const { return !empty_; }
 
   CostMeter cost;

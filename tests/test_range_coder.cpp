@@ -142,14 +142,16 @@ TEST(RangeCoder, CarriedSectionsAreReadExactly) {
     }
     const std::vector<std::vector<uint8_t>> sections = carried.finish();
     ASSERT_EQ(sections.size(), segments.size());
-    RangeDecoder state;
+    uint32_t range = 0, code = 0;
     bool started = false;
     BitModel dm;
     for (size_t k = 0; k < segments.size(); ++k) {
       const std::vector<uint8_t>& sec = sections[k];
       SCOPED_TRACE("round " + std::to_string(round) + ", section " + std::to_string(k));
       auto coderFor = [&](const uint8_t* data, size_t size) {
-        return started ? DecodingCoder(state, data, size, false) : DecodingCoder(data, size, false);
+        DecodingCoder c(data, size, false);
+        if (started) c.carryOn(range, code, data, size);
+        return c;
       };
       if (!sec.empty()) {  // one byte short: an error (a copy, so ASan sees any read beyond)
         const std::vector<uint8_t> shorter(sec.begin(), sec.end() - 1);
@@ -164,7 +166,7 @@ TEST(RangeCoder, CarriedSectionsAreReadExactly) {
       EXPECT_EQ(c.consumed(), sec.size());
       EXPECT_EQ(sec.empty() && !started, segments[k].empty() && !c.started());
       if (c.started()) {
-        state = c.rangeState();
+        c.registers(range, code);
         started = true;
       }
     }

@@ -12,7 +12,7 @@ import http from 'node:http';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { startServer } from '../../scripts/serve.mjs';
-import { launchBrowser, makeFixtures, missing, openPage, tempDir, waitDone, waitInPage } from './helpers.mjs';
+import { chunksOf, launchBrowser, makeFixtures, missing, openPage, tempDir, waitDone, waitInPage } from './helpers.mjs';
 
 const why = missing();
 if (why) console.log(`# browser error tests skipped: ${why}`);
@@ -20,17 +20,9 @@ if (why) console.log(`# browser error tests skipped: ${why}`);
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 // Levels (BASE and LOD chunks) complete within the first `bytes` bytes of a stream without a
-// permutation chunk: chunks are [u32 payload length][u8 type][payload] after the header, whose
-// length is the u32 at byte 8 (docs/FORMAT.md).
+// permutation chunk.
 function levelsWithin(stream, bytes) {
-  let at = stream.readUInt32LE(8);
-  let levels = 0;
-  while (at + 5 <= stream.length) {
-    at += 5 + stream.readUInt32LE(at);
-    if (at > bytes) break;
-    ++levels;
-  }
-  return levels;
+  return chunksOf(stream).filter((c) => c.at + c.prefix + c.payload <= bytes).length;
 }
 
 // A proxy in front of the project's server. /broken/drop/<file>: the connection is closed before

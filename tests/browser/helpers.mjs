@@ -64,6 +64,32 @@ function run(file, args, cwd) {
  * bracket, scripts/make-demo-field.mjs adds the temperature, the CLI encodes it. Also writes
  * broken variants. Returns their names, sizes and the native `tetspray info --json` figures.
  */
+/**
+ * The chunks of a stream the encoder wrote (docs/FORMAT.md §4): where each starts, its prefix's
+ * bytes and its payload length. The header's length is the u32 at byte 8; a chunk is
+ * [u32 payload length][u8 type][payload], from version 6 [varint payload length][payload].
+ */
+export function chunksOf(stream) {
+  const varint = stream.readUInt16LE(4) >= 6;
+  const out = [];
+  for (let at = stream.readUInt32LE(8); at < stream.length; ) {
+    let prefix = 5;
+    let payload = 0;
+    if (varint) {
+      for (prefix = 0; ; ++prefix) {
+        payload += (stream[at + prefix] & 0x7f) * 2 ** (7 * prefix);
+        if (stream[at + prefix] < 0x80) break;
+      }
+      ++prefix;
+    } else {
+      payload = stream.readUInt32LE(at);
+    }
+    out.push({ at, prefix, payload });
+    at += prefix + payload;
+  }
+  return out;
+}
+
 export function makeFixtures(dir) {
   fs.copyFileSync(path.join(root, 'samples', 'bracket.poly'), path.join(dir, 'bracket.poly'));
   run('tetgen', ['-pq1.3a0.002Q', 'bracket.poly'], dir);
@@ -72,14 +98,12 @@ export function makeFixtures(dir) {
   const info = JSON.parse(run(cli, ['info', '--json', 'bracket.spray'], dir));
   const bytes = fs.readFileSync(path.join(dir, 'bracket.spray'));
 
-  // A stream whose LOD chunk `badChunk` (1-based) has an unknown type: levels 0 .. badChunk - 1
-  // decode, then the decoder stops. Chunks: [u32 payload length][u8 type][payload] after the
-  // header, whose length is the u32 at byte 8 (docs/FORMAT.md).
+  // A stream whose LOD chunk `badChunk` (1-based) declares 0 splits: levels 0 .. badChunk - 1
+  // decode, then the decoder stops.
   const badChunk = Math.min(6, info.lods);
-  let at = bytes.readUInt32LE(8);
-  for (let chunk = 0; chunk < badChunk; ++chunk) at += 5 + bytes.readUInt32LE(at);
   const bad = Buffer.from(bytes);
-  bad[at + 4] = 0x7f;
+  const c = chunksOf(bytes)[badChunk];
+  bad[c.at + c.prefix] = 0;  // the payload's first varint, the split count
   fs.writeFileSync(path.join(dir, 'bad-chunk.spray'), bad);
   fs.writeFileSync(path.join(dir, 'not-a-stream.spray'), 'this is a text file, not a tetspray stream\n');
 

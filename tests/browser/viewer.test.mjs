@@ -252,7 +252,7 @@ describe('viewer', { skip: why ?? false, timeout: 110000 }, () => {
     }, 'fixtures/bad-chunk.spray');
     const dropped = await waitDone(page);
     assert.equal(dropped.src, 'dropped.spray');
-    assert.match(dropped.error ?? '', /Could not load dropped\.spray: .*unknown chunk type/);
+    assert.match(dropped.error ?? '', /Could not load dropped\.spray: .*LOD chunk counts out of range/);
     assert.equal(dropped.tets, info.lod_tets[fixtures.badChunk - 1]);
     assert.ok(await page.isHidden('#drop'));
 
@@ -318,14 +318,14 @@ describe('viewer', { skip: why ?? false, timeout: 110000 }, () => {
     await page.goto(`${fast.url}?src=fixtures/bad-chunk.spray`);
     const state = await waitDone(page);
     const { badChunk, info } = fixtures;
-    assert.match(state.error ?? '', /unknown chunk type 127/);
+    assert.match(state.error ?? '', /LOD chunk counts out of range/);
     await waitInPage(page, (n) => window.viewerState.lod === n - 1, badChunk, 5000, 'the last good level');
     const s = await page.evaluate(() => window.viewerState);
     assert.equal(s.lodCount, badChunk);
     assert.equal(s.tets, info.lod_tets[badChunk - 1]);
     assert.ok(await page.isVisible('#message'));
     const text = await page.textContent('#message');
-    assert.match(text, /Could not load fixtures\/bad-chunk\.spray: .*unknown chunk type 127/);
+    assert.match(text, /Could not load fixtures\/bad-chunk\.spray: .*LOD chunk counts out of range/);
     assert.match(text, new RegExp(`Showing level ${badChunk - 1}`));
     await settle(page);
     const pixels = await canvasPixels(page, path.join(screenshotDir, 'malformed.png'));

@@ -32,6 +32,50 @@ function feed(d, bytes, seed) {
   return ok;
 }
 
+// The chunks of a stream the encoder wrote: where each starts, its prefix's bytes and its payload
+// length (docs/FORMAT.md §4: [u32 length][u8 type], from version 6 a varint length).
+function chunksOf(bytes) {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const varint = (bytes[4] | (bytes[5] << 8)) >= 6;
+  const out = [];
+  for (let at = view.getUint32(8, true); at < bytes.length; ) {
+    let prefix = 5;
+    let payload = 0;
+    if (varint) {
+      for (prefix = 0, payload = 0; ; ++prefix) {
+        payload += (bytes[at + prefix] & 0x7f) * 2 ** (7 * prefix);
+        if (bytes[at + prefix] < 0x80) break;
+      }
+      ++prefix;
+    } else {
+      payload = view.getUint32(at, true);
+    }
+    out.push({ at, prefix, payload });
+    at += prefix + payload;
+  }
+  return out;
+}
+
+// The stream with chunk c's payload length replaced (version 6: a new varint, so the bytes after
+// it may move).
+function withChunkLength(bytes, c, length) {
+  if ((bytes[4] | (bytes[5] << 8)) < 6) {
+    const out = bytes.slice();
+    new DataView(out.buffer).setUint32(c.at, length, true);
+    return out;
+  }
+  const varint = [];
+  for (let v = length; ; v = Math.floor(v / 128)) {
+    varint.push((v & 0x7f) | (v >= 0x80 ? 0x80 : 0));
+    if (v < 0x80) break;
+  }
+  const out = new Uint8Array(bytes.length - c.prefix + varint.length);
+  out.set(bytes.subarray(0, c.at), 0);
+  out.set(varint, c.at);
+  out.set(bytes.subarray(c.at + c.prefix), c.at + varint.length);
+  return out;
+}
+
 // The header check (docs/FORMAT.md §3: CRC-16/CCITT-FALSE of the header with its two bytes
 // taken as 0; bytes 34..35, version 5: 12..13), after a test changed other header bytes on
 // purpose.
@@ -255,15 +299,14 @@ describe('broken streams', { skip }, () => {
   test('a chunk whose end is past 4 GiB: the same outcome as the native decoder', async () => {
     const f = fixtures[0];
     const view = (b) => new DataView(b.buffer, b.byteOffset, b.byteLength);
-    const starts = [];
-    for (let at = view(f.bytes).getUint32(8, true); at + 5 <= f.bytes.length; at += 5 + view(f.bytes).getUint32(at, true))
-      starts.push(at);
-    for (const at of [starts[0], starts[1], starts.at(-1)])
+    const chunks = chunksOf(f.bytes);
+    for (const c of [chunks[0], chunks[1], chunks.at(-1)])
       for (const length of [0xfffffffb, 0xfffffffc, 0xfffffffe, 0xffffffff])
         for (const declared of [1n << 40n, (1n << 32n) + 100n]) {
-          const what = `chunk at byte ${at} of length ${length} in a stream declared ${declared} bytes long`;
-          const bad = withHeaderCounts(f.bytes, declared);
-          view(bad).setUint32(at + bad.length - f.bytes.length, length, true);
+          const what = `chunk at byte ${c.at} of length ${length} in a stream declared ${declared} bytes long`;
+          const counted = withHeaderCounts(f.bytes, declared);
+          const moved = counted.length - f.bytes.length;
+          const bad = withChunkLength(counted, { at: c.at + moved, prefix: c.prefix }, length);
           const native = nativeHashes(bad, { dir });
           const d = await tetspray.createDecoder();
           d.append(bad);

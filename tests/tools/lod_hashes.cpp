@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "decoder/decoder.h"
+#include "decoder/stream_bytes.h"
 
 namespace {
 
@@ -70,19 +71,19 @@ std::string jsonString(const std::string& s) {
   return out + "\"";
 }
 
-uint32_t le32(const uint8_t* p) {
-  return uint32_t(p[0]) | (uint32_t(p[1]) << 8) | (uint32_t(p[2]) << 16) | (uint32_t(p[3]) << 24);
-}
-
 // The end of the header or chunk that starts at `offset`, from the stream's framing (header
-// length at byte 8, then [u32 payload length][u8 type][payload] chunks); the end of the data when
-// the framing is not there yet or is nonsense, since the decoder judges the bytes, not this.
+// length at byte 8, then chunks: [u32 payload length][u8 type][payload], or from version 6
+// [varint payload length][payload]); the end of the data when the framing is not there yet or is
+// nonsense, since the decoder judges the bytes, not this.
 size_t pieceEnd(const std::vector<uint8_t>& s, size_t offset) {
   uint64_t end = s.size();
+  uint32_t length = 0;
+  size_t prefix = 0;
   if (offset == 0) {
-    if (s.size() >= 12) end = le32(s.data() + 8);
-  } else if (offset + 5 <= s.size()) {
-    end = offset + 5 + uint64_t(le32(s.data() + offset));
+    if (s.size() >= 12) end = tetspray::le32(s.data() + 8);
+  } else if (s.size() >= 6 && tetspray::chunkPrefix(s.data() + offset, s.size() - offset,
+                                                    tetspray::le16(s.data() + 4), length, prefix)) {
+    end = offset + prefix + uint64_t(length);
   }
   if (end <= offset || end > s.size()) end = s.size();
   return static_cast<size_t>(end);
