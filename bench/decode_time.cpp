@@ -8,8 +8,9 @@
 //     tet counts.
 //
 // It uses only the Decoder API that versions 1 and 2 share (append, levelCount, tetCount,
-// header().lods) and the chunk framing both share (the header length at byte 8, then
-// [u32 payload length][u8 type][payload] chunks, the base chunk first), so bench/build-v1
+// header().lods) and reads the chunk framing itself (the header length at byte 8, then
+// [u32 payload length][u8 type][payload] chunks, from stream version 6 [varint payload
+// length][payload], the base chunk first), so bench/build-v1
 // compiles this same file against the decoder of the last version-1 commit, and both versions are
 // timed by the same code with the same compiler and flags.
 #include <algorithm>
@@ -32,6 +33,19 @@ uint32_t u32At(const std::vector<uint8_t>& s, size_t at) {
   uint32_t v = 0;
   for (int i = 3; i >= 0; --i) v = (v << 8) | s[at + i];
   return v;
+}
+
+// The base chunk's end: after its prefix (versions 1 to 5: 5 bytes; version 6: a varint) and
+// payload; 0 if the stream is too short to say.
+size_t baseChunkEnd(const std::vector<uint8_t>& s, size_t header) {
+  if ((s[4] | s[5] << 8) < 6)
+    return header + 5 <= s.size() ? header + 5 + size_t(u32At(s, header)) : 0;
+  uint64_t length = 0;
+  for (size_t i = 0; i < 5 && header + i < s.size(); ++i) {
+    length |= uint64_t(s[header + i] & 0x7F) << (7 * i);
+    if (s[header + i] < 0x80) return header + i + 1 + size_t(length);
+  }
+  return 0;
 }
 
 int fail(const std::string& message) {
@@ -62,8 +76,8 @@ int main(int argc, char** argv) {
                                std::istreambuf_iterator<char>());
   if (s.size() < 17) return fail("the stream is too short");
   const size_t header = u32At(s, 8);
-  if (header + 5 > s.size()) return fail("the stream has no base chunk");
-  const size_t baseEnd = header + 5 + size_t(u32At(s, header));
+  const size_t baseEnd = baseChunkEnd(s, header);
+  if (baseEnd == 0) return fail("the stream has no base chunk");
   if (baseEnd > s.size()) return fail("the base chunk is cut short");
 
   double fullBest = 1e300, refineBest = 1e300;

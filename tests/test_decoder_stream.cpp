@@ -59,20 +59,25 @@ struct TestStream {
   bool geometryFirst = false;  // header flag 4: positions order the walks
 };
 
-TestStream makeStream(const TetMesh& m, bool paper, bool keepOrder,
-                      WalkOrder order = WalkOrder::GeometryFirst) {
-  EncodeOptions o;
-  o.paper = paper;
-  o.keepOrder = keepOrder;
-  o.walkOrder = order;
+// A stream and its reference levels.
+TestStream streamOf(std::string bytes) {
   TestStream t;
-  t.bytes = encodeMesh(m, o);
+  t.bytes = std::move(bytes);
   t.geometryFirst = (uint8_t(t.bytes[6]) & format::kFlagGeometryFirst) != 0;
   t.framing = parseFraming(t.bytes);
   DecodeStatus st;
   t.levels = levelSnapshots(t.bytes, &st, &t.permutation);
   EXPECT_EQ(st, DecodeStatus::Complete);
   return t;
+}
+
+TestStream makeStream(const TetMesh& m, bool paper, bool keepOrder,
+                      WalkOrder order = WalkOrder::GeometryFirst) {
+  EncodeOptions o;
+  o.paper = paper;
+  o.keepOrder = keepOrder;
+  o.walkOrder = order;
+  return streamOf(encodeMesh(m, o));
 }
 
 // Built once per process: the stream suites share them.
@@ -97,16 +102,8 @@ const TestStream& walkFirstStream() {  // default mode, walks before positions, 
 // The version 5 golden stream (tests/golden/v5_small.spray), for what only versions 2 to 5 have:
 // the u32 chunk length and the chunk type byte.
 const TestStream& version5Stream() {
-  static const TestStream s = [] {
-    TestStream t;
-    t.bytes = readText(std::string(TETSPRAY_SOURCE_DIR) + "/tests/golden/v5_small.spray");
-    t.geometryFirst = (uint8_t(t.bytes[6]) & format::kFlagGeometryFirst) != 0;
-    t.framing = parseFraming(t.bytes);
-    DecodeStatus st;
-    t.levels = levelSnapshots(t.bytes, &st, &t.permutation);
-    EXPECT_EQ(st, DecodeStatus::Complete);
-    return t;
-  }();
+  static const TestStream s =
+      streamOf(readText(std::string(TETSPRAY_SOURCE_DIR) + "/tests/golden/v5_small.spray"));
   return s;
 }
 
