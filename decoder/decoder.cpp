@@ -78,9 +78,7 @@ DecodeStatus Decoder::append(const uint8_t* data, size_t size) {
     uint32_t len = 0;
     uint8_t type = 0;
     size_t prefix = 0;
-    const int read = readChunkPrefix(p, avail, len, type, prefix);
-    if (read < 0) return status_;
-    if (read == 0) return status_;  // need more data
+    if (readChunkPrefix(p, avail, len, type, prefix) <= 0) return status_;  // refused, or too few
     // In 64 bits: consumed_ < streamBytes <= 2^64 - 1 and the rest is below 2^33, so no sum here
     // can wrap; the test against avail subtracts instead, since size_t may have 32 bits (WASM).
     if (uint64_t(prefix) + len > header_.streamBytes - consumed_)
