@@ -21,9 +21,9 @@
 // bits by the vertex's boundary degree, no marking bits after a step's last split, the magnitudes
 // a geometry-first lean codes by half-bit spread classes, and a new boundary vertex's normal axis
 // predicted by v's boundary fan too. Version 6 keeps version 5's symbols and cuts the framing that
-// every level pays, 6 - 8 bytes of about 12 (3.8 % of a 1,800-vertex mesh's stream, 16 % of a
-// 300-vertex one's): a chunk's length is a varint and its type byte is gone (the order of chunks
-// is fixed), the LOD chunks' shared sections continue one range coder (as do their cell
+// every level pays, 6 - 8 bytes of about 12 (3.5 % of the 1,823-vertex elbow's stream, 15 % of the
+// 330-vertex octahedron's): a chunk's length is a varint and its type byte is gone (the order of
+// chunks is fixed), the LOD chunks' shared sections continue one range coder (as do their cell
 // sections), so that only the last one is flushed, and the base's cell symbols share its one
 // section (docs/FORMAT.md §4, §12.8, §13.2).
 #pragma once
