@@ -7,6 +7,7 @@
 //   bench_quality [--data DIR] [--plots DIR] [--samples N] [--json] [--quiet] [--help]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
@@ -132,11 +133,12 @@ void printSummaryTable(const std::vector<MeshResult>& all) {
       "\nissue 9 targets (meshes of >= %llu tets): first level <= %g %% of the bytes, Hausdorff\n"
       "<= 1 %% of the diagonal by <= %g %%, <= 0.5 %% by <= %g %%, no level's Hausdorff above the\n"
       "previous level's upper bound (the sampling noise). The distances' columns: %% of the bytes\n"
-      "at the first level within, and from which on every level is (the verdict's). mean log H:\n"
+      "at the first level within, and from which on every level is (the verdict's). rises: how\n"
+      "many, and the largest, in %% above the level before's upper bound. mean log H:\n"
       "the mean of log10(Hausdorff %%) over the bytes received (the whole curve; lower is "
       "better)\n\n",
       (unsigned long long)kTargetMinTets, kFirstLevelTarget, kWithin1Target, kWithin05Target);
-  std::printf("%-28s %8s %6s %14s %16s %16s %12s %11s\n", "mesh", "tets", "levels", "first level %",
+  std::printf("%-28s %8s %6s %14s %16s %16s %18s %11s\n", "mesh", "tets", "levels", "first level %",
               "to 1 % (%)", "to 0.5 % (%)", "rises", "mean log H");
   for (const MeshResult& m : all) {
     char first[32], to1[48], to05[48], rises[32];
@@ -146,9 +148,12 @@ void printSummaryTable(const std::vector<MeshResult>& all) {
                   verdict(m, thresholdPass(m.summary.within1, kWithin1Target)));
     std::snprintf(to05, sizeof to05, "%s %s", percentOrNever(m.summary.within05).c_str(),
                   verdict(m, thresholdPass(m.summary.within05, kWithin05Target)));
-    std::snprintf(rises, sizeof rises, "%zu %s", m.summary.rises.size(),
-                  verdict(m, m.summary.rises.empty()));
-    std::printf("%-28s %8llu %6zu %14s %16s %16s %12s %11.3f\n", m.name.c_str(),
+    if (m.summary.rises.empty())
+      std::snprintf(rises, sizeof rises, "0 %s", verdict(m, true));
+    else
+      std::snprintf(rises, sizeof rises, "%zu, +%.2g %% %s", m.summary.rises.size(),
+                    m.summary.largestRisePercent, verdict(m, false));
+    std::printf("%-28s %8llu %6zu %14s %16s %16s %18s %11.3f\n", m.name.c_str(),
                 (unsigned long long)m.tets, m.rd.levels.size(), first, to1, to05, rises,
                 m.summary.meanLogHausdorff);
   }
@@ -201,6 +206,7 @@ void printText(const std::vector<MeshResult>& all) {
 // ---- JSON ----
 
 std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
@@ -254,6 +260,7 @@ std::string meshJson(const MeshResult& m) {
                   ", \"bytes_percent_stays_within_1_percent\": " + stayJson(m.summary.within1) +
                   ", \"bytes_percent_stays_within_0_5_percent\": " + stayJson(m.summary.within05) +
                   ", \"hausdorff_rises\": " + std::to_string(m.summary.rises.size()) +
+                  ", \"largest_rise_percent\": " + num(m.summary.largestRisePercent) +
                   ", \"mean_log10_hausdorff\": " + num(m.summary.meanLogHausdorff) +
                   ", \"targets_apply\": " + (hasTargets(m) ? "true" : "false") +
                   interfaceSummaryJson(m) +

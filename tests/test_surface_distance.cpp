@@ -20,6 +20,7 @@
 #include "encoder/quality/point_triangle.h"
 #include "encoder/quality/rate_distortion.h"
 #include "encoder/quality/rd_summary.h"
+#include "encoder/quality/rd_table.h"
 #include "encoder/quality/surface.h"
 #include "encoder/quality/surface_distance.h"
 #include "encoder/quality/triangle_bvh.h"
@@ -479,4 +480,34 @@ TEST(SurfaceDistance, ThresholdsFirstWithinAndStayingWithin) {
   EXPECT_TRUE(t.within05.reached);
   EXPECT_FALSE(t.within05.stays);
   EXPECT_TRUE(t.within1.stays);
+}
+
+TEST(SurfaceDistance, RisesAndTheLargestAgainstTheBoundBefore) {
+  // Hausdorff (upper bound) per level: 4 (4.1), 2 (2.02), 2.01 (2.03: within the bound before),
+  // 1 (1.0), 1.5 (1.5: 50 % above), 1.1 (1.1), 1.2 (1.2: 9.1 % above), 0.
+  RateDistortion rd;
+  const double h[] = {4, 2, 2.01, 1, 1.5, 1.1, 1.2, 0},
+               bound[] = {4.1, 2.02, 2.03, 1, 1.5, 1.1, 1.2, 0};
+  for (uint32_t i = 0; i < 8; ++i) {
+    LevelQuality q;
+    q.level = i;
+    q.streamPercent = 12.5 * (i + 1);
+    q.hausdorff = h[i];
+    q.hausdorffBound = bound[i];
+    rd.levels.push_back(q);
+  }
+  const RdSummary s = summarize(rd);
+  EXPECT_EQ(s.rises, (std::vector<uint32_t>{4, 6}));
+  EXPECT_EQ(s.largestRiseLevel, 4u);
+  EXPECT_NEAR(s.largestRisePercent, 50, 1e-9);
+  const std::string text = rdSummaryText(s);
+  EXPECT_NE(text.find("rises beyond sampling noise at levels 4, 6"), std::string::npos) << text;
+  EXPECT_NE(text.find("largest rise: level 4, 50 % above"), std::string::npos) << text;
+  // Without a rise, neither a level nor a size.
+  for (uint32_t i = 4; i < 7; ++i) rd.levels[i].hausdorff = rd.levels[i].hausdorffBound = 1;
+  const RdSummary t = summarize(rd);
+  EXPECT_TRUE(t.rises.empty());
+  EXPECT_EQ(t.largestRiseLevel, 0u);
+  EXPECT_EQ(t.largestRisePercent, 0);
+  EXPECT_EQ(rdSummaryText(t).find("largest rise"), std::string::npos);
 }

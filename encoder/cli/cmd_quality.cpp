@@ -25,8 +25,9 @@ const char* kQualityHelp =
     "the level's boundary surface and the input's, in % of the input's bounding-box diagonal,\n"
     "and the relative volume difference |V_level - V_input| / V_input in %. Then the share of the\n"
     "bytes at the first level, until the Hausdorff distance is within 1 % and 0.5 % of the\n"
-    "diagonal (at a first level, and from which level on every level is), and the levels where\n"
-    "it rises beyond the sampling noise.\n"
+    "diagonal (at a first level, and from which level on every level is), the levels where it\n"
+    "rises beyond the sampling noise (above the level before's upper bound), and the largest\n"
+    "such rise in % of that bound.\n"
     "\n"
     "With region label sets in the stream (materials, subdomains, physical groups), each set's\n"
     "interface surface too: the faces between two tets whose labels in that set differ, against\n"
@@ -159,6 +160,8 @@ void printJson(const std::string& input, const std::string& stream, uint64_t sam
   j.value("hausdorff_worst_gap", s.worstGap);
   j.value("mean_log10_hausdorff", s.meanLogHausdorff);
   levelListJson(j, "hausdorff_rises", s.rises);
+  j.value("largest_rise_percent", s.largestRisePercent);
+  j.value("largest_rise_level", uint64_t(s.largestRiseLevel));
   interfaceSummaryJson(j, rd, s.interfaces);
   j.beginArray("levels");
   for (const quality::LevelQuality& q : rd.levels) levelJson(j, q);

@@ -67,7 +67,15 @@ RdSummary summarize(const RateDistortion& rd) {
     const LevelQuality& q = rd.levels[i];
     if (q.hausdorff > 0)
       s.worstGap = std::max(s.worstGap, (q.hausdorffBound - q.hausdorff) / q.hausdorff);
-    if (i > 0 && q.hausdorff > rd.levels[i - 1].hausdorffBound) s.rises.push_back(q.level);
+    if (i > 0 && q.hausdorff > rd.levels[i - 1].hausdorffBound) {
+      s.rises.push_back(q.level);
+      const double bound = rd.levels[i - 1].hausdorffBound;
+      const double rise = bound > 0 ? 100 * (q.hausdorff - bound) / bound : INFINITY;
+      if (s.rises.size() == 1 || rise > s.largestRisePercent) {
+        s.largestRisePercent = rise;
+        s.largestRiseLevel = q.level;
+      }
+    }
     const double until = i + 1 < rd.levels.size() ? rd.levels[i + 1].streamPercent : 100.0;
     const double h = std::max({q.hausdorff, rd.quantizationFloor, 1e-12});
     s.meanLogHausdorff += std::max(0.0, until - q.streamPercent) / 100 * std::log10(h);

@@ -50,6 +50,12 @@ struct RdSummary {
   double firstLevelPercent = 0;
   Threshold within1, within05;
   std::vector<uint32_t> rises;  // levels whose Hausdorff rises beyond the noise
+  // The largest of those rises: how far the level's Hausdorff lies above the level before's
+  // upper bound, in % of that bound, and its level (0 and 0 without a rise). It tells a rise of a
+  // few tenths of a per cent, where a split moved the worst spot a little, from one where a
+  // coarser level was much closer to the input.
+  double largestRisePercent = 0;
+  uint32_t largestRiseLevel = 0;
   double worstGap = 0;  // the largest (bound - found) / found over the levels: the sampling noise
   // The whole curve in one figure, to compare simplifiers by (the thresholds above jump between
   // plateaus at the smallest change): the mean of log10(Hausdorff %) over the share of the bytes

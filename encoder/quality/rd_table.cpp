@@ -123,6 +123,10 @@ std::string rdSummaryText(const RdSummary& s) {
     out += "Hausdorff rises beyond sampling noise: at no level\n";
   } else {
     out += "Hausdorff rises beyond sampling noise at " + levelsText(s.rises) + "\n";
+    std::snprintf(line, sizeof line,
+                  "largest rise: level %u, %.3g %% above the level before's upper bound\n",
+                  s.largestRiseLevel, s.largestRisePercent);
+    out += line;
   }
   return out + interfaceSummaryText(s.interfaces);
 }
