@@ -236,6 +236,12 @@ class Simplifier {
   }
 
   // v2's cheapest valid collapse onto a neighbour that is not blocked; kNone if none.
+  // Where the cheapest valid one is blocked, v2 takes the next (at a crease: across a face).
+  // Measured, not kept (bench_quality, 22 December 2026): letting v2 wait for a later batch
+  // instead, where that next one brings in more than the cap, took the elbow to 1 % at 12.9 % of
+  // the bytes (16.0) and the octahedron to 21.9 % (29.7), but gave the monkey and kiefer rises at
+  // coarse levels (+19 % and +41 % above the level before) where they had none; waiting whenever
+  // the next one costs more also made 4 of 5 streams larger.
   uint32_t cheapestValid(uint32_t v2, const std::vector<uint8_t>& blocked, double* costOut) {
     tries_.clear();
     prefetchCosts(mesh_.neighbours(v2));
