@@ -298,6 +298,12 @@ TEST(SurfaceDistance, EveryLevelMatchesBruteForce) {
     EXPECT_GE(tool, brute / 1.001 - 1e-12);  // the tool's max is certified within 0.1 %
     EXPECT_LE(tool, brute + spacing);        // and no sample exceeds the true distance
     EXPECT_GE(q.hausdorffBound * rd.diagonal / 100, brute - 1e-12);
+    // The point it names lies on its own surface, that far from the other.
+    const TriangleBvh inBvh(in), levelBvh(level);
+    const TriangleBvh& own = q.worstOnLevel ? levelBvh : inBvh;
+    const TriangleBvh& other = q.worstOnLevel ? inBvh : levelBvh;
+    EXPECT_LE(std::sqrt(own.nearest(q.worstPoint).distance2), 1e-9 * rd.diagonal);
+    EXPECT_NEAR(std::sqrt(other.nearest(q.worstPoint).distance2), tool, 1e-9 * rd.diagonal);
   }
 }
 

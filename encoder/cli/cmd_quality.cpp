@@ -27,7 +27,8 @@ const char* kQualityHelp =
     "bytes at the first level, until the Hausdorff distance is within 1 % and 0.5 % of the\n"
     "diagonal (at a first level, and from which level on every level is), the levels where it\n"
     "rises beyond the sampling noise (above the level before's upper bound), and the largest\n"
-    "such rise in % of that bound.\n"
+    "such rise in % of that bound. --json also names the point where each level's Hausdorff\n"
+    "distance was found, on the level's boundary or on the input's (hausdorff_point, _on).\n"
     "\n"
     "With region label sets in the stream (materials, subdomains, physical groups), each set's\n"
     "interface surface too: the faces between two tets whose labels in that set differ, against\n"
@@ -99,6 +100,12 @@ void levelJson(Json& j, const quality::LevelQuality& q) {
       .value("hausdorff_to_input_percent", q.toInput)
       .value("hausdorff_from_input_percent", q.fromInput)
       .value("hausdorff_bound_percent", q.hausdorffBound)
+      .value("hausdorff_on", q.worstOnLevel ? "level" : "input")
+      .beginArray("hausdorff_point")
+      .value(nullptr, q.worstPoint.x)
+      .value(nullptr, q.worstPoint.y)
+      .value(nullptr, q.worstPoint.z)
+      .endArray()
       .value("volume_difference_percent", q.volumeDifference)
       .value("distance_queries", q.queries);
   interfacesJson(j, q);

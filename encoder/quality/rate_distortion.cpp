@@ -51,6 +51,8 @@ void measureDistances(const Reference& ref, const Surface& s, const DistanceOpti
   q.toInput = d.toInput;
   q.fromInput = d.fromInput;
   q.hausdorffBound = d.bound;
+  q.worstPoint = d.worstPoint;
+  q.worstOnLevel = d.worstOnLevel;
   q.queries = d.queries;
   q.splits = d.splits;
 }
@@ -82,6 +84,8 @@ class Measurer {
     to.toInput = from.toInput;
     to.fromInput = from.fromInput;
     to.hausdorffBound = from.hausdorffBound;
+    to.worstPoint = from.worstPoint;
+    to.worstOnLevel = from.worstOnLevel;
     to.queries = to.splits = 0;
   }
 

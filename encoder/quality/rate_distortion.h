@@ -27,7 +27,11 @@ struct LevelQuality {
   double hausdorff = 0, rms = 0;
   double toInput = 0, fromInput = 0;  // one-sided Hausdorff: level -> input, input -> level
   double hausdorffBound = 0;          // the true Hausdorff distance is at most this
-  double volumeDifference = 0;        // |V_level - V_input| / V_input, in %
+  // Where the Hausdorff distance was found (input coordinates): on the level's boundary (the
+  // level is that far from the input there) or on the input's (the input is that far from it).
+  glm::dvec3 worstPoint{0.0};
+  bool worstOnLevel = true;
+  double volumeDifference = 0;  // |V_level - V_input| / V_input, in %
   uint64_t queries = 0;  // distance queries of both directions (0: the previous level's boundary)
   uint64_t splits = 0;   // patches split by the refinement, both directions
   // One per region set of the stream, in its order (empty without sets); withinBoundary set.

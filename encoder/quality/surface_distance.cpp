@@ -95,6 +95,8 @@ PercentDistance percentDistance(const Surface& level, const Surface& input,
   p.bound = std::max(d.ab.bound, d.ba.bound) * toPercent;
   p.queries = d.ab.queries + d.ba.queries;
   p.splits = d.ab.splits + d.ba.splits;
+  p.worstOnLevel = d.ab.hausdorff >= d.ba.hausdorff;
+  p.worstPoint = p.worstOnLevel ? d.ab.where : d.ba.where;
   return p;
 }
 

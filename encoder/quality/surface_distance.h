@@ -49,6 +49,10 @@ struct PercentDistance {
   double toInput = 0, fromInput = 0;  // one-sided Hausdorff: level -> input, input -> level
   double bound = 0;                   // the true Hausdorff distance is at most this
   uint64_t queries = 0, splits = 0;   // both directions
+  // Where the Hausdorff distance was found: a point of the level (toInput the larger) or of the
+  // input, in their coordinates.
+  glm::dvec3 worstPoint{0.0};
+  bool worstOnLevel = true;
 };
 
 // `level` must have triangles; its BVH is built here.
