@@ -516,4 +516,9 @@ TEST(SurfaceDistance, RisesAndTheLargestAgainstTheBoundBefore) {
   EXPECT_EQ(t.largestRiseLevel, 0u);
   EXPECT_EQ(t.largestRisePercent, 0);
   EXPECT_EQ(rdSummaryText(t).find("largest rise"), std::string::npos);
+  // The same distance an ulp above the bound before is no rise; a millionth above it is one.
+  rd.levels[5].hausdorff = std::nextafter(1.0, 2.0);
+  EXPECT_TRUE(summarize(rd).rises.empty());
+  rd.levels[5].hausdorff = 1 + 1e-6;
+  EXPECT_EQ(summarize(rd).rises, (std::vector<uint32_t>{5}));
 }

@@ -7,6 +7,13 @@ namespace tetspray::quality {
 
 namespace {
 
+// A level's Hausdorff distance rises when it lies above the previous level's upper bound by more
+// than the rounding of the distance computation: two levels whose largest distance is that of the
+// same input vertex to the same face compute it through different hierarchies, and came out an
+// ulp apart (the Cylinder's levels 4 and 25 counted as rises of 1e-14 %). 1e-9 of the bound is far
+// above double rounding and far below the refinement's own tolerance (1e-3).
+constexpr double kRoundingTolerance = 1e-9;
+
 Threshold firstWithin(const RateDistortion& rd, double percent) {
   Threshold t;
   t.hausdorffPercent = percent;
@@ -67,7 +74,7 @@ RdSummary summarize(const RateDistortion& rd) {
     const LevelQuality& q = rd.levels[i];
     if (q.hausdorff > 0)
       s.worstGap = std::max(s.worstGap, (q.hausdorffBound - q.hausdorff) / q.hausdorff);
-    if (i > 0 && q.hausdorff > rd.levels[i - 1].hausdorffBound) {
+    if (i > 0 && q.hausdorff > rd.levels[i - 1].hausdorffBound * (1 + kRoundingTolerance)) {
       s.rises.push_back(q.level);
       const double bound = rd.levels[i - 1].hausdorffBound;
       const double rise = bound > 0 ? 100 * (q.hausdorff - bound) / bound : INFINITY;

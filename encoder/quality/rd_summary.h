@@ -4,7 +4,8 @@
 // level can be exact and the finer ones after it not, until the collapses that dent them are
 // undone), and the levels whose Hausdorff distance rises above the level before beyond the
 // sampling noise: a level whose distance found exceeds the previous level's upper bound (the
-// refinement bounds the true distance, within 0.1 % where it converged; refine_worst.h). With
+// refinement bounds the true distance, within 0.1 % where it converged; refine_worst.h) by more
+// than double rounding (rd_summary.cpp). With
 // region sets, issue 12's: the levels whose interfaces are not within the boundary's error
 // (withinBoundaryError(), interface_quality.h) and the worst interface against the boundary.
 #pragma once
