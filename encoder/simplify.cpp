@@ -365,6 +365,14 @@ class Simplifier {
 
   // How many of the sorted choices the cap lets in, raising the cap where kBatchShare of them
   // bring in more visible error than it.
+  // The cap only grows, so one pessimistic estimate (a quadric summed over many planes reads
+  // 123 % on the octahedron's 12-vertex level, where the level is 11 % off) makes every later
+  // collapse up to it free. Measured, not kept (22 December 2026): below 1,024 vertices, the
+  // level's own sampled Hausdorff distance (against the input's boundary, both ways) as the cap
+  // of each batch. The elbow reached 1 % at 13.8 % of the bytes (16.0) and the octahedron at
+  // 16.1 % (29.7), the monkey and kiefer kept theirs; but the Cylinder gained a rise of 8.7 % at
+  // 9 vertices, the elbow's figure swung with the threshold (512: 16.2 %; 2,048: 14.7 %, and
+  // 0.5 % at 31.3 %), and measuring every level cost the monkey 6 times its encoding time.
   size_t capped(const std::vector<Choice>& chosen) {
     if (chosen.empty()) return 0;
     const size_t share = std::max<size_t>(1, size_t(std::ceil(batchShare() * chosen.size())));
