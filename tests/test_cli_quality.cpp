@@ -4,6 +4,7 @@
 // and bad options.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -82,6 +83,9 @@ TEST_F(CliQuality, JsonLevels) {
   ASSERT_EQ(levels.size(), f.chunks.size());
   EXPECT_EQ(uint64_t(j["stream_bytes"].num), stream.size());
   EXPECT_EQ(uint64_t(j["input_vertices"].num), input.vertexCount());
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (const auto& p : input.positions)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
   for (size_t i = 0; i < levels.size(); ++i) {
     const Json& l = levels[i];
     SCOPED_TRACE("level " + std::to_string(i));
@@ -94,9 +98,30 @@ TEST_F(CliQuality, JsonLevels) {
         l["hausdorff_percent"].num,
         std::max(l["hausdorff_to_input_percent"].num, l["hausdorff_from_input_percent"].num), 1e-9);
     EXPECT_GE(l["volume_difference_percent"].num, 0);
+    // Where the distance was found: on the surface whose one-sided distance it is, inside the
+    // input's box (every level's boundary is made of input vertices on the grid).
+    const bool onLevel =
+        l["hausdorff_to_input_percent"].num >= l["hausdorff_from_input_percent"].num;
+    EXPECT_EQ(l["hausdorff_on"].str, onLevel ? "level" : "input");
+    ASSERT_EQ(l["hausdorff_point"].items.size(), 3u);
+    for (int k = 0; k < 3; ++k) {
+      const double x = l["hausdorff_point"].items[k].num, slack = 1e-3 * (hi[k] - lo[k]) + 1e-12;
+      EXPECT_GE(x, lo[k] - slack);
+      EXPECT_LE(x, hi[k] + slack);
+    }
     if (i > 0) {
       EXPECT_GT(l["vertices"].num, levels[i - 1]["vertices"].num);
     }
+  }
+  // The largest rise is one of the rises, above 0; without a rise it is 0.
+  const std::vector<Json>& rises = j["hausdorff_rises"].items;
+  if (rises.empty()) {
+    EXPECT_EQ(j["largest_rise_percent"].num, 0);
+  } else {
+    EXPECT_GT(j["largest_rise_percent"].num, 0);
+    bool listed = false;
+    for (const Json& x : rises) listed = listed || x.num == j["largest_rise_level"].num;
+    EXPECT_TRUE(listed);
   }
   const Json& last = levels.back();
   EXPECT_EQ(uint64_t(last["vertices"].num), input.vertexCount());
