@@ -94,6 +94,8 @@ class VisibleCost {
   void merge(uint32_t v2, uint32_t v1);
   // Asks the memory early for what a cost onto v1 reads of v1.
   void prefetch(uint32_t v1) const { __builtin_prefetch(&pos_[v1]); }
+  // The positions the costs are measured on (`pos` as given).
+  const std::vector<glm::dvec3>& positions() const { return pos_; }
 
  private:
   double fieldChange(uint32_t v2, uint32_t v1) const;

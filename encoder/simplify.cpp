@@ -32,6 +32,7 @@
 #include "encoder/collapse_cost.h"
 #include "encoder/collapse_mesh.h"
 #include "encoder/feature_edges.h"
+#include "encoder/level_distance.h"
 #include "encoder/region_interfaces.h"
 
 namespace tetspray {
@@ -59,6 +60,13 @@ constexpr uint32_t kBaseShare = 256, kMinBaseVertices = 4;
 // (bytes until the boundary is within 1 % and 0.5 % of the diagonal, and the total): 0.5 against
 // 0.35, 0.6, 0.7, 0.75 and 1, each with and without the growth.
 constexpr double kBatchShare = 0.5;
+
+// Default mode: at this many vertices or fewer, each batch starts from the level's measured
+// distance to the input (encoder/level_distance.h) instead of the estimates alone (visibleBatch()).
+// There a level's faces are few, and large enough for the estimates to go wrong; the measurement
+// reads the whole input boundary once a batch, which keeps it to the last batches of a large mesh
+// (about 4 % of the encoding time of 510,000 tets).
+constexpr uint32_t kMeasuredAtMost = 1024;
 
 glm::dvec3 toVec(const std::array<int32_t, 3>& q) {
   return {double(q[0]), double(q[1]), double(q[2])};
@@ -136,6 +144,7 @@ class Simplifier {
       features_ = std::make_unique<FeatureEdges>(nv, seen, toArrays(normals), opt_.featureAngleDeg);
       visibleCost_ = std::make_unique<VisibleCost>(m, mesh_, interfaces_, std::move(shape), seen,
                                                    normals, *features_);
+      levelDistance_ = std::make_unique<InputBoundaryDistance>(mesh_, visibleCost_->positions());
     }
   }
 
@@ -298,7 +307,43 @@ class Simplifier {
   // Default mode: the collapses requirement 1 lets in, chosen cheapest first without performing
   // them (their stars are disjoint, so none changes what another's check saw), then performed
   // cheapest first up to the cost cap.
+  //
+  // At kMeasuredAtMost vertices or fewer the batch measures its level first (levelDistance_). Two
+  // uses:
+  //  - the cap: the level's distance, not the largest estimate so far (capped());
+  //  - the worst spot: the face where the level is farthest from the input is spared this batch
+  //    (no collapse of one of its corners), unless nothing else can go. A collapse there could
+  //    bring the level closer to the input, and that is a rise in the stream, which is read the
+  //    other way: the finer level would be the worse one.
+  // Measured with bench_quality on the shared meshes: the octahedron's rise (4.7 %, an input
+  // crease) and every other went; the bytes until 1 % went from 29.7 to 20.5 % on the
+  // octahedron, 16.0 to 15.4 % on the elbow and 73.8 to 67.7 % on the Cylinder, the monkey and
+  // kiefer as before; every stream within 0.3 % of its size. With the cap alone (nothing spared)
+  // the Cylinder gained a rise of 8.7 %; measuring every level cost the monkey 6 times its
+  // encoding time and gave the elbow 0.5 % only at 31 % of the bytes.
   std::vector<Collapse> visibleBatch(uint32_t target) {
+    measured_ = mesh_.aliveVertices() <= kMeasuredAtMost;
+    std::vector<uint8_t> spared;
+    if (measured_) {
+      const LevelDistance d = levelDistance_->measure();
+      cap_ = levelError_ = d.distance;
+      spared.assign(mesh_.vertexSlots(), 0);
+      for (uint32_t x : d.worstFace)
+        if (x != kNone) spared[x] = 1;
+    }
+    std::vector<Choice> chosen = chooseCollapses(spared);
+    if (chosen.empty() && measured_) chosen = chooseCollapses({});  // the worst spot must go
+    std::sort(chosen.begin(), chosen.end());
+    const std::vector<Choice>& taken = withinBudget(chosen);
+    const size_t take = std::min<size_t>(taken.size(), mesh_.aliveVertices() - target);
+    std::vector<Collapse> batch;
+    for (size_t i = 0; i < take; ++i) batch.push_back(perform(taken[i].v2, taken[i].v1));
+    return batch;
+  }
+
+  // The batch's candidates: each vertex in the visit order with its cheapest valid collapse, as
+  // requirement 1 lets them in, except collapses touching a vertex marked in `spared`.
+  std::vector<Choice> chooseCollapses(const std::vector<uint8_t>& spared) {
     std::vector<uint8_t> blocked(mesh_.vertexSlots(), 0);
     std::vector<Choice> chosen;
     const std::vector<std::pair<double, uint32_t>>& order = visitOrder();
@@ -308,16 +353,11 @@ class Simplifier {
       if (blocked[v2]) continue;
       double c;
       const uint32_t v1 = cheapestValid(v2, blocked, &c);
-      if (v1 == kNone) continue;
+      if (v1 == kNone || (!spared.empty() && (spared[v2] || spared[v1]))) continue;
       block(v2, v1, blocked);
       chosen.push_back({visibleCost_->visibleError(v2, v1), c, v2, v1});
     }
-    std::sort(chosen.begin(), chosen.end());
-    const std::vector<Choice>& taken = withinBudget(chosen);
-    const size_t take = std::min<size_t>(taken.size(), mesh_.aliveVertices() - target);
-    std::vector<Collapse> batch;
-    for (size_t i = 0; i < take; ++i) batch.push_back(perform(taken[i].v2, taken[i].v1));
-    return batch;
+    return chosen;
   }
 
   // The sorted choices a batch takes (issue 12: a region interface may not be moved by more than
@@ -364,19 +404,14 @@ class Simplifier {
   }
 
   // How many of the sorted choices the cap lets in, raising the cap where kBatchShare of them
-  // bring in more visible error than it.
-  // The cap only grows, so one pessimistic estimate (a quadric summed over many planes reads
-  // 123 % on the octahedron's 12-vertex level, where the level is 11 % off) makes every later
-  // collapse up to it free. Measured, not kept (22 December 2026): below 1,024 vertices, the
-  // level's own sampled Hausdorff distance (against the input's boundary, both ways) as the cap
-  // of each batch. The elbow reached 1 % at 13.8 % of the bytes (16.0) and the octahedron at
-  // 16.1 % (29.7), the monkey and kiefer kept theirs; but the Cylinder gained a rise of 8.7 % at
-  // 9 vertices, the elbow's figure swung with the threshold (512: 16.2 %; 2,048: 14.7 %, and
-  // 0.5 % at 31.3 %), and measuring every level cost the monkey 6 times its encoding time.
+  // bring in more visible error than it. The cap starts from the level's measured distance where
+  // the batch measured it (visibleBatch()), else from the largest so far: without a measurement it
+  // only grows, and one pessimistic estimate (a quadric summed over many planes reads 123 % on the
+  // octahedron's 12-vertex level, which is 11 % off) made every later collapse up to it free.
   size_t capped(const std::vector<Choice>& chosen) {
     if (chosen.empty()) return 0;
     const size_t share = std::max<size_t>(1, size_t(std::ceil(batchShare() * chosen.size())));
-    cap_ = std::max(cap_, chosen[share - 1].error);
+    cap_ = std::max(measured_ ? levelError_ : cap_, chosen[share - 1].error);
     size_t take = share;
     while (take < chosen.size() && chosen[take].error <= cap_) ++take;
     return take;
@@ -389,10 +424,15 @@ class Simplifier {
   std::unique_ptr<FeatureEdges> features_;
   std::unique_ptr<PaperCost> paperCost_;
   std::unique_ptr<VisibleCost> visibleCost_;
+  std::unique_ptr<InputBoundaryDistance> levelDistance_;  // default mode
   std::vector<double> best_;    // cheapest allowed collapse of each vertex
   std::vector<uint8_t> dirty_;  // best_ needs recomputing
   uint32_t inputVertices_ = 2;  // at least 2, so that log(inputVertices_) > 0
   double cap_ = 0;              // default mode: the most visible error a collapse brought in
+  // Default mode at kMeasuredAtMost vertices or fewer: this batch measured its level, which is
+  // levelError_ (diagonals) from the input.
+  bool measured_ = false;
+  double levelError_ = 0;
   // Scratch space, reused to keep allocation out of the inner loops.
   std::vector<std::pair<double, uint32_t>> tries_, order_;
   std::vector<Choice> surface_, inner_;
