@@ -64,9 +64,12 @@ constexpr double kBatchShare = 0.5;
 // Default mode: at this many vertices or fewer, each batch starts from the level's measured
 // distance to the input (encoder/level_distance.h) instead of the estimates alone (visibleBatch()).
 // There a level's faces are few, and large enough for the estimates to go wrong; the measurement
-// reads the whole input boundary once a batch, which keeps it to the last batches of a large mesh
-// (about 4 % of the encoding time of 510,000 tets).
-constexpr uint32_t kMeasuredAtMost = 1024;
+// reads the whole input boundary once a batch, which keeps it to the last batches of a large mesh.
+// Rises went at every threshold measured: 256 to all levels on the elbow, the octahedron and the
+// Cylinder, 512 and 1,024 on every shared mesh. The spared faces make more, smaller batches: the
+// elbow's stream grew by 9 bytes at 512, 34 at 1,024 (over issue 8's 52 bits a vertex) and 32 at
+// 1,536 and more, where its 0.5 % also came at 31 % of the bytes instead of 27 %.
+constexpr uint32_t kMeasuredAtMost = 512;
 
 glm::dvec3 toVec(const std::array<int32_t, 3>& q) {
   return {double(q[0]), double(q[1]), double(q[2])};
@@ -318,7 +321,7 @@ class Simplifier {
   // Measured with bench_quality on the shared meshes: the octahedron's rise (4.7 %, an input
   // crease) and every other went; the bytes until 1 % went from 29.7 to 20.5 % on the
   // octahedron, 16.0 to 15.4 % on the elbow and 73.8 to 67.7 % on the Cylinder, the monkey and
-  // kiefer as before; every stream within 0.3 % of its size. With the cap alone (nothing spared)
+  // kiefer as before; every stream within 0.1 % of its size. With the cap alone (nothing spared)
   // the Cylinder gained a rise of 8.7 %; measuring every level cost the monkey 6 times its
   // encoding time and gave the elbow 0.5 % only at 31 % of the bytes.
   std::vector<Collapse> visibleBatch(uint32_t target) {
