@@ -321,7 +321,8 @@ class Simplifier {
   // Measured with bench_quality on the shared meshes: the octahedron's rise (4.7 %, an input
   // crease) and every other went; the bytes until 1 % went from 29.7 to 20.5 % on the
   // octahedron, 16.0 to 15.4 % on the elbow and 73.8 to 67.7 % on the Cylinder, the monkey and
-  // kiefer as before; every stream within 0.1 % of its size. With the cap alone (nothing spared)
+  // kiefer as before; no stream grew by more than 0.1 % but the 48-tet beam's (1.4 %), the
+  // octahedron's and the Cylinder's shrank by 0.5 and 1.1 %. With the cap alone (nothing spared)
   // the Cylinder gained a rise of 8.7 %; measuring every level cost the monkey 6 times its
   // encoding time and gave the elbow 0.5 % only at 31 % of the bytes.
   std::vector<Collapse> visibleBatch(uint32_t target) {
