@@ -5,6 +5,14 @@
 
 namespace tetspray {
 
+namespace {
+
+// Input points measured against a level: every face's first corner and centroid up to this many,
+// else those of every k-th face (the shared meshes up to the elbow's 1,678 faces are read whole).
+constexpr size_t kInputSamples = 4096;
+
+}  // namespace
+
 InputBoundaryDistance::InputBoundaryDistance(const CollapseMesh& mesh,
                                              const std::vector<glm::dvec3>& positions)
     : mesh_(mesh), pos_(positions) {}
@@ -40,7 +48,10 @@ LevelDistance InputBoundaryDistance::measure() const {
       if (d2 > worst2) worst2 = d2, worstTri = t;
     }
   }
-  for (size_t i = 0; i < inputFaces.size(); ++i)
+  // The input's side, at most kInputSamples points: a large input's boundary would otherwise be
+  // read whole at every measured batch (kiefer's 25,696 faces made its encoding 3 times slower).
+  const size_t stride = (2 * inputFaces.size() + kInputSamples - 1) / kInputSamples;
+  for (size_t i = 0; i < inputFaces.size(); i += stride)
     for (const glm::dvec3& p : {pos_[inputFaces[i][0]], input_->centroid(i)}) {
       const quality::Nearest n = levelBvh.nearest(p);
       if (n.distance2 > worst2) worst2 = n.distance2, worstTri = n.tri;

@@ -30,8 +30,9 @@ class InputBoundaryDistance {
 
   // The mesh's current boundary against the input's, both ways: from the centroid and edge
   // midpoints of every current face (its corners are input vertices) to the input's boundary, and
-  // from every input boundary vertex and face centroid to the current boundary. A lower bound of
-  // the Hausdorff distance, close where the faces are few and large.
+  // from input boundary points (a corner and the centroid of every face, or of every k-th face of
+  // a large boundary: at most 4,096 points) to the current boundary. A lower bound of the
+  // Hausdorff distance, close where the faces are few and large.
   LevelDistance measure() const;
 
  private:

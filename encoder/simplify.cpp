@@ -64,7 +64,8 @@ constexpr double kBatchShare = 0.5;
 // Default mode: at this many vertices or fewer, each batch starts from the level's measured
 // distance to the input (encoder/level_distance.h) instead of the estimates alone (visibleBatch()).
 // There a level's faces are few, and large enough for the estimates to go wrong; the measurement
-// reads the whole input boundary once a batch, which keeps it to the last batches of a large mesh.
+// reads up to 4,096 points of the input boundary once a batch (kiefer's encoding: 0.70 s without
+// it, 0.98 s with it; 2.1 s when it read all 25,696 faces).
 // Rises went at every threshold measured: 256 to all levels on the elbow, the octahedron and the
 // Cylinder, 512 and 1,024 on every shared mesh. The spared faces make more, smaller batches: the
 // elbow's stream grew by 9 bytes at 512, 34 at 1,024 (over issue 8's 52 bits a vertex) and 32 at
