@@ -327,7 +327,10 @@ class Simplifier {
   // the Cylinder gained a rise of 8.7 %; measuring every level cost the monkey 6 times its
   // encoding time and gave the elbow 0.5 % only at 31 % of the bytes.
   std::vector<Collapse> visibleBatch(uint32_t target) {
-    measured_ = mesh_.aliveVertices() <= kMeasuredAtMost;
+    // Only the boundary is measured: with region interfaces the estimates keep the cap, which
+    // their budget follows (withinBudget()); a measured cap let the two-region box's interface
+    // lie 28.9 % off where its boundary was 23.6 % (issue 12).
+    measured_ = mesh_.aliveVertices() <= kMeasuredAtMost && !interfaces_.any();
     std::vector<uint8_t> spared;
     if (measured_) {
       const LevelDistance d = levelDistance_->measure();
