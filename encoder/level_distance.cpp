@@ -13,30 +13,39 @@ constexpr size_t kInputSamples = 4096;
 
 }  // namespace
 
-InputBoundaryDistance::InputBoundaryDistance(const CollapseMesh& mesh,
-                                             const std::vector<glm::dvec3>& positions)
-    : mesh_(mesh), pos_(positions) {}
+InputSurfaceDistance::InputSurfaceDistance(const std::vector<glm::dvec3>& positions,
+                                           std::vector<Tri> inputFaces)
+    : pos_(positions), inputFaces_(std::move(inputFaces)) {}
 
-InputBoundaryDistance::~InputBoundaryDistance() = default;
+InputSurfaceDistance::~InputSurfaceDistance() = default;
 
-LevelDistance InputBoundaryDistance::measure() const {
-  LevelDistance out;
-  const std::vector<Tri>& inputFaces = mesh_.inputBoundary();
-  if (inputFaces.empty()) return out;
-  if (!inputBvh_) {
-    input_ = std::make_unique<quality::Surface>();
-    input_->points = pos_;
-    input_->tris = inputFaces;
-    inputBvh_ = std::make_unique<quality::TriangleBvh>(*input_);
+void InputSurfaceDistance::buildInput() const {
+  if (inputBvh_) return;
+  input_ = std::make_unique<quality::Surface>();
+  input_->points = pos_;
+  input_->tris = inputFaces_;
+  inputBvh_ = std::make_unique<quality::TriangleBvh>(*input_);
+}
+
+double InputSurfaceDistance::farthestFrom(const std::vector<Tri>& faces) const {
+  if (inputFaces_.empty() || faces.empty()) return 0;
+  buildInput();
+  double worst2 = 0;
+  for (const Tri& f : faces) {
+    const glm::dvec3 a = pos_[f[0]], b = pos_[f[1]], c = pos_[f[2]];
+    for (const glm::dvec3& p : {(a + b + c) / 3.0, (a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0})
+      worst2 = std::max(worst2, inputBvh_->nearest(p).distance2);
   }
+  return std::sqrt(worst2);
+}
+
+LevelDistance InputSurfaceDistance::measure(const std::vector<Tri>& levelFaces) const {
+  LevelDistance out;
+  if (inputFaces_.empty() || levelFaces.empty()) return out;
+  buildInput();
   quality::Surface level;
   level.points = pos_;
-  for (uint32_t v = 0; v < mesh_.vertexSlots(); ++v) {
-    if (!mesh_.alive(v) || !mesh_.onBoundary(v)) continue;
-    for (const Tri& f : mesh_.boundaryFaces(v))
-      if (v == std::min({f[0], f[1], f[2]})) level.tris.push_back(f);  // each face once
-  }
-  if (level.tris.empty()) return out;
+  level.tris = levelFaces;
   const quality::TriangleBvh levelBvh(level);
   double worst2 = 0;
   size_t worstTri = 0;
@@ -50,15 +59,29 @@ LevelDistance InputBoundaryDistance::measure() const {
   }
   // The input's side, at most kInputSamples points: a large input's boundary would otherwise be
   // read whole at every measured batch (kiefer's 25,696 faces made its encoding 3 times slower).
-  const size_t stride = (2 * inputFaces.size() + kInputSamples - 1) / kInputSamples;
-  for (size_t i = 0; i < inputFaces.size(); i += stride)
-    for (const glm::dvec3& p : {pos_[inputFaces[i][0]], input_->centroid(i)}) {
+  const size_t stride = (2 * inputFaces_.size() + kInputSamples - 1) / kInputSamples;
+  for (size_t i = 0; i < inputFaces_.size(); i += stride)
+    for (const glm::dvec3& p : {pos_[inputFaces_[i][0]], input_->centroid(i)}) {
       const quality::Nearest n = levelBvh.nearest(p);
       if (n.distance2 > worst2) worst2 = n.distance2, worstTri = n.tri;
     }
   out.distance = std::sqrt(worst2);
   out.worstFace = level.tris[worstTri];
   return out;
+}
+
+void currentBoundary(const CollapseMesh& mesh, std::vector<Tri>& out) {
+  out.clear();
+  for (uint32_t v = 0; v < mesh.vertexSlots(); ++v) {
+    if (!mesh.alive(v) || !mesh.onBoundary(v)) continue;
+    for (const Tri& f : mesh.boundaryFaces(v))
+      if (v == std::min({f[0], f[1], f[2]})) out.push_back(f);  // each face once
+  }
+}
+
+LevelDistance InputBoundaryDistance::measure() const {
+  currentBoundary(mesh_, faces_);
+  return surface_.measure(faces_);
 }
 
 }  // namespace tetspray

@@ -111,6 +111,18 @@ void RegionInterfaces::facesThrough(uint32_t v, std::vector<Tri>& out) const {
   }
 }
 
+void RegionInterfaces::currentFaces(std::vector<Tri>& out) const {
+  out.clear();
+  if (tetClass_.empty()) return;
+  std::vector<Tri> through;
+  for (uint32_t v = 0; v < mesh_.vertexSlots(); ++v) {
+    if (!mesh_.alive(v)) continue;
+    facesThrough(v, through);
+    for (const Tri& f : through)
+      if (v < f[1] && v < f[2]) out.push_back(f);  // from its lowest corner: each face once
+  }
+}
+
 void RegionInterfaces::finsRemoved(uint32_t v2, uint32_t v1,
                                    std::vector<std::array<uint32_t, 2>>& out) const {
   out.clear();

@@ -47,6 +47,8 @@ class RegionInterfaces {
   // The faces through v that two tets of different classes share (their corners in no
   // particular orientation).
   void facesThrough(uint32_t v, std::vector<Tri>& out) const;
+  // The interface faces of the mesh as it is, each once (corners in no particular orientation).
+  void currentFaces(std::vector<Tri>& out) const;
   // The fins the collapse of v2 onto v1 removes: a tet (v1, v2, a, b) around the edge whose
   // faces opposite v1 and opposite v2 both lie on an interface, between it and two tets of one
   // other class. The collapse glues those two tets together, so the interface loses both faces,

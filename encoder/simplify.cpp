@@ -33,6 +33,7 @@
 #include "encoder/collapse_mesh.h"
 #include "encoder/feature_edges.h"
 #include "encoder/level_distance.h"
+#include "encoder/quality/point_triangle.h"
 #include "encoder/region_interfaces.h"
 
 namespace tetspray {
@@ -71,6 +72,15 @@ constexpr double kBatchShare = 0.5;
 // elbow's stream grew by 9 bytes at 512, 34 at 1,024 (over issue 8's 52 bits a vertex) and 32 at
 // 1,536 and more, where its 0.5 % also came at 31 % of the bytes instead of 27 %.
 constexpr uint32_t kMeasuredAtMost = 512;
+// A mesh with region interfaces measures them too (issue 12), from 1,024 vertices on. On
+// Delaunay meshes of random points labelled by a sphere (a jagged interface) the levels whose
+// interface lay farther from the input's than the boundary did went from 26 of 94 to 7 of 165
+// (3,000 points), 56 of 103 to none (3,000 other points, another sphere) and 26 of 115 to none
+// (6,000 points), for 1.4 - 2.0 % more bytes; measured from 512 vertices on, those meshes'
+// interfaces had gone astray before the first measured batch (at 484 vertices, 4.1 % off where
+// the boundary was 1.3 %); from 4,096 on (every level of the 3,000-point meshes) 42 of 187
+// levels were out. The smaller ones (300 and 1,000 points) stay out at 17 and 51 levels.
+constexpr uint32_t kInterfacesMeasuredAtMost = 1024;
 
 glm::dvec3 toVec(const std::array<int32_t, 3>& q) {
   return {double(q[0]), double(q[1]), double(q[2])};
@@ -149,6 +159,9 @@ class Simplifier {
       visibleCost_ = std::make_unique<VisibleCost>(m, mesh_, interfaces_, std::move(shape), seen,
                                                    normals, *features_);
       levelDistance_ = std::make_unique<InputBoundaryDistance>(mesh_, visibleCost_->positions());
+      if (interfaces_.any())
+        interfaceDistance_ =
+            std::make_unique<InputSurfaceDistance>(visibleCost_->positions(), inner);
     }
   }
 
@@ -326,19 +339,16 @@ class Simplifier {
   // octahedron's and the Cylinder's shrank by 0.5 and 1.1 %. With the cap alone (nothing spared)
   // the Cylinder gained a rise of 8.7 %; measuring every level cost the monkey 6 times its
   // encoding time and gave the elbow 0.5 % only at 31 % of the bytes.
+  //
+  // A mesh with region interfaces (issue 12) measures both surfaces, from kInterfacesMeasuredAtMost
+  // vertices on (measureLevel()). Its cap stays the estimated one: with a measured cap the
+  // two-region box's interface lay 28.9 % off where its boundary was 23.6 %, and the ridge box's
+  // 19.8 % where its boundary was 17.6 %.
   std::vector<Collapse> visibleBatch(uint32_t target) {
-    // Only the boundary is measured: with region interfaces the estimates keep the cap, which
-    // their budget follows (withinBudget()); a measured cap let the two-region box's interface
-    // lie 28.9 % off where its boundary was 23.6 % (issue 12).
-    measured_ = mesh_.aliveVertices() <= kMeasuredAtMost && !interfaces_.any();
+    measured_ =
+        mesh_.aliveVertices() <= (interfaceDistance_ ? kInterfacesMeasuredAtMost : kMeasuredAtMost);
     std::vector<uint8_t> spared;
-    if (measured_) {
-      const LevelDistance d = levelDistance_->measure();
-      cap_ = levelError_ = d.distance;
-      spared.assign(mesh_.vertexSlots(), 0);
-      for (uint32_t x : d.worstFace)
-        if (x != kNone) spared[x] = 1;
-    }
+    if (measured_) measureLevel(spared);
     std::vector<Choice> chosen = chooseCollapses(spared);
     if (chosen.empty() && measured_) chosen = chooseCollapses({});  // the worst spot must go
     std::sort(chosen.begin(), chosen.end());
@@ -347,6 +357,24 @@ class Simplifier {
     std::vector<Collapse> batch;
     for (size_t i = 0; i < take; ++i) batch.push_back(perform(taken[i].v2, taken[i].v1));
     return batch;
+  }
+
+  // A measured batch's level: the boundary's distance (levelError_, and the cap without
+  // interfaces) and the interfaces' (interfaceError_), with the corners of each worst face marked
+  // in `spared`.
+  void measureLevel(std::vector<uint8_t>& spared) {
+    const LevelDistance d = levelDistance_->measure();
+    levelError_ = d.distance;
+    if (!interfaceDistance_) cap_ = levelError_;
+    spared.assign(mesh_.vertexSlots(), 0);
+    for (uint32_t x : d.worstFace)
+      if (x != kNone) spared[x] = 1;
+    if (!interfaceDistance_) return;
+    interfaces_.currentFaces(faces_);
+    const LevelDistance i = interfaceDistance_->measure(faces_);
+    interfaceError_ = i.distance;
+    for (uint32_t x : i.worstFace)
+      if (x != kNone) spared[x] = 1;
   }
 
   // The batch's candidates: each vertex in the visit order with its cheapest valid collapse, as
@@ -371,8 +399,9 @@ class Simplifier {
   // The sorted choices a batch takes (issue 12: a region interface may not be moved by more than
   // the boundary's error budget). Collapses of vertices on the boundary or inside one region set
   // the cap (capped()); those of a vertex on an interface, and not on the boundary, are taken
-  // where they cost no more than that cap, or than half a grid cell (less than the quantization
-  // moves every vertex by). Two reasons. A jagged interface is full of features whose removal
+  // where they cost no more than that cap (a measured batch: than the boundary's measured
+  // distance, interfaceBudget()), or than half a grid cell (less than the quantization moves every
+  // vertex by). Two reasons. A jagged interface is full of features whose removal
   // costs more than the boundary's collapses at the same level, and in the same share they raised
   // the cap, which made every boundary collapse up to them free. And while the boundary's
   // collapses are exact, the interface's flat parts would otherwise wait and then go all at once.
@@ -388,13 +417,22 @@ class Simplifier {
     inner_.clear();
     for (const Choice& c : chosen)
       (!mesh_.onBoundary(c.v2) && interfaces_.onInterface(c.v2) ? inner_ : surface_).push_back(c);
+    // A measured batch also measures what each collapse of an interface vertex does to the
+    // interface (boundary vertices on an interface included).
+    if (measured_)
+      for (std::vector<Choice>* list : {&inner_, &surface_}) {
+        for (Choice& c : *list)
+          if (interfaces_.onInterface(c.v2))
+            c.error = std::max(c.error, measuredInterfaceError(c.v2, c.v1));
+        std::sort(list->begin(), list->end());
+      }
     if (inner_.empty()) {
       surface_.resize(capped(surface_));
       return surface_;
     }
     size_t n = surface_.empty() ? 0 : capped(surface_);
     surface_.resize(n);
-    const double budget = std::max(cap_, unseen_);
+    const double budget = std::max(interfaceBudget(), unseen_);
     for (const Choice& c : inner_)
       if (c.error <= budget) surface_.push_back(c);
     if (surface_.empty()) {
@@ -403,6 +441,35 @@ class Simplifier {
     }
     std::sort(surface_.begin(), surface_.end());
     return surface_;
+  }
+
+  // What the collapse of v2 onto v1 does to the interface, measured: v2's distance from the faces
+  // that replace its own, and how far those reach from the input's interface. The estimates miss
+  // both on a jagged interface (its collapses went past the measured budget, to 6.4 % where the
+  // boundary was 5.0 %). A measured batch has few enough vertices for this to be cheap.
+  double measuredInterfaceError(uint32_t v2, uint32_t v1) {
+    interfaces_.facesThrough(v2, faces_);
+    bridge_.clear();
+    for (Tri f : faces_) {
+      if (f[0] == v1 || f[1] == v1 || f[2] == v1) continue;  // its tets go with the edge
+      for (uint32_t& x : f)
+        if (x == v2) x = v1;
+      bridge_.push_back(f);
+    }
+    if (bridge_.empty()) return 0;
+    const std::vector<glm::dvec3>& p = visibleCost_->positions();
+    double near2 = INFINITY;
+    for (const Tri& f : bridge_)
+      near2 = std::min(near2, quality::pointTriangleDistance2(p[v2], p[f[0]], p[f[1]], p[f[2]]));
+    return std::max(std::sqrt(near2), interfaceDistance_->farthestFrom(bridge_));
+  }
+
+  // How far an interface vertex's collapse may move its interface. Without a measurement: the cap
+  // the other collapses set. A measured batch knows both surfaces' distances: the interface may
+  // come as far as the boundary is, and waits while it is already farther.
+  double interfaceBudget() const {
+    if (!measured_) return cap_;
+    return interfaceError_ < levelError_ ? levelError_ : 0;
   }
 
   // kBatchShare at the input's size, growing linearly in log(vertices) to 1 at a single vertex.
@@ -419,7 +486,8 @@ class Simplifier {
   size_t capped(const std::vector<Choice>& chosen) {
     if (chosen.empty()) return 0;
     const size_t share = std::max<size_t>(1, size_t(std::ceil(batchShare() * chosen.size())));
-    cap_ = std::max(measured_ ? levelError_ : cap_, chosen[share - 1].error);
+    const bool fromMeasure = measured_ && !interfaceDistance_;
+    cap_ = std::max(fromMeasure ? levelError_ : cap_, chosen[share - 1].error);
     size_t take = share;
     while (take < chosen.size() && chosen[take].error <= cap_) ++take;
     return take;
@@ -432,7 +500,8 @@ class Simplifier {
   std::unique_ptr<FeatureEdges> features_;
   std::unique_ptr<PaperCost> paperCost_;
   std::unique_ptr<VisibleCost> visibleCost_;
-  std::unique_ptr<InputBoundaryDistance> levelDistance_;  // default mode
+  std::unique_ptr<InputBoundaryDistance> levelDistance_;     // default mode
+  std::unique_ptr<InputSurfaceDistance> interfaceDistance_;  // default mode, with interfaces
   std::vector<double> best_;    // cheapest allowed collapse of each vertex
   std::vector<uint8_t> dirty_;  // best_ needs recomputing
   uint32_t inputVertices_ = 2;  // at least 2, so that log(inputVertices_) > 0
@@ -441,8 +510,10 @@ class Simplifier {
   // levelError_ (diagonals) from the input.
   bool measured_ = false;
   double levelError_ = 0;
+  double interfaceError_ = 0;  // the same of the region interfaces, when there are some
   // Scratch space, reused to keep allocation out of the inner loops.
   std::vector<std::pair<double, uint32_t>> tries_, order_;
+  std::vector<Tri> faces_, bridge_;
   std::vector<Choice> surface_, inner_;
   double unseen_ = 0;  // half a grid cell's diagonal: what the quantization moves a vertex by
 };
