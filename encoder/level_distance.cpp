@@ -34,7 +34,7 @@ double InputSurfaceDistance::farthestFrom(const std::vector<Tri>& faces) const {
   for (const Tri& f : faces) {
     const glm::dvec3 a = pos_[f[0]], b = pos_[f[1]], c = pos_[f[2]];
     for (const glm::dvec3& p : {(a + b + c) / 3.0, (a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0})
-      worst2 = std::max(worst2, inputBvh_->nearest(p).distance2);
+      worst2 = std::max(worst2, inputBvh_->nearest(p, worst2).distance2);
   }
   return std::sqrt(worst2);
 }
@@ -47,13 +47,15 @@ LevelDistance InputSurfaceDistance::measure(const std::vector<Tri>& levelFaces) 
   level.points = pos_;
   level.tris = levelFaces;
   const quality::TriangleBvh levelBvh(level);
+  // Each query may stop as soon as its point is known to be no farther than the largest distance
+  // so far (TriangleBvh::nearest): the maximum and its face come out as with exact queries.
   double worst2 = 0;
   size_t worstTri = 0;
   for (size_t t = 0; t < level.tris.size(); ++t) {
     const glm::dvec3 a = pos_[level.tris[t][0]], b = pos_[level.tris[t][1]],
                      c = pos_[level.tris[t][2]];
     for (const glm::dvec3& p : {(a + b + c) / 3.0, (a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0}) {
-      const double d2 = inputBvh_->nearest(p).distance2;
+      const double d2 = inputBvh_->nearest(p, worst2).distance2;
       if (d2 > worst2) worst2 = d2, worstTri = t;
     }
   }
@@ -62,7 +64,7 @@ LevelDistance InputSurfaceDistance::measure(const std::vector<Tri>& levelFaces) 
   const size_t stride = (2 * inputFaces_.size() + kInputSamples - 1) / kInputSamples;
   for (size_t i = 0; i < inputFaces_.size(); i += stride)
     for (const glm::dvec3& p : {pos_[inputFaces_[i][0]], input_->centroid(i)}) {
-      const quality::Nearest n = levelBvh.nearest(p);
+      const quality::Nearest n = levelBvh.nearest(p, worst2);
       if (n.distance2 > worst2) worst2 = n.distance2, worstTri = n.tri;
     }
   out.distance = std::sqrt(worst2);

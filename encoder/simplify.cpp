@@ -418,14 +418,14 @@ class Simplifier {
     for (const Choice& c : chosen)
       (!mesh_.onBoundary(c.v2) && interfaces_.onInterface(c.v2) ? inner_ : surface_).push_back(c);
     // A measured batch also measures what each collapse of an interface vertex does to the
-    // interface (boundary vertices on an interface included).
-    if (measured_)
-      for (std::vector<Choice>* list : {&inner_, &surface_}) {
-        for (Choice& c : *list)
-          if (interfaces_.onInterface(c.v2))
-            c.error = std::max(c.error, measuredInterfaceError(c.v2, c.v1));
-        std::sort(list->begin(), list->end());
-      }
+    // interface: every such collapse of a boundary vertex, and those of the others that the
+    // estimate alone would let in (the measurement only adds to the estimate; measuring every
+    // candidate made a 500,000-tet mesh of four regions take 1.7 times as long to encode).
+    if (measured_) {
+      for (Choice& c : surface_)
+        if (interfaces_.onInterface(c.v2)) c.error = measuredError(c);
+      std::sort(surface_.begin(), surface_.end());
+    }
     if (inner_.empty()) {
       surface_.resize(capped(surface_));
       return surface_;
@@ -433,14 +433,21 @@ class Simplifier {
     size_t n = surface_.empty() ? 0 : capped(surface_);
     surface_.resize(n);
     const double budget = std::max(interfaceBudget(), unseen_);
-    for (const Choice& c : inner_)
+    for (Choice& c : inner_) {
+      if (measured_ && c.error <= budget) c.error = measuredError(c);
       if (c.error <= budget) surface_.push_back(c);
+    }
     if (surface_.empty()) {
+      std::sort(inner_.begin(), inner_.end());
       n = std::max<size_t>(1, size_t(std::ceil(batchShare() * inner_.size())));
       surface_.assign(inner_.begin(), inner_.begin() + n);
     }
     std::sort(surface_.begin(), surface_.end());
     return surface_;
+  }
+
+  double measuredError(const Choice& c) {
+    return std::max(c.error, measuredInterfaceError(c.v2, c.v1));
   }
 
   // What the collapse of v2 onto v1 does to the interface, measured: v2's distance from the faces

@@ -219,6 +219,7 @@ TEST(SurfaceDistance, BvhNearestIsTheAllPairsNearest) {
   const TriangleBvh bvh(s);
   std::mt19937_64 rng(6);
   auto u = [&] { return double(rng() >> 11) * 0x1.0p-53 * 3 - 1; };
+  int stoppedEarly = 0;
   for (int i = 0; i < 5000; ++i) {
     const dvec3 p(u(), u(), u());
     double best = INFINITY;
@@ -227,7 +228,18 @@ TEST(SurfaceDistance, BvhNearestIsTheAllPairsNearest) {
     const Nearest n = bvh.nearest(p);
     EXPECT_NEAR(std::sqrt(n.distance2), best, 1e-12);
     EXPECT_NEAR(glm::length(n.point - p), best, 1e-12);
+    // With a bound below the answer the query is exact; with one above, any triangle within it
+    // will do (level_distance.cpp's maxima), and it is one.
+    const Nearest below = bvh.nearest(p, 0.9 * n.distance2);
+    EXPECT_EQ(below.distance2, n.distance2);
+    EXPECT_EQ(below.tri, n.tri);
+    const double enough2 = 4 * n.distance2 + 0.01;
+    const Nearest above = bvh.nearest(p, enough2);
+    EXPECT_LE(above.distance2, enough2);
+    EXPECT_NEAR(above.distance2, glm::dot(above.point - p, above.point - p), 1e-12);
+    stoppedEarly += above.distance2 > n.distance2;
   }
+  EXPECT_GT(stoppedEarly, 0) << "the bound never ended a query";
 }
 
 TEST(SurfaceDistance, ScaledCube) {

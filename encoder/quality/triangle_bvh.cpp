@@ -75,7 +75,7 @@ void TriangleBvh::visitLeaf(const Node& n, const glm::dvec3& p, Nearest& best) c
   }
 }
 
-Nearest TriangleBvh::nearest(const glm::dvec3& p) const {
+Nearest TriangleBvh::nearest(const glm::dvec3& p, double enough2) const {
   Nearest best;
   best.distance2 = std::numeric_limits<double>::infinity();
   // Median splits keep the tree balanced: depth <= log2(triangles) < 32, and each level pushes
@@ -89,6 +89,7 @@ Nearest TriangleBvh::nearest(const glm::dvec3& p) const {
     const Node& n = nodes_[id];
     if (n.count) {
       visitLeaf(n, p, best);
+      if (best.distance2 <= enough2) return best;
       continue;
     }
     const double dl = boxDistance2(p, nodes_[n.left].lo, nodes_[n.left].hi);

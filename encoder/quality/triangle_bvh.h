@@ -22,7 +22,11 @@ class TriangleBvh {
  public:
   // Keeps a reference to `surface`, which must outlive the hierarchy; it must have a triangle.
   explicit TriangleBvh(const Surface& surface);
-  Nearest nearest(const glm::dvec3& p) const;
+  // With `enough2` >= 0 the query stops at the first triangle found within sqrt(enough2) of p,
+  // and returns it (not necessarily the nearest): a maximum of nearest distances over many points
+  // (a Hausdorff distance) needs the exact answer only for a point farther than the maximum so
+  // far, and for that point the query runs to its end as without a bound.
+  Nearest nearest(const glm::dvec3& p, double enough2 = -1) const;
   const Surface& surface() const { return surface_; }
 
  private:
