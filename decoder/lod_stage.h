@@ -96,20 +96,23 @@ namespace lod_detail {
 // read off v's link (whose `side` flags, as applySplit left them, mark the triangles the new
 // vertex took): v, the walk's vertices (each is on a walk edge, so in a new tet (created, y, x,
 // v)) and the corners of those triangles. The same set as the vertices of created's tets, in
-// another order; its uses (predictMean) are sums, which the order does not change. Reading the
-// link, already in cache, costs a fraction of a pass over the new vertex's tets.
+// another order (v first, then ascending local number); its uses (predictMean) are sums, which
+// the order does not change. Reading the link, already in cache, costs a fraction of a pass over
+// the new vertex's tets.
 inline void newVertexNeighbours(const Link& link, const Walk& walk, uint32_t v,
                                 std::vector<uint32_t>& out, std::vector<uint16_t>& seen) {
+  // Flags set without a branch on the side flags (a mispredicted branch per triangle cost more
+  // than the rest of the function), then read in local order.
   seen.assign(link.size(), 0);
+  for (uint32_t x : walk.verts) seen[x] = 1;
+  for (size_t t = 0; t < link.tris.size(); ++t) {
+    const uint16_t taken = link.side[t] != 0;
+    for (uint32_t x : link.tris[t]) seen[x] |= taken;
+  }
   out.clear();
   out.push_back(v);
-  auto add = [&](uint32_t x) {
-    if (!seen[x]) seen[x] = 1, out.push_back(link.verts[x]);
-  };
-  for (uint32_t x : walk.verts) add(x);
-  for (size_t t = 0; t < link.tris.size(); ++t)
-    if (link.side[t])
-      for (uint32_t x : link.tris[t]) add(x);
+  for (uint32_t x = 0; x < link.size(); ++x)
+    if (seen[x]) out.push_back(link.verts[x]);
 }
 
 struct Scratch {

@@ -296,7 +296,7 @@ void updateBoundaryFaces(RefineMesh& mesh, const Link& link, const Walk& walk, s
                          size_t firstNew) {
   const size_t n = walk.verts.size();
   for (size_t i = 0; i < edgesInWalk; ++i) {
-    const uint32_t x = walk.verts[i], y = walk.verts[(i + 1) % n];
+    const uint32_t x = walk.verts[i], y = walk.verts[i + 1 < n ? i + 1 : 0];
     const uint32_t left = link.triangleWith(x, y), right = link.triangleWith(y, x);
     for (uint32_t t : {left, right})
       if (t != kNone)
@@ -323,15 +323,17 @@ bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk
   std::vector<uint32_t>& at = link.walkPos;
   at.assign(link.size(), kNone);
   for (size_t i = 0; i < n; ++i) at[walk.verts[i]] = uint32_t(i);
+  // The walk's vertex after walk.verts[i] (i < edgesInWalk), without a division.
+  auto after = [&](size_t i) { return walk.verts[i + 1 < n ? i + 1 : 0]; };
+  const uint32_t last = uint32_t(n - 1);
   auto isWalkEdge = [&](uint32_t a, uint32_t b) {
     const uint32_t i = at[a], j = at[b];
     if (i == kNone || j == kNone) return false;
-    if (j == (i + 1) % n && (i + 1 < n || !walk.open)) return true;
-    if (i == (j + 1) % n && (j + 1 < n || !walk.open)) return true;
-    return false;
+    if (j == i + 1 || i == j + 1) return true;
+    return !walk.open && ((i == last && j == 0) || (j == last && i == 0));
   };
   for (size_t i = 0; i < edgesInWalk; ++i)
-    if (!link.adjacent(walk.verts[i], walk.verts[(i + 1) % n])) return false;
+    if (!link.adjacent(walk.verts[i], after(i))) return false;
 #if defined(__GNUC__)
   // The walk's vertices get the new tets at the end; their incidence lists lie anywhere in
   // memory, so ask for them now and let the flood fill below hide the wait.
@@ -345,7 +347,7 @@ bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk
   stack.clear();
   size_t taken = 0;  // triangles on the new vertex's side
   for (size_t i = 0; i < edgesInWalk; ++i) {
-    uint32_t t = link.triangleWith(walk.verts[i], walk.verts[(i + 1) % n]);
+    uint32_t t = link.triangleWith(walk.verts[i], after(i));
     if (t != kNone && !side[t]) {
       side[t] = 1;
       ++taken;
@@ -375,7 +377,7 @@ bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk
 #endif
   // The walk must separate: no triangle right of it may have been reached.
   for (size_t i = 0; i < edgesInWalk; ++i) {
-    uint32_t t = link.triangleWith(walk.verts[(i + 1) % n], walk.verts[i]);
+    uint32_t t = link.triangleWith(after(i), walk.verts[i]);
     if (t != kNone && side[t]) return false;
   }
 
@@ -399,7 +401,7 @@ bool applySplit(RefineMesh& mesh, uint32_t v, const Link& link, const Walk& walk
   }
   const size_t firstNew = mesh.tets.size();
   for (size_t i = 0; i < edgesInWalk; ++i) {
-    const uint32_t x = link.verts[walk.verts[i]], y = link.verts[walk.verts[(i + 1) % n]];
+    const uint32_t x = link.verts[walk.verts[i]], y = link.verts[after(i)];
     const uint32_t id = static_cast<uint32_t>(mesh.tets.size());
     mesh.tets.push_back({created, y, x, v});
     mesh.vertexTets[created].push_back(id);
