@@ -401,6 +401,20 @@ const char* const kRidge = R"(14 3 0 0
 2 1.7 0.5 0.5 2 0.005
 )";
 
+// The default stream of `input` and its rate-distortion figures (2,000 random samples a surface).
+RateDistortion encodedAndMeasured(const TetMesh& input) {
+  QualityOptions o;
+  o.distance.randomSamples = 2000;
+  return rateDistortion(input, encodeMesh(input, EncodeOptions{}), o);
+}
+
+std::string interfaceTrace(const LevelQuality& q) {
+  return "level " + std::to_string(q.level) + ": interface " +
+         std::to_string(q.interfaces[0].distance.hausdorff) + " %, boundary " +
+         std::to_string(q.hausdorff) + " % (allowed " + std::to_string(q.interfaceAllowance) +
+         " %)";
+}
+
 TEST(SurfaceDistance, RidgeInterfaceWithinTheBoundarysError) {
   test::TempDir dir;
   const std::string poly = dir.file("roof.poly");
@@ -408,16 +422,10 @@ TEST(SurfaceDistance, RidgeInterfaceWithinTheBoundarysError) {
   ASSERT_TRUE(test::runTetgen(poly, "pq1.3Aa"));
   const TetMesh input = test::readMeshOrFail(dir.file("roof.1.node"));
   ASSERT_EQ(input.regions.size(), 1u);
-  const std::string stream = encodeMesh(input, EncodeOptions{});
-  QualityOptions o;
-  o.distance.randomSamples = 2000;
-  const RateDistortion rd = rateDistortion(input, stream, o);
+  const RateDistortion rd = encodedAndMeasured(input);
   ASSERT_GE(rd.levels.size(), 3u);
   for (const LevelQuality& q : rd.levels) {
-    SCOPED_TRACE("level " + std::to_string(q.level) + ": interface " +
-                 std::to_string(q.interfaces[0].distance.hausdorff) + " %, boundary " +
-                 std::to_string(q.hausdorff) + " % (allowed " +
-                 std::to_string(q.interfaceAllowance) + " %)");
+    SCOPED_TRACE(interfaceTrace(q));
     EXPECT_TRUE(q.interfacesWithinBoundary);
   }
 }
@@ -445,16 +453,10 @@ TEST(SurfaceDistance, SphereInterfaceMatchesBruteForce) {
 TEST(SurfaceDistance, JaggedInterfaceOfThousandsOfPointsNearTheBoundarysError) {
   test::TempDir dir;
   const TetMesh input = sphereLabelled(dir, 3000, 7);
-  const std::string stream = encodeMesh(input, EncodeOptions{});
-  QualityOptions o;
-  o.distance.randomSamples = 2000;
-  const RateDistortion rd = rateDistortion(input, stream, o);
+  const RateDistortion rd = encodedAndMeasured(input);
   ASSERT_GE(rd.levels.size(), 20u);
   for (const LevelQuality& q : rd.levels) {
-    SCOPED_TRACE("level " + std::to_string(q.level) + ": interface " +
-                 std::to_string(q.interfaces[0].distance.hausdorff) + " %, boundary " +
-                 std::to_string(q.hausdorff) + " % (allowed " +
-                 std::to_string(q.interfaceAllowance) + " %)");
+    SCOPED_TRACE(interfaceTrace(q));
     ASSERT_TRUE(q.interfaces[0].measured);
     EXPECT_LE(q.interfaces[0].distance.hausdorff, 1.25 * q.interfaceAllowance);
   }
