@@ -417,25 +417,12 @@ class Simplifier {
     inner_.clear();
     for (const Choice& c : chosen)
       (!mesh_.onBoundary(c.v2) && interfaces_.onInterface(c.v2) ? inner_ : surface_).push_back(c);
-    // A measured batch also measures what each collapse of an interface vertex does to the
-    // interface. A boundary vertex on an interface goes only where that stays within the
-    // interface's budget: the boundary's cap, estimated, let such collapses on the ridge box of
-    // 0.002 tet volume move its interface 5.1 % where its boundary was 4.2 % (11 levels of 65 out;
-    // none with this). Other interface vertices are measured where the estimate alone would let
-    // them in (the measurement only adds to the estimate; measuring every candidate made a
-    // 500,000-tet mesh of four regions take 1.7 times as long to encode).
-    if (measured_) {
-      const double limit = std::max(interfaceBudget(), unseen_);
-      unfiltered_ = surface_;
-      surface_.erase(std::remove_if(surface_.begin(), surface_.end(),
-                                    [&](const Choice& c) {
-                                      return interfaces_.onInterface(c.v2) &&
-                                             measuredInterfaceError(c.v2, c.v1) > limit;
-                                    }),
-                     surface_.end());
-      // Nothing else left: they go by the share, so that simplification does not stop.
-      if (surface_.empty() && inner_.empty()) surface_.swap(unfiltered_);
-    }
+    // A measured batch measures what the collapses of interface vertices off the boundary do to
+    // the interface, where the estimate alone would let them in (the measurement only adds to the
+    // estimate; measuring every candidate made a 500,000-tet mesh of four regions take 1.7 times
+    // as long to encode). A boundary vertex on an interface keeps its estimate: with the measured
+    // interface error in it, and so in the order and the cap, 11 of the 65 levels of the ridge box
+    // of tet volume 0.002 had their interface farther off than their boundary (none without).
     if (inner_.empty()) {
       surface_.resize(capped(surface_));
       return surface_;
@@ -531,7 +518,6 @@ class Simplifier {
   // Scratch space, reused to keep allocation out of the inner loops.
   std::vector<std::pair<double, uint32_t>> tries_, order_;
   std::vector<Tri> faces_, bridge_;
-  std::vector<Choice> unfiltered_;
   std::vector<Choice> surface_, inner_;
   double unseen_ = 0;  // half a grid cell's diagonal: what the quantization moves a vertex by
 };

@@ -354,7 +354,10 @@ TEST(SurfaceDistance, TwoRegionBoxInterfaceWithinTheBoundarysError) {
 // The two-region box with its inner facet bent into a ridge: x = 1 at z = 0 and z = 1, x = 1.3
 // at z = 0.5 (issue 12). The ridge and the curves where the interface meets the box are creases
 // of the interface, feature edges like the box's own; before they were, coarse levels cut the
-// ridge (4.5 % of the diagonal) while the boundary was exact.
+// ridge (4.5 % of the diagonal) while the boundary was exact. At this tet volume (0.002, the
+// README's), measured batches that put the measured interface error into the costs of boundary
+// vertices on the interface let them move it 5.1 % where the boundary was 4.2 % (11 levels of 65;
+// encoder/simplify.cpp, withinBudget()).
 const char* const kRidge = R"(14 3 0 0
 1 0 0 0
 2 1 0 0
@@ -397,8 +400,8 @@ const char* const kRidge = R"(14 3 0 0
 4 13 14 11 8
 0
 2
-1 0.5 0.5 0.5 1 0.005
-2 1.7 0.5 0.5 2 0.005
+1 0.5 0.5 0.5 1 0.002
+2 1.7 0.5 0.5 2 0.002
 )";
 
 // The default stream of `input` and its rate-distortion figures (2,000 random samples a surface).
