@@ -79,7 +79,7 @@ constexpr uint32_t kMeasuredAtMost = 512;
 // (6,000 points), for 1.4 - 2.0 % more bytes; measured from 512 vertices on, those meshes'
 // interfaces had gone astray before the first measured batch (at 484 vertices, 4.1 % off where
 // the boundary was 1.3 %); from 4,096 on (every level of the 3,000-point meshes) 42 of 187
-// levels were out. The smaller ones (300 and 1,000 points) stay out at 17 and 51 levels.
+// levels were out. (Measured before withoutRejected(), which took the first to none.)
 constexpr uint32_t kInterfacesMeasuredAtMost = 1024;
 
 glm::dvec3 toVec(const std::array<int32_t, 3>& q) {
@@ -352,11 +352,32 @@ class Simplifier {
     std::vector<Choice> chosen = chooseCollapses(spared);
     if (chosen.empty() && measured_) chosen = chooseCollapses({});  // the worst spot must go
     std::sort(chosen.begin(), chosen.end());
-    const std::vector<Choice>& taken = withinBudget(chosen);
-    const size_t take = std::min<size_t>(taken.size(), mesh_.aliveVertices() - target);
+    const std::vector<Choice>* taken = &withinBudget(chosen);
+    if (fellBack_ && measured_) taken = &withoutRejected(chosen, spared);
+    const size_t take = std::min<size_t>(taken->size(), mesh_.aliveVertices() - target);
     std::vector<Collapse> batch;
-    for (size_t i = 0; i < take; ++i) batch.push_back(perform(taken[i].v2, taken[i].v1));
+    for (size_t i = 0; i < take; ++i) batch.push_back(perform((*taken)[i].v2, (*taken)[i].v1));
     return batch;
+  }
+
+  // A measured batch whose interface collapses all went over the interface's budget, with nothing
+  // else to take, would take a share of them anyway (withinBudget()). Those candidates had blocked
+  // their neighbours (requirement 1), so the batch is chosen again with their vertices spared:
+  // boundary collapses they blocked may go instead. Only if none does are they taken. Measured
+  // (tetspray quality, levels whose interface lay farther off than the boundary): 51 of 134 -> 13
+  // of 135 on a 1,000-point sphere-labelled Delaunay mesh, 7 of 165 -> none on a 3,000-point one,
+  // none either way on the boxes and the 6,000-point one; 17 of 74 -> 35 of 76 on a 300-point one.
+  const std::vector<Choice>& withoutRejected(const std::vector<Choice>& chosen,
+                                             std::vector<uint8_t> spared) {
+    if (spared.empty()) spared.assign(mesh_.vertexSlots(), 0);
+    for (const Choice& c : inner_) spared[c.v2] = 1;
+    std::vector<Choice> again = chooseCollapses(spared);
+    std::sort(again.begin(), again.end());
+    if (!again.empty()) {
+      const std::vector<Choice>& taken = withinBudget(again);
+      if (!fellBack_) return taken;
+    }
+    return withinBudget(chosen);  // nothing else: as before
   }
 
   // A measured batch's level: the boundary's distance (levelError_, and the cap without
@@ -408,6 +429,7 @@ class Simplifier {
   // Where nothing else is left, the interface's collapses are taken by the share alone, so that
   // simplification never stops while valid collapses remain.
   const std::vector<Choice>& withinBudget(const std::vector<Choice>& chosen) {
+    fellBack_ = false;
     if (!interfaces_.any()) {
       surface_.assign(chosen.begin(), chosen.end());
       surface_.resize(capped(surface_));
@@ -435,6 +457,7 @@ class Simplifier {
       if (c.error <= budget) surface_.push_back(c);
     }
     if (surface_.empty()) {
+      fellBack_ = true;
       std::sort(inner_.begin(), inner_.end());
       n = std::max<size_t>(1, size_t(std::ceil(batchShare() * inner_.size())));
       surface_.assign(inner_.begin(), inner_.begin() + n);
@@ -515,6 +538,7 @@ class Simplifier {
   bool measured_ = false;
   double levelError_ = 0;
   double interfaceError_ = 0;  // the same of the region interfaces, when there are some
+  bool fellBack_ = false;      // withinBudget() took interface collapses over their budget
   // Scratch space, reused to keep allocation out of the inner loops.
   std::vector<std::pair<double, uint32_t>> tries_, order_;
   std::vector<Tri> faces_, bridge_;

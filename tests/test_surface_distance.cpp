@@ -452,7 +452,9 @@ TEST(SurfaceDistance, SphereInterfaceMatchesBruteForce) {
 // planes do not see. The simplifier measures both surfaces from 1,024 vertices on
 // (encoder/simplify.cpp). Without that, this mesh's interface lay up to 1.87 times as far from
 // the input's as the boundary's error allows (level 59 of 96: 0.754 % against 0.406 %); with it,
-// 1.08 at the coarsest level (25.7 % against 23.8 %), and 1.001 at 9 more of 184.
+// 1.08 at the coarsest level (25.7 % against 23.8 %) and 1.001 at 9 more of 184, until rejected
+// interface collapses stopped blocking the others (withoutRejected()): at most 0.943 (level 7 of
+// 182).
 TEST(SurfaceDistance, JaggedInterfaceOfThousandsOfPointsNearTheBoundarysError) {
   test::TempDir dir;
   const TetMesh input = sphereLabelled(dir, 3000, 7);
