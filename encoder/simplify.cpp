@@ -46,20 +46,29 @@ int orientExact(const std::array<int32_t, 3>& a, const std::array<int32_t, 3>& b
 namespace {
 
 // Default mode's base when none is asked for: a 256th of the input's vertices, and at least 4.
-// Every level costs about 30 bytes of framing besides its content (docs/FORMAT.md §4.2: a chunk
-// header and six u32 counts), more than the coarsest levels hold, so folding them into the base
-// shrinks the stream (a base of 16-128 vertices instead of 4 saves 1-6 % of the bytes on the
-// small shared meshes); a base of V / 256 vertices still arrives within 1-4 % of the bytes, and
-// costs at most 0.7 % more than V / 128 on the shared meshes while its first level comes sooner
-// and the base tets (which cost more than refinement tets) are fewer. Measured on the shared
-// meshes (issue 9; the figures are in the commits that set this).
+// Chosen when a level cost about 30 bytes of framing (stream version 2: a chunk header and six u32
+// counts), when folding the coarsest levels into the base shrank the small shared meshes' streams
+// by 1-6 %. Version 6 frames a level in 3-5 bytes (varints, one range coder carried across the
+// chunks), and the choice still holds on the shared meshes (tetspray encode --base-vertices,
+// total_bytes, 22 December 2026): V / 512 and V / 1,024 change no stream by more than 0.2 %
+// (the octahedron, the Cylinder and the beam not at all: their base is the minimum of 4 either
+// way); V / 128 and V / 64 make the elbow, the octahedron and the Cylinder 0.2 - 0.5 % smaller
+// and the monkey and kiefer 0.1 - 0.6 % larger, with a later first level; the V / 256 base
+// arrives within 0.6 - 4.9 % of the bytes on the shared meshes of 1,000 tets or more.
 constexpr uint32_t kBaseShare = 256, kMinBaseVertices = 4;
 
 // Default mode: the share of a batch's possible collapses, cheapest first, that it takes at
-// least, at the input's size; it grows to 1 as the mesh shrinks (batchShare()), since a coarse
-// level costs more in framing than the order within it buys. Measured on the shared meshes
-// (bytes until the boundary is within 1 % and 0.5 % of the diagonal, and the total): 0.5 against
-// 0.35, 0.6, 0.7, 0.75 and 1, each with and without the growth.
+// least, at the input's size; it grows to 1 as the mesh shrinks (batchShare()). Measured on the
+// shared meshes (bytes until the boundary is within 1 % and 0.5 % of the diagonal, and the
+// total): 0.5 against 0.35, 0.6, 0.7, 0.75 and 1, each with and without the growth. The growth no
+// longer pays for framing (a version-6 level costs 3-5 bytes of it), but it keeps the coarse
+// levels free of rises: measured again on 22 December 2026 (bench_quality --samples 20000),
+// without it the monkey got 2 rises (up to 8 %) and kiefer 1, the octahedron reached 1 % at
+// 31.9 % of the bytes (20.5) and the Cylinder at 75.3 % (67.7); with half of it the octahedron
+// reached 1 % at 12.9 % but the monkey and kiefer had a rise each (kiefer's 8 %). A share of
+// 0.25 in the measured batches alone took the octahedron to 11.7 % without rises, but its stream
+// grew by 13 %, the elbow's by 3.5 % (over issue 8's 52 bits a vertex) and the Cylinder's 1 %
+// came at 72.9 %; a single collapse a batch made the elbow's stream 17 % larger.
 constexpr double kBatchShare = 0.5;
 
 // Default mode: at this many vertices or fewer, each batch starts from the level's measured
