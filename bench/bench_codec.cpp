@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "decoder/decoder.h"
+#include "decoder/stream_bytes.h"
 #include "encoder/encode.h"
 #include "encoder/io/mesh_io.h"
 #include "encoder/stream_info.h"
@@ -365,20 +366,26 @@ struct Perf {
   double speedVsV1() const { return v1Rate() > 0 ? v2RefineRate / v1Rate() : 0; }
 };
 
-// The ends of the header and of each chunk ([u32 payload length][u8 type][payload]) of a
-// well-formed stream: where a viewer's appends stop to read a level (docs/FORMAT.md).
+// The ends of the header and of each chunk of a well-formed stream, from its framing (header
+// length at byte 8, then each chunk's prefix: [u32 length][u8 type] before version 6, a varint
+// from it; docs/FORMAT.md §4, tetspray::chunkPrefix): where a viewer's appends stop to read a
+// level. Throws where the framing is not that of a whole stream, so that a stream it misreads
+// cannot pass for one appended level by level.
 std::vector<size_t> chunkEnds(const std::string& s) {
-  auto u32 = [&](size_t at) {
-    uint32_t v = 0;
-    for (int i = 3; i >= 0; --i) v = (v << 8) | uint8_t(s[at + i]);
-    return v;
-  };
+  const uint8_t* b = reinterpret_cast<const uint8_t*>(s.data());
+  if (s.size() < 12) throw std::runtime_error("chunkEnds: no header");
+  const uint16_t version = tetspray::le16(b + 4);
   std::vector<size_t> ends;
-  size_t at = u32(8);
-  ends.push_back(at);
-  while (at + 5 <= s.size()) {
-    at += 5 + size_t(u32(at));
-    ends.push_back(std::min(at, s.size()));
+  uint64_t at = tetspray::le32(b + 8);
+  ends.push_back(size_t(at));
+  while (at < s.size()) {
+    uint32_t length = 0;
+    size_t prefix = 0;
+    if (!tetspray::chunkPrefix(b + at, s.size() - size_t(at), version, length, prefix) ||
+        at + prefix + length > s.size())
+      throw std::runtime_error("chunkEnds: a chunk's framing runs past the stream");
+    at += prefix + length;
+    ends.push_back(size_t(at));
   }
   return ends;
 }
@@ -431,17 +438,19 @@ void measureViewerDecode(const std::string& stream, Perf& p) {
     tetspray::Decoder d;
     d.countSymbolCosts(false);  // as the C API decodes
     size_t at = 0;
+    uint32_t read = 0;
     tetspray::DecodeStatus s = tetspray::DecodeStatus::NeedMoreData;
     for (size_t end : ends) {
       const uint32_t before = d.levelCount();
       s = d.append(bytes + at, end - at);
       at = end;
       if (s == tetspray::DecodeStatus::Error) break;
-      if (d.levelCount() != before) checksum += readLevel(d);
+      if (d.levelCount() != before) checksum += readLevel(d), ++read;
     }
     const double seconds = since(t);
     const uint64_t peak = gPeakBytes.load() - baseline;
-    if (s != tetspray::DecodeStatus::Complete || d.tetCount() != p.finalTets)
+    if (s != tetspray::DecodeStatus::Complete || d.tetCount() != p.finalTets ||
+        read != d.levelCount())
       throw std::runtime_error("the stream of " + p.name + " does not decode level by level");
     p.viewerSeconds.push_back(seconds);
     p.viewerPeakBytes = std::max(p.viewerPeakBytes, peak);
@@ -465,14 +474,19 @@ void measureLevelCosts(const std::string& stream, Perf& p) {
     tetspray::Decoder d;
     d.countSymbolCosts(false);  // as the C API decodes
     size_t at = 0;
+    uint32_t levels = 0;
     for (size_t end : ends) {
       const uint32_t before = d.levelCount();
       if (d.append(bytes + at, end - at) == tetspray::DecodeStatus::Error)
         throw std::runtime_error("the stream of " + p.name + " does not decode level by level");
       at = end;
-      if (d.levelCount() != before) checksum += read(d);
+      if (d.levelCount() != before) checksum += read(d), ++levels;
     }
-    return since(t);
+    const double seconds = since(t);
+    // Each append must have brought exactly one level: else the pieces were not the chunks.
+    if (levels != d.levelCount() || levels != d.header().lods + 1u)
+      throw std::runtime_error("the stream of " + p.name + " was not read level by level");
+    return seconds;
   };
   auto last = [&](auto read) {
     const auto t = Clock::now();
