@@ -366,27 +366,13 @@ struct Perf {
   double speedVsV1() const { return v1Rate() > 0 ? v2RefineRate / v1Rate() : 0; }
 };
 
-// The ends of the header and of each chunk of a well-formed stream, from its framing (header
-// length at byte 8, then each chunk's prefix: [u32 length][u8 type] before version 6, a varint
-// from it; docs/FORMAT.md §4, tetspray::chunkPrefix): where a viewer's appends stop to read a
-// level. Throws where the framing is not that of a whole stream, so that a stream it misreads
-// cannot pass for one appended level by level.
+// The ends of the header and of each chunk of a well-formed stream (tetspray::pieceEnd): where a
+// viewer's appends stop to read a level. The decodes that use them check that each append brought
+// exactly one level, so that a stream split elsewhere cannot pass for one read level by level.
 std::vector<size_t> chunkEnds(const std::string& s) {
   const uint8_t* b = reinterpret_cast<const uint8_t*>(s.data());
-  if (s.size() < 12) throw std::runtime_error("chunkEnds: no header");
-  const uint16_t version = tetspray::le16(b + 4);
   std::vector<size_t> ends;
-  uint64_t at = tetspray::le32(b + 8);
-  ends.push_back(size_t(at));
-  while (at < s.size()) {
-    uint32_t length = 0;
-    size_t prefix = 0;
-    if (!tetspray::chunkPrefix(b + at, s.size() - size_t(at), version, length, prefix) ||
-        at + prefix + length > s.size())
-      throw std::runtime_error("chunkEnds: a chunk's framing runs past the stream");
-    at += prefix + length;
-    ends.push_back(size_t(at));
-  }
+  for (size_t at = 0; at < s.size();) ends.push_back(at = tetspray::pieceEnd(b, s.size(), at));
   return ends;
 }
 

@@ -83,6 +83,25 @@ inline bool chunkPrefix(const uint8_t* p, size_t size, uint16_t version, uint32_
   return true;
 }
 
+// Where the header or the chunk that starts at `offset` of a stream ends, from its framing (the
+// header length at byte 8, then each chunk's prefix, chunkPrefix()): where a client that shows
+// every level stops its appends. The end of the data where the framing is not all there yet or is
+// nonsense, since the decoder judges the bytes, not this. For tools that walk a stream written by
+// the encoder (lod_hashes, tetspray info, bench_codec).
+inline size_t pieceEnd(const uint8_t* s, size_t size, size_t offset) {
+  uint64_t end = size;
+  uint32_t length = 0;
+  size_t prefix = 0;
+  if (offset == 0) {
+    if (size >= 12) end = le32(s + 8);
+  } else if (size >= 6 && offset < size &&
+             chunkPrefix(s + offset, size - offset, le16(s + 4), length, prefix)) {
+    end = offset + prefix + uint64_t(length);
+  }
+  if (end <= offset || end > size) end = size;
+  return static_cast<size_t>(end);
+}
+
 inline uint64_t bytesForBits(uint64_t bits) {
   return (bits + 7) / 8;
 }

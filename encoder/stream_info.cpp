@@ -55,9 +55,8 @@ StreamFigures analyzeStream(const std::string& bytes) {
   // Feed the header, then one chunk at a time, so the counts of every level are recorded.
   const uint8_t* p = reinterpret_cast<const uint8_t*>(bytes.data());
   size_t off = 0;
-  size_t next = bytes.size() >= 12 ? std::min<size_t>(le32(p + 8), bytes.size()) : bytes.size();
   while (off < bytes.size() && d.status() == DecodeStatus::NeedMoreData) {
-    if (next <= off) next = bytes.size();
+    const size_t next = pieceEnd(p, bytes.size(), off);
     const uint32_t before = d.levelCount();
     d.append(p + off, next - off);
     off = next;
@@ -65,11 +64,6 @@ StreamFigures analyzeStream(const std::string& bytes) {
       f.lodVertices.push_back(d.vertexCount());
       f.lodTets.push_back(d.tetCount());
     }
-    uint32_t length = 0;
-    size_t prefix = 0;
-    const uint16_t version = bytes.size() >= 6 ? le16(p + 4) : 0;
-    if (chunkPrefix(p + off, bytes.size() - off, version, length, prefix))
-      next = size_t(std::min<uint64_t>(bytes.size(), uint64_t(off) + prefix + length));
   }
   if (d.status() == DecodeStatus::Error) throw std::runtime_error(d.errorMessage());
   if (d.status() != DecodeStatus::Complete)

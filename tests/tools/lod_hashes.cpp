@@ -71,22 +71,8 @@ std::string jsonString(const std::string& s) {
   return out + "\"";
 }
 
-// The end of the header or chunk that starts at `offset`, from the stream's framing (header
-// length at byte 8, then chunks: [u32 payload length][u8 type][payload], or from version 6
-// [varint payload length][payload]); the end of the data when the framing is not there yet or is
-// nonsense, since the decoder judges the bytes, not this.
 size_t pieceEnd(const std::vector<uint8_t>& s, size_t offset) {
-  uint64_t end = s.size();
-  uint32_t length = 0;
-  size_t prefix = 0;
-  if (offset == 0) {
-    if (s.size() >= 12) end = tetspray::le32(s.data() + 8);
-  } else if (s.size() >= 6 && tetspray::chunkPrefix(s.data() + offset, s.size() - offset,
-                                                    tetspray::le16(s.data() + 4), length, prefix)) {
-    end = offset + prefix + uint64_t(length);
-  }
-  if (end <= offset || end > s.size()) end = s.size();
-  return static_cast<size_t>(end);
+  return tetspray::pieceEnd(s.data(), s.size(), offset);
 }
 
 std::string levelJson(tetspray::Decoder& d) {
