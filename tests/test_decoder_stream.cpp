@@ -451,6 +451,40 @@ TEST(DecoderStream, StopAfterLevelMatchesChunkByChunk) {
   }
 }
 
+// The tools that show every level (lod_hashes, tetspray info, bench_codec) split a stream with
+// pieceEnd: its pieces must be the header and the chunks, so that each LOD piece brings exactly
+// one level (bench_codec once split version-6 streams by version 2's prefixes, and its
+// level-by-level figures measured one or two levels).
+TEST(DecoderStream, PieceEndSplitsAtTheHeaderAndEachChunk) {
+  for (const TestStream* t : {&defaultStream(), &paperStream(), &walkFirstStream()}) {
+    const uint8_t* b = bytesOf(t->bytes);
+    const size_t size = t->bytes.size();
+    std::vector<size_t> ends;
+    for (size_t at = 0; at < size;) ends.push_back(at = pieceEnd(b, size, at));
+    const Framing& f = t->framing;
+    ASSERT_EQ(ends.size(), f.chunks.size() + 1);
+    EXPECT_EQ(ends[0], f.headerBytes);
+    for (size_t i = 0; i < f.chunks.size(); ++i) EXPECT_EQ(ends[i + 1], f.chunks[i].end());
+    Decoder d;
+    size_t at = 0;
+    for (size_t i = 0; i < ends.size(); ++i) {
+      const uint32_t before = d.levelCount();
+      d.append(b + at, ends[i] - at);
+      at = ends[i];
+      const bool level = i > 0 && (f.chunks[i - 1].type == format::kChunkBase ||
+                                   f.chunks[i - 1].type == format::kChunkLod);
+      EXPECT_EQ(d.levelCount(), before + (level ? 1u : 0u)) << "piece " << i;
+    }
+    EXPECT_EQ(d.status(), DecodeStatus::Complete) << d.errorMessage();
+    EXPECT_EQ(d.levelCount(), t->levels.size());
+  }
+  // Framing that is not all there, or runs past the data, ends the piece at the data's end.
+  const std::string& s = defaultStream().bytes;
+  EXPECT_EQ(pieceEnd(bytesOf(s), 8, 0), 8u);
+  const size_t header = defaultStream().framing.headerBytes;
+  EXPECT_EQ(pieceEnd(bytesOf(s), header + 1, header), header + 1);
+}
+
 // The symbol-cost meter is statistics only: without it every level is the same, chunk by
 // chunk, and the costs it would have measured stay zero.
 TEST(DecoderStream, LevelsDoNotDependOnTheCostMeter) {
