@@ -86,4 +86,22 @@ LevelDistance InputBoundaryDistance::measure() const {
   return surface_.measure(faces_);
 }
 
+LevelDistance InputBoundaryDistance::measureAfter(
+    const std::vector<std::pair<uint32_t, uint32_t>>& batch) const {
+  currentBoundary(mesh_, faces_);
+  onto_.resize(mesh_.vertexSlots(), kNone);
+  for (const auto& [v2, v1] : batch) onto_[v2] = v1;
+  // The stars of a batch's collapses are disjoint: a face holds the vertices of one at most.
+  size_t kept = 0;
+  for (Tri f : faces_) {
+    for (uint32_t& x : f)
+      if (onto_[x] != kNone) x = onto_[x];
+    if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) continue;  // it goes with its edge
+    faces_[kept++] = f;
+  }
+  faces_.resize(kept);
+  for (const auto& c : batch) onto_[c.first] = kNone;
+  return surface_.measure(faces_);
+}
+
 }  // namespace tetspray

@@ -57,11 +57,15 @@ class InputBoundaryDistance {
   InputBoundaryDistance(const CollapseMesh& mesh, const std::vector<glm::dvec3>& positions)
       : mesh_(mesh), surface_(positions, mesh.inputBoundary()) {}
   LevelDistance measure() const;
+  // The boundary that the collapses v2 -> v1 of `batch` (a batch's: disjoint stars, none of them
+  // performed yet) would leave, against the input's.
+  LevelDistance measureAfter(const std::vector<std::pair<uint32_t, uint32_t>>& batch) const;
 
  private:
   const CollapseMesh& mesh_;
   InputSurfaceDistance surface_;
   mutable std::vector<Tri> faces_;
+  mutable std::vector<uint32_t> onto_;  // measureAfter(): each v2's v1, kNone elsewhere
 };
 
 }  // namespace tetspray

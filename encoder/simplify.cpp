@@ -81,6 +81,22 @@ constexpr double kBatchShare = 0.5;
 // elbow's stream grew by 9 bytes at 512, 34 at 1,024 (over issue 8's 52 bits a vertex) and 32 at
 // 1,536 and more, where its 0.5 % also came at 31 % of the bytes instead of 27 %.
 constexpr uint32_t kMeasuredAtMost = 512;
+// Default mode, a measured batch of a mesh without region interfaces: the most it may move the
+// level away from the input, as a factor of the level's measured distance (trimToGrowth()), above
+// kTrimAbove vertices. The estimates that order a batch run up to 4 times too pessimistic at the
+// coarse end, so the share (kBatchShare) rather than the order decided how far a batch went: the
+// elbow's batch at 235 vertices took its level from 0.94 % of the diagonal to 1.22 %, which put
+// its 1 % at 15.4 % of the bytes. Measured with bench_quality on the shared meshes (22 December
+// 2026): the elbow's 1 % at 13.8 % of the bytes and no other verdict changed, for 4 more bytes on
+// the elbow and 0.02 - 0.03 % more on the monkey and kiefer; the Cylinder (a miss either way)
+// reaches 1 % at 73.1 % of the bytes (67.7) and 0.5 % at 84.0 % (87.6), with 1.5 % more bytes.
+// Trimming at every size instead, with factors of 1.1, 1.15, 1.2 and 1.25, gave the elbow's 1 %
+// at 12.1, 12.7, 14.0 and 15.6 % and the octahedron's at 13.4 % (20.5), but a rise each time (on
+// the elbow, the Cylinder or the monkey), and its extra coarse levels cost the elbow up to 152
+// bytes: 37 at 1.2, which is over issue 8's 52 bits a vertex.
+constexpr double kTrimGrowth = 1.2;
+constexpr uint32_t kTrimAbove = 48;
+
 // A mesh with region interfaces measures them too (issue 12), from 1,024 vertices on. On
 // Delaunay meshes of random points labelled by a sphere (a jagged interface) the levels whose
 // interface lay farther from the input's than the boundary did went from 26 of 94 to 7 of 165
@@ -363,10 +379,42 @@ class Simplifier {
     std::sort(chosen.begin(), chosen.end());
     const std::vector<Choice>* taken = &withinBudget(chosen);
     if (fellBack_ && measured_) taken = &withoutRejected(chosen, spared);
-    const size_t take = std::min<size_t>(taken->size(), mesh_.aliveVertices() - target);
+    size_t take = std::min<size_t>(taken->size(), mesh_.aliveVertices() - target);
+    if (measured_ && !interfaceDistance_ && mesh_.aliveVertices() > kTrimAbove && take > 1) {
+      trimmed_.assign(taken->begin(), taken->begin() + take);
+      trimToGrowth(trimmed_);
+      taken = &trimmed_;
+      take = trimmed_.size();
+    }
     std::vector<Collapse> batch;
     for (size_t i = 0; i < take; ++i) batch.push_back(perform((*taken)[i].v2, (*taken)[i].v1));
     return batch;
+  }
+
+  // Drops collapses from a measured batch (sorted cheapest first) until the level it leaves is no
+  // more than kTrimGrowth times as far from the input as this one (and the quantization's half
+  // cell more), measured as the level itself is (InputBoundaryDistance::measureAfter()): each
+  // round drops the collapses at the face where the new level would be farthest, or, where that
+  // face is none of theirs, the dearest. The cheapest collapse always stays, so that the batch
+  // makes progress.
+  void trimToGrowth(std::vector<Choice>& chosen) {
+    const double bound = std::max(levelError_ * kTrimGrowth, levelError_ + unseen_);
+    const Choice cheapest = chosen.front();
+    for (int round = 0; round < 16 && chosen.size() > 1; ++round) {
+      pairs_.clear();
+      for (const Choice& c : chosen) pairs_.push_back({c.v2, c.v1});
+      const LevelDistance after = levelDistance_->measureAfter(pairs_);
+      if (after.distance <= bound) return;
+      const size_t before = chosen.size();
+      auto atWorst = [&](const Choice& c) {
+        for (uint32_t x : after.worstFace)
+          if (x == c.v1 || x == c.v2) return true;
+        return false;
+      };
+      chosen.erase(std::remove_if(chosen.begin(), chosen.end(), atWorst), chosen.end());
+      if (chosen.empty()) chosen.push_back(cheapest);
+      if (chosen.size() == before) chosen.pop_back();
+    }
   }
 
   // A measured batch whose interface collapses all went over the interface's budget, with nothing
@@ -551,7 +599,8 @@ class Simplifier {
   // Scratch space, reused to keep allocation out of the inner loops.
   std::vector<std::pair<double, uint32_t>> tries_, order_;
   std::vector<Tri> faces_, bridge_;
-  std::vector<Choice> surface_, inner_;
+  std::vector<Choice> surface_, inner_, trimmed_;
+  std::vector<std::pair<uint32_t, uint32_t>> pairs_;
   double unseen_ = 0;  // half a grid cell's diagonal: what the quantization moves a vertex by
 };
 
