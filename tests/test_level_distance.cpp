@@ -57,7 +57,13 @@ TEST(LevelDistance, ZeroOnTheInputAndTheDentAfterACollapse) {
         break;
       }
   ASSERT_NE(v2, kNone);
+  // measureAfter sees the level the collapse will leave before it is made (trimToGrowth() in
+  // encoder/simplify.cpp): the same distance and worst face as measuring that level after it.
+  const LevelDistance before = distance.measureAfter({{v2, v1}});
+  EXPECT_LE(distance.measure().distance, 1e-9 * 65535) << "measureAfter changed the level";
   mesh.collapse(v2, v1);
+  const LevelDistance after = distance.measure();
+  EXPECT_NEAR(before.distance, after.distance, 1e-9 * after.distance);
   std::vector<Tri> level;
   currentBoundary(mesh, level);
   double dent2 = INFINITY;
@@ -70,6 +76,9 @@ TEST(LevelDistance, ZeroOnTheInputAndTheDentAfterACollapse) {
   // No sample is farther than the whole box.
   EXPECT_LE(d.distance, 65535 * std::sqrt(3.0));
   EXPECT_NE(std::find(level.begin(), level.end(), d.worstFace), level.end());
+  const std::vector<Tri> faces = sortedFaces(level);
+  EXPECT_TRUE(std::binary_search(faces.begin(), faces.end(), sorted(before.worstFace)))
+      << "measureAfter's worst face is not a face of the level the collapse left";
 }
 
 // The interfaces of a level (issue 12): RegionInterfaces::currentFaces gives, after collapses, the
